@@ -1,0 +1,55 @@
+# meshwave::common: core types (Animation, Status, topology); the standard library only.
+add_library(meshwave_common STATIC
+  common/status.cpp
+  common/animation.cpp
+  common/edge_map.cpp
+  common/topology.cpp)
+add_library(meshwave::common ALIAS meshwave_common)
+set_target_properties(meshwave_common PROPERTIES EXPORT_NAME common POSITION_INDEPENDENT_CODE ON)
+target_include_directories(meshwave_common PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(meshwave_common PRIVATE $<BUILD_INTERFACE:meshwave_build_flags>)
+
+# meshwave::io: readers, writers, validation and preparation of input animations.
+add_library(meshwave_io STATIC
+  io/file_bytes.cpp
+  io/text_mesh.cpp
+  io/ply.cpp
+  io/point_cache.cpp
+  io/read_animation.cpp
+  io/write_animation.cpp
+  io/gltf.cpp
+  io/prepare.cpp
+  io/procedural.cpp)
+add_library(meshwave::io ALIAS meshwave_io)
+set_target_properties(meshwave_io PROPERTIES EXPORT_NAME io POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(meshwave_io PUBLIC meshwave_common
+  PRIVATE TinyGLTF::TinyGLTF Eigen3::Eigen $<BUILD_INTERFACE:meshwave_build_flags>)
+
+# meshwave::metrics: surface distance, KG error, STED.
+add_library(meshwave_metrics STATIC
+  metrics/triangle_bvh.cpp
+  metrics/surface_distance.cpp
+  metrics/animation_error.cpp)
+add_library(meshwave::metrics ALIAS meshwave_metrics)
+set_target_properties(meshwave_metrics PROPERTIES EXPORT_NAME metrics POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(meshwave_metrics PUBLIC meshwave_common
+  PRIVATE Eigen3::Eigen Threads::Threads $<BUILD_INTERFACE:meshwave_build_flags>)
+
+install(TARGETS meshwave_common meshwave_io meshwave_metrics EXPORT meshwaveTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/meshwave DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+
+if(MESHWAVE_BUILD_CLI)
+  add_executable(meshwave
+    cli/main.cpp
+    cli/progress_bar.cpp
+    cli/cmd_info.cpp
+    cli/cmd_convert.cpp
+    cli/cmd_eval.cpp
+    cli/cmd_generate.cpp)
+  target_link_libraries(meshwave PRIVATE meshwave_io meshwave_metrics CLI11::CLI11
+    nlohmann_json::nlohmann_json meshwave_build_flags)
+  install(TARGETS meshwave RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()

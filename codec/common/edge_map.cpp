@@ -1,0 +1,59 @@
+#include "edge_map.h"
+
+#include <limits>
+
+namespace meshwave {
+
+std::unordered_map<uint64_t, std::vector<EdgeUse>> BuildEdgeMap(const std::vector<Triangle>& triangles) {
+  std::unordered_map<uint64_t, std::vector<EdgeUse>> edges;
+  edges.reserve(triangles.size() * 2);
+  for (uint32_t t = 0; t < triangles.size(); ++t) {
+    const Triangle& tri = triangles[t];
+    if (HasRepeatedIndex(tri)) continue;
+    for (int k = 0; k < 3; ++k) {
+      uint32_t a = tri[k], b = tri[(k + 1) % 3];
+      edges[EdgeKey(a, b)].push_back({t, a < b});
+    }
+  }
+  return edges;
+}
+
+bool IsManifoldEdge(const std::vector<EdgeUse>& uses) {
+  if (uses.size() == 1) return true;
+  return uses.size() == 2 && uses[0].forward != uses[1].forward;
+}
+
+void VertexFans(uint32_t vertex_count, const std::vector<Triangle>& triangles,
+                const std::unordered_map<uint64_t, std::vector<EdgeUse>>& edges,
+                std::vector<uint32_t>* corner_fan, std::vector<uint32_t>* fan_count) {
+  const uint32_t kNone = std::numeric_limits<uint32_t>::max();
+  // Corners are joined when their triangles share a manifold edge at the vertex.
+  DisjointSets sets(triangles.size() * 3);
+  auto corner_of = [&](uint32_t t, uint32_t v) -> uint32_t {
+    for (uint32_t k = 0; k < 3; ++k)
+      if (triangles[t][k] == v) return 3 * t + k;
+    return kNone;
+  };
+  for (const auto& [key, uses] : edges) {
+    if (uses.size() != 2 || !IsManifoldEdge(uses)) continue;
+    uint32_t a = uint32_t(key >> 32), b = uint32_t(key & 0xffffffffu);
+    for (uint32_t v : {a, b}) sets.Union(corner_of(uses[0].triangle, v), corner_of(uses[1].triangle, v));
+  }
+  corner_fan->assign(triangles.size() * 3, kNone);
+  fan_count->assign(vertex_count, 0);
+  // Label fans per vertex in order of first corner.
+  std::unordered_map<uint32_t, uint32_t> root_label;
+  root_label.reserve(triangles.size() * 3);
+  for (uint32_t t = 0; t < triangles.size(); ++t) {
+    if (HasRepeatedIndex(triangles[t])) continue;
+    for (uint32_t k = 0; k < 3; ++k) {
+      uint32_t c = 3 * t + k;
+      uint32_t root = sets.Find(c);
+      auto it = root_label.find(root);
+      if (it == root_label.end()) it = root_label.emplace(root, (*fan_count)[triangles[t][k]]++).first;
+      (*corner_fan)[c] = it->second;
+    }
+  }
+}
+
+}  // namespace meshwave

@@ -1,0 +1,58 @@
+// The in-memory animation: one triangle list shared by every frame, float32
+// positions per frame, the frame rate, and where the vertices came from.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace meshwave {
+
+using Triangle = std::array<uint32_t, 3>;
+
+// A contiguous block of vertices and triangles that came from one input part
+// (a glTF primitive of a node); empty for single-part inputs.
+struct InputPart {
+  std::string name;
+  uint32_t first_vertex = 0;
+  uint32_t vertex_count = 0;
+  uint32_t first_triangle = 0;
+  uint32_t triangle_count = 0;
+};
+
+struct Animation {
+  uint32_t vertex_count = 0;
+  std::vector<Triangle> triangles;
+  // Frame-major: x, y, z of vertex v in frame f at positions[(f * vertex_count + v) * 3].
+  std::vector<float> positions;
+  double frame_rate = 30.0;  // frames per second
+  bool frame_rate_known = false;  // false when the input format does not store one
+  double start_time = 0.0;   // seconds, time of frame 0
+
+  // Provenance. input_to_vertex maps each vertex of the input (as read) to its
+  // vertex here; empty means identity. It is filled when vertices are welded or
+  // split, so the input's own vertex list can be restored exactly (Unweld).
+  std::vector<uint32_t> input_to_vertex;
+  std::vector<Triangle> input_triangles;  // the input's triangles when welded/split
+  std::vector<InputPart> parts;
+
+  size_t frame_count() const {
+    return vertex_count == 0 ? 0 : positions.size() / (size_t(vertex_count) * 3);
+  }
+  float* frame(size_t f) { return positions.data() + f * size_t(vertex_count) * 3; }
+  const float* frame(size_t f) const { return positions.data() + f * size_t(vertex_count) * 3; }
+  const float* vertex(size_t f, uint32_t v) const { return frame(f) + size_t(v) * 3; }
+  bool has_provenance_map() const { return !input_to_vertex.empty(); }
+};
+
+struct BoundingBox {
+  std::array<double, 3> min{0, 0, 0};
+  std::array<double, 3> max{0, 0, 0};
+  double diagonal() const;
+};
+
+BoundingBox FrameBoundingBox(const Animation& animation, size_t frame);
+
+}  // namespace meshwave

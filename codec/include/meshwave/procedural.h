@@ -1,0 +1,22 @@
+// Procedural animations made by meshwave itself: the bundled sample and test
+// shapes with known topology.
+#pragma once
+
+#include <cstdint>
+
+#include "meshwave/animation.h"
+
+namespace meshwave {
+
+// A torus (genus 1, closed) swept by a travelling wave and a slow twist.
+// major x minor grid, `frames` frames at 30 fps.
+Animation MakeWavingTorus(uint32_t major = 64, uint32_t minor = 24, uint32_t frames = 60);
+
+// A flat grid of (nx + 1) x (ny + 1) vertices over [0, sx] x [0, sy] at height z:
+// one boundary loop, genus 0. `frames` identical frames.
+Animation MakeGrid(uint32_t nx, uint32_t ny, double sx, double sy, double z, uint32_t frames = 2);
+
+// A UV sphere (closed, genus 0) of the given radius around `center`.
+Animation MakeSphere(uint32_t stacks, uint32_t slices, double radius, uint32_t frames = 2);
+
+}  // namespace meshwave

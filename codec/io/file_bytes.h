@@ -1,0 +1,45 @@
+// Whole-file reads and small parsing helpers shared by the readers.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "meshwave/animation.h"
+#include "meshwave/io.h"
+#include "meshwave/status.h"
+
+namespace meshwave::io {
+
+Result<std::string> ReadFileBytes(const std::string& path);
+Status WriteFileBytes(const std::string& path, std::string_view bytes);
+
+// One mesh file as read: positions (x, y, z per vertex) and triangles.
+struct MeshFile {
+  std::vector<float> positions;
+  std::vector<Triangle> triangles;
+  uint32_t polygons_triangulated = 0;  // faces with more than 3 corners, fanned
+  uint32_t vertex_count() const { return uint32_t(positions.size() / 3); }
+};
+
+Result<MeshFile> ParseObj(std::string_view text, const std::string& name, const ReadLimits& limits);
+Result<MeshFile> ParseOff(std::string_view text, const std::string& name, const ReadLimits& limits);
+Result<MeshFile> ParsePly(std::string_view bytes, const std::string& name, const ReadLimits& limits);
+Result<MeshFile> ReadMeshFile(const std::string& path, const ReadLimits& limits);
+
+Result<Animation> ReadPointCache(const std::string& path, const ReadOptions& options);
+Result<Animation> ReadMeshSequence(const std::vector<std::string>& files, const ReadOptions& options);
+Result<Animation> ReadGltf(const std::string& path, const ReadOptions& options);
+
+// Lower-case extension with the dot (".obj"), empty if none.
+std::string Extension(const std::string& path);
+// Natural order: digit runs compare by value ("f2" < "f10").
+bool NaturalLess(const std::string& a, const std::string& b);
+
+// Adds a face (polygon with `count` corners, already 0-based) as a fan of triangles.
+// `index_base` (0 or 1) is only used to print indices as the file wrote them.
+Status AddPolygon(const uint32_t* corners, size_t count, uint32_t vertex_count, MeshFile* mesh,
+                  const std::string& where, int index_base);
+
+}  // namespace meshwave::io

@@ -1,0 +1,194 @@
+// PC2 (Point Cache 2, little endian) and MDD (big endian) vertex caches.
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+
+#include "file_bytes.h"
+
+namespace meshwave::io {
+namespace {
+
+constexpr char kPc2Signature[12] = {'P', 'O', 'I', 'N', 'T', 'C', 'A', 'C', 'H', 'E', '2', '\0'};
+constexpr size_t kPc2HeaderBytes = 32;
+constexpr double kPc2AssumedFps = 30.0;  // PC2 stores frame numbers, not seconds
+
+bool HostIsLittleEndian() {
+  uint16_t one = 1;
+  unsigned char b;
+  std::memcpy(&b, &one, 1);
+  return b == 1;
+}
+
+template <typename T>
+T LoadScalar(const char* p, bool little_endian) {
+  unsigned char raw[sizeof(T)];
+  std::memcpy(raw, p, sizeof(T));
+  if (little_endian != HostIsLittleEndian())
+    for (size_t i = 0; i < sizeof(T) / 2; ++i) std::swap(raw[i], raw[sizeof(T) - 1 - i]);
+  T v;
+  std::memcpy(&v, raw, sizeof(T));
+  return v;
+}
+
+template <typename T>
+void StoreScalar(T v, bool little_endian, std::string* out) {
+  unsigned char raw[sizeof(T)];
+  std::memcpy(raw, &v, sizeof(T));
+  if (little_endian != HostIsLittleEndian())
+    for (size_t i = 0; i < sizeof(T) / 2; ++i) std::swap(raw[i], raw[sizeof(T) - 1 - i]);
+  out->append(reinterpret_cast<const char*>(raw), sizeof(T));
+}
+
+Status CheckCacheCounts(int64_t points, int64_t frames, uint64_t data_offset, uint64_t file_size,
+                        const std::string& name, const ReadLimits& limits) {
+  if (points < 0 || frames < 0)
+    return Status(StatusCode::kParseError, name + ": negative count in header (points " + std::to_string(points) +
+                                               ", frames " + std::to_string(frames) + ")");
+  if (uint64_t(points) > limits.max_vertices || uint64_t(frames) > limits.max_frames ||
+      uint64_t(points) * uint64_t(frames) * 3 > limits.max_position_values)
+    return Status(StatusCode::kLimitExceeded, name + ": " + std::to_string(frames) + " frames of " +
+                                                  std::to_string(points) + " points exceed the reader's limits");
+  uint64_t need = data_offset + uint64_t(points) * uint64_t(frames) * 12;
+  if (file_size != need)
+    return Status(StatusCode::kParseError, name + ": header announces " + std::to_string(frames) + " frames of " +
+                                               std::to_string(points) + " points (" + std::to_string(need) +
+                                               " bytes), the file has " + std::to_string(file_size) + " bytes");
+  return Status::Ok();
+}
+
+void LoadPositions(const char* data, size_t count, bool little_endian, std::vector<float>* out) {
+  out->resize(count);
+  if (little_endian == HostIsLittleEndian()) {
+    std::memcpy(out->data(), data, count * 4);
+    return;
+  }
+  for (size_t i = 0; i < count; ++i) (*out)[i] = LoadScalar<float>(data + 4 * i, little_endian);
+}
+
+Result<std::string> SiblingMesh(const std::string& cache_path) {
+  std::filesystem::path base(cache_path);
+  for (const char* ext : {".obj", ".ply", ".off", ".OBJ", ".PLY", ".OFF"}) {
+    std::filesystem::path candidate = base;
+    candidate.replace_extension(ext);
+    if (std::filesystem::exists(candidate)) return candidate.string();
+  }
+  return Status(StatusCode::kIoError, cache_path + ": no mesh beside it (looked for " +
+                                          base.stem().string() + ".obj/.ply/.off); name one with --mesh");
+}
+
+}  // namespace
+
+Result<Animation> ReadPointCache(const std::string& path, const ReadOptions& options) {
+  std::string mesh_path = options.mesh_path;
+  if (mesh_path.empty()) {
+    Result<std::string> sibling = SiblingMesh(path);
+    if (!sibling.ok()) return sibling.status();
+    mesh_path = *sibling;
+  }
+  Result<MeshFile> mesh = ReadMeshFile(mesh_path, options.limits);
+  if (!mesh.ok()) return mesh.status();
+  Result<std::string> bytes = ReadFileBytes(path);
+  if (!bytes.ok()) return bytes.status();
+  const std::string& b = *bytes;
+
+  Animation anim;
+  anim.triangles = std::move(mesh->triangles);
+  int64_t points = 0, frames = 0;
+  const char* data = nullptr;
+  bool little = true;
+  if (Extension(path) == ".pc2") {
+    if (b.size() < kPc2HeaderBytes || std::memcmp(b.data(), kPc2Signature, 12) != 0)
+      return Status(StatusCode::kParseError, path + ": not a PC2 file (missing POINTCACHE2 signature)");
+    int32_t version = LoadScalar<int32_t>(b.data() + 12, true);
+    if (version != 1)
+      return Status(StatusCode::kUnsupported, path + ": PC2 version " + std::to_string(version) + ", expected 1");
+    points = LoadScalar<int32_t>(b.data() + 16, true);
+    float start_frame = LoadScalar<float>(b.data() + 20, true);
+    float sample_rate = LoadScalar<float>(b.data() + 24, true);
+    frames = LoadScalar<int32_t>(b.data() + 28, true);
+    MESHWAVE_RETURN_IF_ERROR(CheckCacheCounts(points, frames, kPc2HeaderBytes, b.size(), path, options.limits));
+    if (!(sample_rate > 0) || !std::isfinite(start_frame))
+      return Status(StatusCode::kInvalidData, path + ": bad sample rate " + std::to_string(sample_rate) +
+                                                  " or start frame " + std::to_string(start_frame));
+    anim.frame_rate = kPc2AssumedFps / sample_rate;
+    anim.start_time = start_frame / kPc2AssumedFps;
+    data = b.data() + kPc2HeaderBytes;
+  } else {  // .mdd
+    little = false;
+    if (b.size() < 8) return Status(StatusCode::kParseError, path + ": too short for an MDD header");
+    frames = LoadScalar<int32_t>(b.data(), false);
+    points = LoadScalar<int32_t>(b.data() + 4, false);
+    if (frames < 0 || uint64_t(frames) > options.limits.max_frames || uint64_t(frames) * 4 > b.size())
+      return Status(StatusCode::kParseError, path + ": bad frame count " + std::to_string(frames));
+    uint64_t offset = 8 + uint64_t(frames) * 4;
+    MESHWAVE_RETURN_IF_ERROR(CheckCacheCounts(points, frames, offset, b.size(), path, options.limits));
+    if (frames >= 2) {
+      float t0 = LoadScalar<float>(b.data() + 8, false), t1 = LoadScalar<float>(b.data() + 12, false);
+      if (t1 > t0 && std::isfinite(t1 - t0)) {
+        anim.frame_rate = 1.0 / (double(t1) - double(t0));
+        anim.frame_rate_known = true;
+      }
+      anim.start_time = std::isfinite(t0) ? t0 : 0.0;
+    }
+    data = b.data() + offset;
+  }
+  if (uint64_t(points) != mesh->vertex_count())
+    return Status(StatusCode::kInvalidData, path + ": cache has " + std::to_string(points) + " points but the mesh " +
+                                                mesh_path + " has " + std::to_string(mesh->vertex_count()) + " vertices");
+  anim.vertex_count = uint32_t(points);
+  LoadPositions(data, size_t(points) * size_t(frames) * 3, little, &anim.positions);
+  return anim;
+}
+
+namespace {
+std::string CacheHeaderPc2(const Animation& a) {
+  std::string out(kPc2Signature, 12);
+  StoreScalar<int32_t>(1, true, &out);
+  StoreScalar<int32_t>(int32_t(a.vertex_count), true, &out);
+  StoreScalar<float>(float(a.start_time * kPc2AssumedFps), true, &out);
+  StoreScalar<float>(float(kPc2AssumedFps / a.frame_rate), true, &out);
+  StoreScalar<int32_t>(int32_t(a.frame_count()), true, &out);
+  return out;
+}
+
+void AppendPositions(const Animation& a, bool little, std::string* out) {
+  if (little == HostIsLittleEndian()) {
+    out->append(reinterpret_cast<const char*>(a.positions.data()), a.positions.size() * 4);
+    return;
+  }
+  out->reserve(out->size() + a.positions.size() * 4);
+  for (float v : a.positions) StoreScalar<float>(v, little, out);
+}
+
+Status CheckWritable(const Animation& a, const std::string& path) {
+  if (a.vertex_count == 0 || a.frame_count() == 0)
+    return Status(StatusCode::kInvalidArgument, path + ": nothing to write (empty animation)");
+  if (a.vertex_count > uint32_t(INT32_MAX) || a.frame_count() > size_t(INT32_MAX))
+    return Status(StatusCode::kInvalidArgument, path + ": too many vertices or frames for a 32-bit cache header");
+  return Status::Ok();
+}
+}  // namespace
+
+}  // namespace meshwave::io
+
+namespace meshwave {
+
+Status WritePointCache2(const Animation& animation, const std::string& path) {
+  MESHWAVE_RETURN_IF_ERROR(io::CheckWritable(animation, path));
+  std::string out = io::CacheHeaderPc2(animation);
+  io::AppendPositions(animation, true, &out);
+  return io::WriteFileBytes(path, out);
+}
+
+Status WriteMdd(const Animation& animation, const std::string& path) {
+  MESHWAVE_RETURN_IF_ERROR(io::CheckWritable(animation, path));
+  std::string out;
+  io::StoreScalar<int32_t>(int32_t(animation.frame_count()), false, &out);
+  io::StoreScalar<int32_t>(int32_t(animation.vertex_count), false, &out);
+  for (size_t f = 0; f < animation.frame_count(); ++f)
+    io::StoreScalar<float>(float(animation.start_time + double(f) / animation.frame_rate), false, &out);
+  io::AppendPositions(animation, false, &out);
+  return io::WriteFileBytes(path, out);
+}
+
+}  // namespace meshwave

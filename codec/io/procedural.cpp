@@ -1,0 +1,96 @@
+#include "meshwave/procedural.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace meshwave {
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+
+void RepeatFrame0(Animation* a, uint32_t frames) {
+  const size_t n = size_t(a->vertex_count) * 3;
+  a->positions.resize(n * frames);
+  for (uint32_t f = 1; f < frames; ++f) std::copy(a->positions.begin(), a->positions.begin() + long(n), a->positions.begin() + long(n * f));
+}
+}  // namespace
+
+Animation MakeWavingTorus(uint32_t major, uint32_t minor, uint32_t frames) {
+  Animation a;
+  a.vertex_count = major * minor;
+  a.frame_rate = 30.0;
+  a.frame_rate_known = true;
+  for (uint32_t i = 0; i < major; ++i)
+    for (uint32_t j = 0; j < minor; ++j) {
+      uint32_t i1 = (i + 1) % major, j1 = (j + 1) % minor;
+      a.triangles.push_back({i * minor + j, i1 * minor + j, i1 * minor + j1});
+      a.triangles.push_back({i * minor + j, i1 * minor + j1, i * minor + j1});
+    }
+  a.positions.resize(size_t(frames) * a.vertex_count * 3);
+  const double R = 1.0, r = 0.35;
+  for (uint32_t f = 0; f < frames; ++f) {
+    const double t = double(f) / a.frame_rate;
+    const double twist = 0.4 * std::sin(2 * kPi * 0.5 * t);
+    for (uint32_t i = 0; i < major; ++i)
+      for (uint32_t j = 0; j < minor; ++j) {
+        const double u = 2 * kPi * i / major, v = 2 * kPi * j / minor;
+        // The tube radius pulses with a wave travelling around the ring.
+        const double rr = r * (1.0 + 0.25 * std::sin(3 * u - 2 * kPi * t));
+        const double vv = v + twist * std::cos(u);
+        const double x = (R + rr * std::cos(vv)) * std::cos(u);
+        const double y = (R + rr * std::cos(vv)) * std::sin(u);
+        const double z = rr * std::sin(vv) + 0.15 * std::sin(2 * u + 2 * kPi * t);
+        float* p = a.frame(f) + 3 * size_t(i * minor + j);
+        p[0] = float(x), p[1] = float(y), p[2] = float(z);
+      }
+  }
+  return a;
+}
+
+Animation MakeGrid(uint32_t nx, uint32_t ny, double sx, double sy, double z, uint32_t frames) {
+  Animation a;
+  a.vertex_count = (nx + 1) * (ny + 1);
+  for (uint32_t j = 0; j <= ny; ++j)
+    for (uint32_t i = 0; i <= nx; ++i) {
+      a.positions.push_back(float(sx * i / nx));
+      a.positions.push_back(float(sy * j / ny));
+      a.positions.push_back(float(z));
+    }
+  for (uint32_t j = 0; j < ny; ++j)
+    for (uint32_t i = 0; i < nx; ++i) {
+      uint32_t v = j * (nx + 1) + i;
+      a.triangles.push_back({v, v + 1, v + nx + 2});
+      a.triangles.push_back({v, v + nx + 2, v + nx + 1});
+    }
+  RepeatFrame0(&a, frames);
+  return a;
+}
+
+Animation MakeSphere(uint32_t stacks, uint32_t slices, double radius, uint32_t frames) {
+  Animation a;
+  auto push = [&](double x, double y, double z) {
+    a.positions.push_back(float(x));
+    a.positions.push_back(float(y));
+    a.positions.push_back(float(z));
+  };
+  push(0, 0, radius);  // north pole: vertex 0
+  for (uint32_t s = 1; s < stacks; ++s)
+    for (uint32_t k = 0; k < slices; ++k) {
+      double th = kPi * s / stacks, ph = 2 * kPi * k / slices;
+      push(radius * std::sin(th) * std::cos(ph), radius * std::sin(th) * std::sin(ph), radius * std::cos(th));
+    }
+  push(0, 0, -radius);  // south pole: last vertex
+  a.vertex_count = uint32_t(a.positions.size() / 3);
+  const uint32_t south = a.vertex_count - 1;
+  auto ring = [&](uint32_t s, uint32_t k) { return 1 + (s - 1) * slices + (k % slices); };
+  for (uint32_t k = 0; k < slices; ++k) a.triangles.push_back({0, ring(1, k), ring(1, k + 1)});
+  for (uint32_t s = 1; s + 1 < stacks; ++s)
+    for (uint32_t k = 0; k < slices; ++k) {
+      a.triangles.push_back({ring(s, k), ring(s + 1, k), ring(s + 1, k + 1)});
+      a.triangles.push_back({ring(s, k), ring(s + 1, k + 1), ring(s, k + 1)});
+    }
+  for (uint32_t k = 0; k < slices; ++k) a.triangles.push_back({south, ring(stacks - 1, k + 1), ring(stacks - 1, k)});
+  RepeatFrame0(&a, frames);
+  return a;
+}
+
+}  // namespace meshwave

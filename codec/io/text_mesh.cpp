@@ -1,0 +1,188 @@
+// OBJ and OFF readers. Written here rather than taken from OpenMesh because
+// OpenMesh's readers skip faces with bad indices and duplicate the vertices of
+// non-manifold faces with only a log line; meshwave must report both.
+#include <charconv>
+#include <cmath>
+
+#include "file_bytes.h"
+
+namespace meshwave::io {
+namespace {
+
+// Splits text into lines and whitespace-separated tokens, tracking line numbers.
+class Tokenizer {
+ public:
+  explicit Tokenizer(std::string_view text) : text_(text) {}
+
+  // Advances to the next line; false at end of text.
+  bool NextLine() {
+    if (pos_ >= text_.size() && started_) return false;
+    if (started_) {
+      size_t nl = text_.find('\n', pos_);
+      pos_ = nl == std::string_view::npos ? text_.size() : nl + 1;
+      if (pos_ >= text_.size()) return false;
+    }
+    started_ = true;
+    ++line_;
+    size_t nl = text_.find('\n', pos_);
+    line_end_ = nl == std::string_view::npos ? text_.size() : nl;
+    cursor_ = pos_;
+    return true;
+  }
+  // Next token on the current line; empty at end of line. '#' starts a comment.
+  std::string_view Token() {
+    while (cursor_ < line_end_ && IsSpace(text_[cursor_])) ++cursor_;
+    if (cursor_ >= line_end_ || text_[cursor_] == '#') return {};
+    size_t start = cursor_;
+    while (cursor_ < line_end_ && !IsSpace(text_[cursor_])) ++cursor_;
+    return text_.substr(start, cursor_ - start);
+  }
+  size_t line() const { return line_; }
+
+ private:
+  static bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
+  std::string_view text_;
+  size_t pos_ = 0, line_end_ = 0, cursor_ = 0, line_ = 0;
+  bool started_ = false;
+};
+
+bool ParseFloat(std::string_view token, float* value) {
+  if (token.empty()) return false;
+  const char* begin = token.data();
+  if (*begin == '+') ++begin;
+  auto [ptr, ec] = std::from_chars(begin, token.data() + token.size(), *value);
+  return ec == std::errc() && ptr == token.data() + token.size();
+}
+
+template <typename Int>
+bool ParseInt(std::string_view token, Int* value) {
+  if (token.empty()) return false;
+  auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), *value);
+  return ec == std::errc() && ptr == token.data() + token.size();
+}
+
+std::string Where(const std::string& name, size_t line) { return name + " line " + std::to_string(line); }
+
+Status CheckCounts(uint64_t vertices, uint64_t faces, const std::string& name, const ReadLimits& limits) {
+  if (vertices > limits.max_vertices)
+    return Status(StatusCode::kLimitExceeded, name + ": " + std::to_string(vertices) + " vertices exceed the limit of " +
+                                                  std::to_string(limits.max_vertices));
+  if (faces > limits.max_triangles)
+    return Status(StatusCode::kLimitExceeded, name + ": " + std::to_string(faces) + " faces exceed the limit of " +
+                                                  std::to_string(limits.max_triangles));
+  return Status::Ok();
+}
+
+}  // namespace
+
+Result<MeshFile> ParseObj(std::string_view text, const std::string& name, const ReadLimits& limits) {
+  MeshFile mesh;
+  Tokenizer tok(text);
+  // Faces may reference vertices defined later, so indices are checked at the end.
+  struct PendingFace {
+    size_t line;
+    size_t first, count;
+  };
+  std::vector<int64_t> corners;
+  std::vector<PendingFace> faces;
+  while (tok.NextLine()) {
+    std::string_view kw = tok.Token();
+    if (kw == "v") {
+      float xyz[3];
+      for (float& c : xyz) {
+        std::string_view t = tok.Token();
+        if (!ParseFloat(t, &c))
+          return Status(StatusCode::kParseError, Where(name, tok.line()) + ": bad vertex coordinate '" + std::string(t) + "'");
+      }
+      mesh.positions.insert(mesh.positions.end(), xyz, xyz + 3);
+      if (mesh.positions.size() / 3 > limits.max_vertices)
+        return CheckCounts(mesh.positions.size() / 3, 0, name, limits);
+    } else if (kw == "f") {
+      PendingFace face{tok.line(), corners.size(), 0};
+      for (std::string_view t = tok.Token(); !t.empty(); t = tok.Token()) {
+        std::string_view index = t.substr(0, t.find('/'));  // "7/3/2" -> position index 7
+        int64_t i;
+        if (!ParseInt(index, &i) || i == 0)
+          return Status(StatusCode::kParseError, Where(name, tok.line()) + ": bad face index '" + std::string(t) + "'");
+        corners.push_back(i);
+        ++face.count;
+      }
+      faces.push_back(face);
+      if (faces.size() > limits.max_triangles) return CheckCounts(0, faces.size(), name, limits);
+    }
+    // Other statements (vn, vt, g, o, s, usemtl, mtllib, l, p) do not affect the geometry.
+  }
+  const uint32_t nv = mesh.vertex_count();
+  std::vector<uint32_t> face_corners;
+  for (const PendingFace& f : faces) {
+    face_corners.clear();
+    for (size_t k = 0; k < f.count; ++k) {
+      int64_t i = corners[f.first + k];
+      int64_t zero_based = i > 0 ? i - 1 : int64_t(nv) + i;  // negative: relative to the end
+      if (zero_based < 0 || zero_based >= int64_t(nv))
+        return Status(StatusCode::kInvalidData, Where(name, f.line) + ": vertex index " + std::to_string(i) +
+                                                    " out of range, the file has " + std::to_string(nv) + " vertices");
+      face_corners.push_back(uint32_t(zero_based));
+    }
+    MESHWAVE_RETURN_IF_ERROR(AddPolygon(face_corners.data(), face_corners.size(), nv, &mesh, Where(name, f.line), 1));
+  }
+  return mesh;
+}
+
+Result<MeshFile> ParseOff(std::string_view text, const std::string& name, const ReadLimits& limits) {
+  MeshFile mesh;
+  Tokenizer tok(text);
+  // Collect tokens across lines (OFF allows free layout), keeping line numbers.
+  std::string_view t;
+  auto next = [&]() -> std::string_view {
+    for (;;) {
+      std::string_view token = tok.Token();
+      if (!token.empty()) return token;
+      if (!tok.NextLine()) return {};
+    }
+  };
+  if (!tok.NextLine()) return Status(StatusCode::kParseError, name + ": empty file");
+  t = next();
+  if (t != "OFF") return Status(StatusCode::kParseError, name + " line 1: expected 'OFF', found '" + std::string(t) + "'");
+  uint64_t nv = 0, nf = 0, ne = 0;
+  if (!ParseInt(next(), &nv) || !ParseInt(next(), &nf) || !ParseInt(next(), &ne))
+    return Status(StatusCode::kParseError, Where(name, tok.line()) + ": expected vertex, face and edge counts");
+  MESHWAVE_RETURN_IF_ERROR(CheckCounts(nv, nf, name, limits));
+  // Each vertex needs at least 6 bytes ("0 0 0\n"): reject counts the file cannot hold before allocating.
+  if (nv * 6 > text.size()) return Status(StatusCode::kParseError, name + ": header claims " + std::to_string(nv) +
+                                                                       " vertices, more than the file can hold");
+  mesh.positions.resize(nv * 3);
+  for (uint64_t v = 0; v < nv; ++v) {
+    for (int k = 0; k < 3; ++k) {
+      t = next();
+      if (!ParseFloat(t, &mesh.positions[v * 3 + k]))
+        return Status(StatusCode::kParseError, Where(name, tok.line()) + ": bad coordinate '" + std::string(t) +
+                                                   "' of vertex " + std::to_string(v));
+    }
+    // Optional colour or other values up to the end of the line are ignored.
+    while (!tok.Token().empty()) {
+    }
+  }
+  std::vector<uint32_t> corners;
+  for (uint64_t f = 0; f < nf; ++f) {
+    uint32_t count = 0;
+    t = next();
+    size_t line = tok.line();
+    if (!ParseInt(t, &count) || count > 1024)
+      return Status(StatusCode::kParseError, Where(name, line) + ": bad corner count '" + std::string(t) + "' of face " +
+                                                 std::to_string(f));
+    corners.resize(count);
+    for (uint32_t k = 0; k < count; ++k) {
+      t = tok.Token();
+      if (!ParseInt(t, &corners[k]))
+        return Status(StatusCode::kParseError, Where(name, line) + ": bad index '" + std::string(t) + "' in face " +
+                                                   std::to_string(f));
+    }
+    while (!tok.Token().empty()) {
+    }
+    MESHWAVE_RETURN_IF_ERROR(AddPolygon(corners.data(), count, uint32_t(nv), &mesh, Where(name, line), 0));
+  }
+  return mesh;
+}
+
+}  // namespace meshwave::io
