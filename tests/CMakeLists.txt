@@ -1,1 +1,17 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+add_library(meshwave_test_support STATIC test_support.cpp)
+target_link_libraries(meshwave_test_support PUBLIC meshwave_io GTest::gtest Eigen3::Eigen meshwave_build_flags)
+target_compile_definitions(meshwave_test_support PUBLIC
+  MESHWAVE_DATA_DIR="${MESHWAVE_DATA_DIR}"
+  MESHWAVE_CLI_PATH="$<TARGET_FILE:meshwave>")
+
+target_link_libraries(meshwave_test_support PUBLIC nlohmann_json::nlohmann_json)
+foreach(name io_test prepare_test topology_test metrics_test data_test cli_test)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE meshwave_test_support meshwave_io meshwave_metrics TinyGLTF::TinyGLTF GTest::gtest_main
+    meshwave_build_flags)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endforeach()
+add_dependencies(cli_test meshwave)

@@ -211,6 +211,8 @@ Status GltfBaker::LoadChannels() {
     for (int i = 0; i < n; ++i) clips.push_back(i);
   } else if (clip.empty()) {
     if (n > 0) clips.push_back(0);
+  } else if (clip == "none") {
+    // No clip: one frame of the nodes' own (rest) transforms.
   } else {
     int index = -1;
     auto [p, ec] = std::from_chars(clip.data(), clip.data() + clip.size(), index);
@@ -509,13 +511,17 @@ void GltfBaker::BakeFrame(double t, float* out) const {
         p += w[k] * Vector3d(prim.targets[k][3 * v], prim.targets[k][3 * v + 1], prim.targets[k][3 * v + 2]);
       Vector3d q;
       if (node.skin >= 0) {
+        // Weights are normalized to sum 1, as glTF requires and as importers
+        // (Blender, three.js) enforce: some assets (CesiumMan) store sums of 0.2.
         Matrix4d m = Matrix4d::Zero();
+        double total = 0;
         for (size_t set = 0; set < prim.joints.size(); ++set)
           for (int c = 0; c < 4; ++c) {
             double weight = prim.weights[set][4 * v + size_t(c)];
+            total += weight;
             if (weight != 0) m += weight * joint_matrix[size_t(prim.joints[set][4 * v + size_t(c)])];
           }
-        q = (m * p.homogeneous()).head<3>();
+        q = total > 0 ? Vector3d((m * p.homogeneous()).head<3>() / total) : p;
       } else {
         q = (world[size_t(prim.node)] * p.homogeneous()).head<3>();
       }

@@ -224,15 +224,17 @@ Result<MeshFile> ParsePly(std::string_view bytes, const std::string& name, const
           return Status(StatusCode::kParseError, name + ": " + e.name + " " + std::to_string(r) + ": bad list length " +
                                                      std::to_string(count_value));
         uint32_t count = uint32_t(count_value);
+        const bool indices = is_face && index_list == int(p);
         corners.resize(count);
         for (uint32_t k = 0; k < count; ++k) {
           if (!body.Read(prop.value_type, &value)) return Status(StatusCode::kParseError, body.error());
+          if (!indices) continue;
           if (value < 0 || value != double(uint32_t(value)))
             return Status(StatusCode::kInvalidData, name + ": face " + std::to_string(r) + ": bad vertex index " +
                                                         std::to_string(value));
           corners[k] = uint32_t(value);
         }
-        if (is_face && index_list == int(p))
+        if (indices)
           MESHWAVE_RETURN_IF_ERROR(AddPolygon(corners.data(), count, mesh.vertex_count(), &mesh,
                                               name + ": face " + std::to_string(r), 0));
       }

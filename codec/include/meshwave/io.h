@@ -35,7 +35,9 @@ struct ReadOptions {
   ReadLimits limits;
   std::string mesh_path;    // point caches: the mesh to use instead of the sibling file
   double gltf_fps = 30.0;   // glTF baking rate, frames per second
-  std::string gltf_clip;    // glTF animation: index or name; "all" plays every clip together; empty = first
+  // glTF animation: index or name; "all" plays every clip together; "none" gives
+  // one frame of the nodes' rest transforms; empty = the first clip.
+  std::string gltf_clip;
   int gltf_node = -1;       // glTF: bake only this node's mesh; -1 = every mesh node of the scene
   ProgressCallback progress;
 };

@@ -1,0 +1,90 @@
+// The meshwave command as a user runs it: exit codes, JSON output, conversions.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "meshwave/io.h"
+#include "test_support.h"
+
+namespace meshwave {
+namespace {
+
+struct CliRun {
+  int exit_code;
+  std::string out;
+};
+
+CliRun Meshwave(const std::string& args) {
+  const std::string cmd = std::string(MESHWAVE_CLI_PATH) + " " + args + " 2>/dev/null";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  CliRun r{-1, ""};
+  if (!pipe) return r;
+  char buf[4096];
+  for (size_t n; (n = fread(buf, 1, sizeof(buf), pipe)) > 0;) r.out.append(buf, n);
+  int status = pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override { ASSERT_EQ(Meshwave("generate " + dir_.path("torus.pc2") + " --frames 8").exit_code, 0); }
+  test::TempDir dir_;
+};
+
+TEST_F(Cli, ExitCodes) {
+  EXPECT_EQ(Meshwave("--help").exit_code, 0);
+  for (const char* sub : {"info", "convert", "eval", "generate"}) EXPECT_EQ(Meshwave(std::string(sub) + " --help").exit_code, 0);
+  EXPECT_EQ(Meshwave("").exit_code, 2);
+  EXPECT_EQ(Meshwave("info").exit_code, 2);
+  EXPECT_EQ(Meshwave("frobnicate").exit_code, 2);
+  EXPECT_EQ(Meshwave("info " + dir_.path("missing.pc2")).exit_code, 1);
+  EXPECT_EQ(Meshwave("info " + dir_.path("torus.pc2")).exit_code, 0);
+}
+
+TEST_F(Cli, InfoJsonDescribesTheTorus) {
+  CliRun r = Meshwave("info --json " + dir_.path("torus.pc2"));
+  ASSERT_EQ(r.exit_code, 0);
+  nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["frames"], 8);
+  EXPECT_EQ(j["input_mesh"]["vertices"], 64 * 24);
+  EXPECT_EQ(j["input_mesh"]["genus"], 1);
+  EXPECT_EQ(j["input_mesh"]["boundary_loops"], 0);
+  EXPECT_GT(j["motion"]["max_displacement_percent_diag"].get<double>(), 1.0);
+}
+
+TEST_F(Cli, EvalJsonHasTheDocumentedKeys) {
+  CliRun self = Meshwave("eval --json " + dir_.path("torus.pc2") + " " + dir_.path("torus.pc2"));
+  ASSERT_EQ(self.exit_code, 0);
+  nlohmann::json j = nlohmann::json::parse(self.out);
+  for (const char* key : {"frames", "rms_percent_diag", "hausdorff_percent_diag", "kg_percent", "sted"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["frames"], 8);
+  EXPECT_EQ(j["kg_percent"], 0.0);
+  // A different connectivity: surface metrics only, KG and STED are null.
+  ASSERT_EQ(Meshwave("generate " + dir_.path("coarse.pc2") + " --frames 8 --major 40 --minor 16").exit_code, 0);
+  CliRun other = Meshwave("eval --json " + dir_.path("torus.pc2") + " " + dir_.path("coarse.pc2"));
+  ASSERT_EQ(other.exit_code, 0);
+  nlohmann::json k = nlohmann::json::parse(other.out);
+  EXPECT_TRUE(k["kg_percent"].is_null());
+  EXPECT_TRUE(k["sted"].is_null());
+  EXPECT_GT(k["rms_percent_diag"].get<double>(), 0.0);
+  // Frame counts that differ are bad input.
+  ASSERT_EQ(Meshwave("generate " + dir_.path("short.pc2") + " --frames 4").exit_code, 0);
+  EXPECT_EQ(Meshwave("eval " + dir_.path("torus.pc2") + " " + dir_.path("short.pc2")).exit_code, 1);
+}
+
+TEST_F(Cli, ConvertRoundTripsExactly) {
+  ASSERT_EQ(Meshwave("convert " + dir_.path("torus.pc2") + " " + dir_.path("ply/") + " --format ply").exit_code, 0);
+  ASSERT_EQ(Meshwave("convert " + dir_.path("ply") + " " + dir_.path("back.mdd")).exit_code, 0);
+  Result<Animation> a = ReadAnimation(dir_.path("torus.pc2"));
+  Result<Animation> b = ReadAnimation(dir_.path("back.mdd"));
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_TRUE(test::SameAnimation(*a, *b));
+  EXPECT_EQ(Meshwave("convert " + dir_.path("torus.pc2") + " " + dir_.path("x.unknown")).exit_code, 1);
+}
+
+}  // namespace
+}  // namespace meshwave

@@ -1,0 +1,49 @@
+#include "test_support.h"
+
+#include <atomic>
+#include <cstring>
+#include <fstream>
+#include <random>
+
+namespace meshwave::test {
+
+TempDir::TempDir() {
+  static std::atomic<int> counter{0};
+  std::random_device rd;
+  dir_ = std::filesystem::temp_directory_path() /
+         ("meshwave-test-" + std::to_string(rd()) + "-" + std::to_string(counter++));
+  std::filesystem::create_directories(dir_);
+}
+
+TempDir::~TempDir() {
+  std::error_code ec;
+  std::filesystem::remove_all(dir_, ec);
+}
+
+std::string TempDir::path(const std::string& name) const { return (dir_ / name).string(); }
+
+std::string DataPath(const std::string& relative) { return std::string(MESHWAVE_DATA_DIR) + "/" + relative; }
+
+bool HaveData() { return std::filesystem::exists(DataPath("README.md")); }
+
+::testing::AssertionResult SameAnimation(const Animation& a, const Animation& b) {
+  if (a.vertex_count != b.vertex_count)
+    return ::testing::AssertionFailure() << "vertex count " << a.vertex_count << " vs " << b.vertex_count;
+  if (a.triangles != b.triangles) return ::testing::AssertionFailure() << "triangles differ";
+  if (a.positions.size() != b.positions.size())
+    return ::testing::AssertionFailure() << "frame count " << a.frame_count() << " vs " << b.frame_count();
+  if (!a.positions.empty() && std::memcmp(a.positions.data(), b.positions.data(), a.positions.size() * 4) != 0) {
+    for (size_t i = 0; i < a.positions.size(); ++i)
+      if (std::memcmp(&a.positions[i], &b.positions[i], 4) != 0)
+        return ::testing::AssertionFailure() << "position value " << i << " differs: " << a.positions[i] << " vs "
+                                             << b.positions[i];
+  }
+  return ::testing::AssertionSuccess();
+}
+
+void WriteText(const std::string& path, const std::string& bytes) {
+  std::ofstream out(path, std::ios::binary);
+  out << bytes;
+}
+
+}  // namespace meshwave::test

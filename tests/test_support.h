@@ -1,0 +1,39 @@
+// Helpers shared by the tests: temp directories, shared data paths, comparisons.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "meshwave/animation.h"
+
+namespace meshwave::test {
+
+// A fresh, empty directory under the system temp dir, removed at destruction.
+class TempDir {
+ public:
+  TempDir();
+  ~TempDir();
+  std::string path(const std::string& name = "") const;
+
+ private:
+  std::filesystem::path dir_;
+};
+
+// ../shared/data/<relative>; the test is skipped with a message when the shared data is absent.
+std::string DataPath(const std::string& relative);
+bool HaveData();
+
+// Exact equality of connectivity and float32 positions (bit for bit).
+::testing::AssertionResult SameAnimation(const Animation& a, const Animation& b);
+
+// Writes bytes to a file.
+void WriteText(const std::string& path, const std::string& bytes);
+
+}  // namespace meshwave::test
+
+#define MESHWAVE_REQUIRE_DATA()                                                   \
+  do {                                                                            \
+    if (!::meshwave::test::HaveData()) GTEST_SKIP() << "no shared data at " MESHWAVE_DATA_DIR; \
+  } while (0)
