@@ -38,6 +38,10 @@ target_compile_features(meshwave_build_flags INTERFACE cxx_std_17)
 target_compile_options(meshwave_build_flags INTERFACE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion>
   $<$<BOOL:${MESHWAVE_WERROR}>:-Werror>)
+if(MESHWAVE_BUILD_FUZZ)
+  # Coverage for libFuzzer in every meshwave target (the harnesses add the fuzzer runtime).
+  target_compile_options(meshwave_build_flags INTERFACE -fsanitize=fuzzer-no-link)
+endif()
 if(MESHWAVE_SANITIZE)
   target_compile_options(meshwave_build_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   target_link_options(meshwave_build_flags INTERFACE -fsanitize=address,undefined)

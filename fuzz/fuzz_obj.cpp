@@ -1,0 +1,19 @@
+// libFuzzer: the OBJ parser must return a value or an error for any bytes.
+#include <cstddef>
+#include <cstdint>
+#include <string_view>
+
+#include "../codec/io/file_bytes.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  meshwave::ReadLimits limits;
+  limits.max_vertices = 1 << 16;
+  limits.max_triangles = 1 << 16;
+  std::string_view bytes(reinterpret_cast<const char*>(data), size);
+  auto mesh = meshwave::io::ParseObj(bytes, "fuzz.obj", limits);
+  if (mesh.ok())
+    for (const auto& t : mesh->triangles)
+      for (uint32_t v : t)
+        if (v >= mesh->vertex_count()) __builtin_trap();  // a parser must never return an out-of-range index
+  return 0;
+}
