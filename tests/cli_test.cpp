@@ -76,6 +76,20 @@ TEST_F(Cli, EvalJsonHasTheDocumentedKeys) {
   EXPECT_EQ(Meshwave("eval " + dir_.path("torus.pc2") + " " + dir_.path("short.pc2")).exit_code, 1);
 }
 
+TEST_F(Cli, EvalComparesChosenFrames) {
+  const std::string t = dir_.path("torus.pc2");
+  CliRun same = Meshwave("eval --json --ref-frame 3 --test-frame 3 " + t + " " + t);
+  ASSERT_EQ(same.exit_code, 0);
+  nlohmann::json j = nlohmann::json::parse(same.out);
+  EXPECT_EQ(j["frames"], 1);
+  EXPECT_EQ(j["kg_percent"], 0.0);
+  CliRun moved = Meshwave("eval --json --ref-frame 0 --test-frame 4 " + t + " " + t);
+  ASSERT_EQ(moved.exit_code, 0);
+  EXPECT_GT(nlohmann::json::parse(moved.out)["kg_percent"].get<double>(), 1.0);
+  EXPECT_EQ(Meshwave("eval --ref-frame 0 " + t + " " + t).exit_code, 2);
+  EXPECT_EQ(Meshwave("eval --ref-frame 0 --test-frame 99 " + t + " " + t).exit_code, 2);
+}
+
 TEST_F(Cli, ConvertRoundTripsExactly) {
   ASSERT_EQ(Meshwave("convert " + dir_.path("torus.pc2") + " " + dir_.path("ply/") + " --format ply").exit_code, 0);
   ASSERT_EQ(Meshwave("convert " + dir_.path("ply") + " " + dir_.path("back.mdd")).exit_code, 0);

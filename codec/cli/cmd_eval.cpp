@@ -15,6 +15,7 @@ struct EvalArgs {
   ReadOptions ref_read, test_read;
   AnimationErrorOptions metrics;
   bool json = false, per_frame = false;
+  int ref_frame = -1, test_frame = -1;  // compare one frame of each instead of the whole sequences
 };
 
 nlohmann::ordered_json Optional(const std::optional<double>& v) {
@@ -26,6 +27,16 @@ int RunEval(EvalArgs& args) {
   if (!ref.ok()) return ReportError(ref.status());
   Result<Animation> test = ReadAnimation(args.test, args.test_read);
   if (!test.ok()) return ReportError(test.status());
+  if ((args.ref_frame >= 0) != (args.test_frame >= 0))
+    return ReportError(Status(StatusCode::kInvalidArgument, "--ref-frame and --test-frame go together"));
+  if (args.ref_frame >= 0) {
+    if (size_t(args.ref_frame) >= ref->frame_count() || size_t(args.test_frame) >= test->frame_count())
+      return ReportError(Status(StatusCode::kInvalidArgument, "frame out of range: the reference has " +
+                                                                  std::to_string(ref->frame_count()) + " frames, the test " +
+                                                                  std::to_string(test->frame_count())));
+    *ref = ExtractFrames(*ref, size_t(args.ref_frame), 1);
+    *test = ExtractFrames(*test, size_t(args.test_frame), 1);
+  }
   if (ref->frame_count() != test->frame_count())
     return ReportError(Status(StatusCode::kInvalidData, args.test + " has " + std::to_string(test->frame_count()) +
                                                             " frames, the reference " + args.ref + " has " +
@@ -80,6 +91,8 @@ void RegisterEval(CLI::App& app, int* exit_code) {
       ->capture_default_str();
   cmd->add_option("--threads", args->metrics.threads, "Worker threads (0 = all cores)")->capture_default_str();
   cmd->add_option("--sted-rings", args->metrics.sted.neighbourhood_rings, "STED spatial neighbourhood in rings")->capture_default_str();
+  cmd->add_option("--ref-frame", args->ref_frame, "Compare only this frame of the reference (with --test-frame)");
+  cmd->add_option("--test-frame", args->test_frame, "Compare only this frame of the test (with --ref-frame)");
   cmd->add_flag("--json", args->json, "Print one JSON object");
   cmd->add_flag("--per-frame", args->per_frame, "Include per-frame surface distances in the JSON");
   cmd->callback([args, exit_code]() { *exit_code = RunEval(*args); });

@@ -21,7 +21,8 @@ ordered_json TopologyJson(const TopologyStats& t) {
                       {"components", t.components},
                       {"boundary_edges", t.boundary_edges},
                       {"boundary_loops", t.boundary_loops},
-                      {"genus", t.genus},
+                      // Genus is defined for manifolds only.
+                      {"genus", t.non_manifold_edges || t.non_manifold_vertices ? ordered_json(nullptr) : ordered_json(t.genus)},
                       {"euler_characteristic", t.euler_characteristic},
                       {"non_manifold_edges", t.non_manifold_edges},
                       {"non_manifold_vertices", t.non_manifold_vertices}};
@@ -57,11 +58,11 @@ void PrintText(const ordered_json& j) {
   for (const char* which : {"input_mesh", "prepared_mesh"}) {
     if (!j.contains(which)) continue;
     const ordered_json& t = j[which];
-    std::printf("%-12s %u vertices, %u triangles, %u edges, %u component(s), %u boundary loop(s), genus %lld, "
+    std::printf("%-12s %u vertices, %u triangles, %u edges, %u component(s), %u boundary loop(s), genus %s, "
                 "%u non-manifold edge(s), %u non-manifold vertex(es)\n",
                 which == std::string("input_mesh") ? "mesh" : "prepared", t["vertices"].get<unsigned>(),
                 t["triangles"].get<unsigned>(), t["edges"].get<unsigned>(), t["components"].get<unsigned>(),
-                t["boundary_loops"].get<unsigned>(), t["genus"].get<long long>(), t["non_manifold_edges"].get<unsigned>(),
+                t["boundary_loops"].get<unsigned>(), t["genus"].is_null() ? std::string("n/a (non-manifold)").c_str() : std::to_string(t["genus"].get<long long>()).c_str(), t["non_manifold_edges"].get<unsigned>(),
                 t["non_manifold_vertices"].get<unsigned>());
   }
   if (j.contains("preparation")) {

@@ -29,4 +29,23 @@ BoundingBox FrameBoundingBox(const Animation& animation, size_t frame) {
   return box;
 }
 
+Animation ExtractFrames(const Animation& animation, size_t first, size_t count) {
+  Animation out;
+  out.vertex_count = animation.vertex_count;
+  out.triangles = animation.triangles;
+  out.frame_rate = animation.frame_rate;
+  out.frame_rate_known = animation.frame_rate_known;
+  out.input_to_vertex = animation.input_to_vertex;
+  out.input_triangles = animation.input_triangles;
+  out.parts = animation.parts;
+  const size_t frames = animation.frame_count();
+  first = std::min(first, frames);
+  count = std::min(count, frames - first);
+  out.start_time = animation.start_time + double(first) / animation.frame_rate;
+  const size_t stride = size_t(animation.vertex_count) * 3;
+  out.positions.assign(animation.positions.begin() + long(first * stride),
+                       animation.positions.begin() + long((first + count) * stride));
+  return out;
+}
+
 }  // namespace meshwave

@@ -52,8 +52,9 @@ void SampleSurface(const Animation& a, size_t frame, const SurfaceSamplingOption
 OneSidedDistance Measure(const std::vector<Eigen::Vector3d>& samples, const metrics::TriangleBvh& bvh) {
   OneSidedDistance d;
   double sum = 0, sum2 = 0;
+  int hint = -1;  // consecutive samples are close together: seed each query with the last answer
   for (const Eigen::Vector3d& s : samples) {
-    double dist2 = bvh.SquaredDistance(s);
+    double dist2 = bvh.SquaredDistance(s, nullptr, &hint);
     double dist = std::sqrt(dist2);
     sum += dist;
     sum2 += dist2;

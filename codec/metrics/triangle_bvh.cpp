@@ -69,27 +69,35 @@ TriangleBvh::TriangleBvh(const Animation& animation, size_t frame) {
 }
 
 namespace {
+// Branch and bound for BVMinimize. Volumes that cannot beat the best distance
+// found so far (including a seeded one) report infinity so they are never queued.
 struct ClosestMinimizer {
   using Scalar = double;
   const std::vector<Eigen::Vector3d>& corners;
   Eigen::Vector3d query;
   Eigen::Vector3d best;
-  double best_d = std::numeric_limits<double>::max();
-  double minimumOnVolume(const Eigen::AlignedBox3d& box) const { return box.squaredExteriorDistance(query); }
+  double best_d = std::numeric_limits<double>::infinity();
+  int best_triangle = -1;
+  double minimumOnVolume(const Eigen::AlignedBox3d& box) const {
+    double d = box.squaredExteriorDistance(query);
+    return d < best_d ? d : std::numeric_limits<double>::infinity();
+  }
   double minimumOnObject(int t) {
     Eigen::Vector3d q = ClosestPointOnTriangle(query, corners[3 * size_t(t)], corners[3 * size_t(t) + 1],
                                                corners[3 * size_t(t) + 2]);
     double d = (q - query).squaredNorm();
-    if (d < best_d) best_d = d, best = q;
+    if (d < best_d) best_d = d, best = q, best_triangle = t;
     return d;
   }
 };
 }  // namespace
 
-double TriangleBvh::SquaredDistance(const Eigen::Vector3d& p, Eigen::Vector3d* closest) const {
+double TriangleBvh::SquaredDistance(const Eigen::Vector3d& p, Eigen::Vector3d* closest, int* hint) const {
   ClosestMinimizer m{corners_, p, p};
-  Eigen::BVMinimize(tree_, m);
+  if (hint && *hint >= 0 && size_t(*hint) < corners_.size() / 3) m.minimumOnObject(*hint);
+  if (!corners_.empty()) Eigen::BVMinimize(tree_, m);
   if (closest) *closest = m.best;
+  if (hint) *hint = m.best_triangle;
   return m.best_d;
 }
 

@@ -23,7 +23,9 @@ class TriangleBvh {
   TriangleBvh(const Animation& animation, size_t frame);
 
   // Squared distance from p to the surface; `closest` receives the point.
-  double SquaredDistance(const Eigen::Vector3d& p, Eigen::Vector3d* closest = nullptr) const;
+  // `hint`, when given, holds a triangle likely to be near p (the answer for a
+  // neighbouring query); it seeds the search and receives the closest triangle.
+  double SquaredDistance(const Eigen::Vector3d& p, Eigen::Vector3d* closest = nullptr, int* hint = nullptr) const;
 
  private:
   std::vector<Eigen::Vector3d> corners_;  // 3 per triangle

@@ -55,4 +55,8 @@ struct BoundingBox {
 
 BoundingBox FrameBoundingBox(const Animation& animation, size_t frame);
 
+// Frames [first, first + count) of `animation` (clamped to the frames it has),
+// with everything else copied; start_time moves to the first kept frame.
+Animation ExtractFrames(const Animation& animation, size_t first, size_t count);
+
 }  // namespace meshwave
