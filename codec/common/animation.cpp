@@ -29,15 +29,21 @@ BoundingBox FrameBoundingBox(const Animation& animation, size_t frame) {
   return box;
 }
 
-Animation ExtractFrames(const Animation& animation, size_t first, size_t count) {
+Animation EmptyLike(const Animation& source) {
   Animation out;
+  out.frame_rate = source.frame_rate;
+  out.frame_rate_known = source.frame_rate_known;
+  out.start_time = source.start_time;
+  out.parts = source.parts;
+  return out;
+}
+
+Animation ExtractFrames(const Animation& animation, size_t first, size_t count) {
+  Animation out = EmptyLike(animation);
   out.vertex_count = animation.vertex_count;
   out.triangles = animation.triangles;
-  out.frame_rate = animation.frame_rate;
-  out.frame_rate_known = animation.frame_rate_known;
   out.input_to_vertex = animation.input_to_vertex;
   out.input_triangles = animation.input_triangles;
-  out.parts = animation.parts;
   const size_t frames = animation.frame_count();
   first = std::min(first, frames);
   count = std::min(count, frames - first);

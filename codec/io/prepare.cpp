@@ -228,13 +228,9 @@ Result<Animation> PrepareAnimation(const Animation& input, const PrepareOptions&
                                                 std::to_string(after.non_manifold_edges) + " edge(s) and " +
                                                 std::to_string(after.non_manifold_vertices) + " vertex(es) remain");
 
-  Animation out;
+  Animation out = EmptyLike(input);
   out.vertex_count = uint32_t(origin.size());
   out.triangles = std::move(triangles);
-  out.frame_rate = input.frame_rate;
-  out.frame_rate_known = input.frame_rate_known;
-  out.start_time = input.start_time;
-  out.parts = input.parts;
   const size_t frames = input.frame_count();
   out.positions.resize(frames * out.vertex_count * 3);
   for (size_t f = 0; f < frames; ++f)
@@ -247,13 +243,9 @@ Result<Animation> PrepareAnimation(const Animation& input, const PrepareOptions&
 
 Animation Unweld(const Animation& prepared) {
   if (!prepared.has_provenance_map()) return prepared;
-  Animation out;
+  Animation out = EmptyLike(prepared);
   out.vertex_count = uint32_t(prepared.input_to_vertex.size());
   out.triangles = prepared.input_triangles;
-  out.frame_rate = prepared.frame_rate;
-  out.frame_rate_known = prepared.frame_rate_known;
-  out.start_time = prepared.start_time;
-  out.parts = prepared.parts;
   const size_t frames = prepared.frame_count();
   out.positions.resize(frames * out.vertex_count * 3);
   for (size_t f = 0; f < frames; ++f)

@@ -55,6 +55,10 @@ struct BoundingBox {
 
 BoundingBox FrameBoundingBox(const Animation& animation, size_t frame);
 
+// An animation with no geometry that carries `source`'s timing (frame rate,
+// start time) and input parts: the starting point of derived animations.
+Animation EmptyLike(const Animation& source);
+
 // Frames [first, first + count) of `animation` (clamped to the frames it has),
 // with everything else copied; start_time moves to the first kept frame.
 Animation ExtractFrames(const Animation& animation, size_t first, size_t count);

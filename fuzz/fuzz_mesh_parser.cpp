@@ -1,4 +1,6 @@
-// libFuzzer: the OFF parser must return a value or an error for any bytes.
+// libFuzzer: a mesh parser (chosen at compile time by MESHWAVE_FUZZ_PARSER,
+// e.g. ParseObj) must return a mesh or an error for any bytes, and a mesh it
+// returns must only reference vertices it has.
 #include <cstddef>
 #include <cstdint>
 #include <string_view>
@@ -10,10 +12,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   limits.max_vertices = 1 << 16;
   limits.max_triangles = 1 << 16;
   std::string_view bytes(reinterpret_cast<const char*>(data), size);
-  auto mesh = meshwave::io::ParseOff(bytes, "fuzz.off", limits);
+  auto mesh = meshwave::io::MESHWAVE_FUZZ_PARSER(bytes, "fuzz-input", limits);
   if (mesh.ok())
     for (const auto& t : mesh->triangles)
       for (uint32_t v : t)
-        if (v >= mesh->vertex_count()) __builtin_trap();  // a parser must never return an out-of-range index
+        if (v >= mesh->vertex_count()) __builtin_trap();
   return 0;
 }
