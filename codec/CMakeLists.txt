@@ -37,7 +37,18 @@ set_target_properties(meshwave_metrics PROPERTIES EXPORT_NAME metrics POSITION_I
 target_link_libraries(meshwave_metrics PUBLIC meshwave_common
   PRIVATE Eigen3::Eigen Threads::Threads $<BUILD_INTERFACE:meshwave_build_flags>)
 
-install(TARGETS meshwave_common meshwave_io meshwave_metrics EXPORT meshwaveTargets
+# meshwave::encoder: motion estimation, MAPS remeshing, (later) forward transforms and coding.
+add_library(meshwave_encoder STATIC
+  encoder/motion.cpp
+  encoder/maps.cpp
+  encoder/semiregular.cpp
+  encoder/remesh.cpp)
+add_library(meshwave::encoder ALIAS meshwave_encoder)
+set_target_properties(meshwave_encoder PROPERTIES EXPORT_NAME encoder POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(meshwave_encoder PUBLIC meshwave_common
+  PRIVATE Eigen3::Eigen OpenMeshCore OpenMeshTools Threads::Threads $<BUILD_INTERFACE:meshwave_build_flags>)
+
+install(TARGETS meshwave_common meshwave_io meshwave_metrics meshwave_encoder EXPORT meshwaveTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/meshwave DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
@@ -48,8 +59,9 @@ if(MESHWAVE_BUILD_CLI)
     cli/cmd_info.cpp
     cli/cmd_convert.cpp
     cli/cmd_eval.cpp
-    cli/cmd_generate.cpp)
-  target_link_libraries(meshwave PRIVATE meshwave_io meshwave_metrics CLI11::CLI11
+    cli/cmd_generate.cpp
+    cli/cmd_remesh.cpp)
+  target_link_libraries(meshwave PRIVATE meshwave_io meshwave_metrics meshwave_encoder CLI11::CLI11
     nlohmann_json::nlohmann_json meshwave_build_flags)
   install(TARGETS meshwave RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()

@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
   RegisterConvert(app, &exit_code);
   RegisterEval(app, &exit_code);
   RegisterGenerate(app, &exit_code);
+  RegisterRemesh(app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

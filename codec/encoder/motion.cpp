@@ -1,0 +1,125 @@
+// Affine motion estimation per vertex and frame, and the motion-compensated average frame.
+#include <Eigen/Dense>
+#include <algorithm>
+#include <atomic>
+#include <thread>
+
+#include "meshwave/remesh.h"
+
+namespace meshwave {
+namespace {
+
+std::vector<std::vector<uint32_t>> Neighbourhoods(const Animation& a, int rings) {
+  std::vector<std::vector<uint32_t>> adj(a.vertex_count);
+  for (const Triangle& t : a.triangles)
+    for (int k = 0; k < 3; ++k) {
+      adj[t[k]].push_back(t[(k + 1) % 3]);
+      adj[t[k]].push_back(t[(k + 2) % 3]);
+    }
+  for (auto& n : adj) {
+    std::sort(n.begin(), n.end());
+    n.erase(std::unique(n.begin(), n.end()), n.end());
+  }
+  std::vector<std::vector<uint32_t>> out(a.vertex_count);
+  std::vector<uint32_t> mark(a.vertex_count, UINT32_MAX);
+  for (uint32_t v = 0; v < a.vertex_count; ++v) {
+    std::vector<uint32_t> frontier{v};
+    out[v].push_back(v);
+    mark[v] = v;
+    for (int r = 0; r < rings; ++r) {
+      std::vector<uint32_t> next;
+      for (uint32_t u : frontier)
+        for (uint32_t w : adj[u])
+          if (mark[w] != v) mark[w] = v, next.push_back(w), out[v].push_back(w);
+      frontier.swap(next);
+    }
+  }
+  return out;
+}
+
+template <typename Fn>
+void ParallelFor(size_t n, int threads, Fn fn) {
+  unsigned count = threads > 0 ? unsigned(threads) : std::max(1u, std::thread::hardware_concurrency());
+  count = unsigned(std::min<size_t>(count, std::max<size_t>(n, 1)));
+  std::atomic<size_t> next{0};
+  auto worker = [&]() {
+    for (size_t i; (i = next++) < n;) fn(i);
+  };
+  std::vector<std::thread> pool;
+  for (unsigned i = 1; i < count; ++i) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+}
+
+}  // namespace
+
+AffineMotion EstimateAffineMotion(const Animation& a, const MotionOptions& options) {
+  AffineMotion m;
+  m.vertex_count = a.vertex_count;
+  m.frame_count = a.frame_count();
+  m.matrices.assign(m.frame_count * a.vertex_count * 12, 0.0);
+  const auto hoods = Neighbourhoods(a, std::max(1, options.rings));
+  ParallelFor(a.vertex_count, options.threads, [&](size_t vi) {
+    const uint32_t v = uint32_t(vi);
+    const std::vector<uint32_t>& n = hoods[v];
+    const Eigen::Vector3d c(a.vertex(0, v)[0], a.vertex(0, v)[1], a.vertex(0, v)[2]);
+    // Normal equations of min sum |A [p0 - c; 1] - pt|^2 + lambda |L - I|^2, shared by all frames.
+    Eigen::Matrix4d normal = Eigen::Matrix4d::Zero();
+    Eigen::MatrixXd rows(n.size(), 4);
+    double spread = 0;
+    for (size_t i = 0; i < n.size(); ++i) {
+      Eigen::Vector3d p(a.vertex(0, n[i])[0], a.vertex(0, n[i])[1], a.vertex(0, n[i])[2]);
+      rows.row(long(i)) << (p - c).transpose(), 1.0;
+      spread += (p - c).squaredNorm();
+    }
+    normal = rows.transpose() * rows;
+    const double lambda = options.regularization * std::max(spread, 1e-30);
+    normal.topLeftCorner<3, 3>() += lambda * Eigen::Matrix3d::Identity();
+    const Eigen::LDLT<Eigen::Matrix4d> solver(normal);
+    Eigen::MatrixXd targets(n.size(), 3);
+    for (size_t t = 0; t < m.frame_count; ++t) {
+      for (size_t i = 0; i < n.size(); ++i)
+        targets.row(long(i)) << a.vertex(t, n[i])[0], a.vertex(t, n[i])[1], a.vertex(t, n[i])[2];
+      Eigen::Matrix<double, 4, 3> rhs = rows.transpose() * targets;
+      rhs.topRows<3>() += lambda * Eigen::Matrix3d::Identity();
+      Eigen::Matrix<double, 4, 3> x = solver.solve(rhs);  // x^T = [L | translation] in centred coordinates
+      double* out = m.matrices.data() + (t * a.vertex_count + v) * 12;
+      for (int r = 0; r < 3; ++r) {
+        // Undo the centring: A p = L (p - c) + d  =>  A = [L | d - L c].
+        double shift = x(3, r);
+        for (int k = 0; k < 3; ++k) {
+          out[4 * r + k] = x(k, r);
+          shift -= x(k, r) * c[k];
+        }
+        out[4 * r + 3] = shift;
+      }
+    }
+  });
+  return m;
+}
+
+std::vector<float> AverageCompensatedFrame(const Animation& a, const AffineMotion& motion) {
+  std::vector<double> sum(size_t(a.vertex_count) * 3, 0.0);
+  for (size_t t = 0; t < a.frame_count(); ++t)
+    for (uint32_t v = 0; v < a.vertex_count; ++v) {
+      const double* m = motion.at(t, v);
+      Eigen::Matrix3d linear;
+      Eigen::Vector3d shift;
+      for (int r = 0; r < 3; ++r) {
+        for (int k = 0; k < 3; ++k) linear(r, k) = m[4 * r + k];
+        shift[r] = m[4 * r + 3];
+      }
+      Eigen::Vector3d p(a.vertex(t, v)[0], a.vertex(t, v)[1], a.vertex(t, v)[2]);
+      Eigen::FullPivLU<Eigen::Matrix3d> lu(linear);
+      // A degenerate fit (flat, collapsed neighbourhood) falls back to frame 0's position.
+      Eigen::Vector3d back = lu.isInvertible() ? Eigen::Vector3d(lu.solve(p - shift))
+                                               : Eigen::Vector3d(a.vertex(0, v)[0], a.vertex(0, v)[1], a.vertex(0, v)[2]);
+      for (int k = 0; k < 3; ++k) sum[3 * v + k] += back[k];
+    }
+  std::vector<float> out(sum.size());
+  const double frames = double(std::max<size_t>(a.frame_count(), 1));
+  for (size_t i = 0; i < sum.size(); ++i) out[i] = float(sum[i] / frames);
+  return out;
+}
+
+}  // namespace meshwave

@@ -1,0 +1,127 @@
+// RemeshAnimation: motion, average frame, MAPS base domain, semiregular
+// hierarchy, and every frame resampled on it.
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <thread>
+
+#include "maps.h"
+#include "meshwave/remesh.h"
+#include "semiregular.h"
+
+namespace meshwave {
+namespace {
+
+double SecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+template <typename Fn>
+void ForEachFrame(size_t frames, int threads, Fn fn) {
+  unsigned count = threads > 0 ? unsigned(threads) : std::max(1u, std::thread::hardware_concurrency());
+  count = unsigned(std::min<size_t>(count, std::max<size_t>(frames, 1)));
+  std::atomic<size_t> next{0};
+  auto worker = [&]() {
+    for (size_t f; (f = next++) < frames;) fn(f);
+  };
+  std::vector<std::thread> pool;
+  for (unsigned i = 1; i < count; ++i) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+}
+
+}  // namespace
+
+Result<Remeshed> RemeshAnimation(const Animation& prepared, const RemeshOptions& options, RemeshReport* report) {
+  RemeshReport local;
+  RemeshReport& rep = report ? *report : local;
+  if (prepared.frame_count() == 0 || prepared.triangles.empty())
+    return Status(StatusCode::kInvalidArgument, "remesh: empty animation");
+  if (options.levels > 8) return Status(StatusCode::kInvalidArgument, "remesh: at most 8 subdivision levels");
+
+  auto start = std::chrono::steady_clock::now();
+  MotionOptions motion_options = options.motion;
+  motion_options.threads = options.threads;
+  const AffineMotion motion = EstimateAffineMotion(prepared, motion_options);
+  const std::vector<float> average = AverageCompensatedFrame(prepared, motion);
+  rep.seconds_motion = SecondsSince(start);
+
+  start = std::chrono::steady_clock::now();
+  maps::MapsOptions maps_options;
+  const double grow = std::pow(4.0, double(options.levels));
+  maps_options.target_vertices =
+      options.base_vertices ? options.base_vertices : uint32_t(std::max(4.0, 2.0 * prepared.vertex_count / grow));
+  maps_options.max_normal_flip_degrees = options.max_normal_flip_degrees;
+  maps_options.min_aspect_ratio = options.min_aspect_ratio;
+  Result<maps::BaseDomain> domain = maps::BuildBaseDomain(prepared.vertex_count, prepared.triangles, average, maps_options);
+  if (!domain.ok()) return domain.status();
+  rep.seconds_maps = SecondsSince(start);
+  rep.base_vertices = uint32_t(domain->vertices.size());
+  rep.base_triangles = uint32_t(domain->faces.size());
+
+  start = std::chrono::steady_clock::now();
+  Remeshed out;
+  out.mesh = semiregular::Build(*domain, options.levels, prepared.vertex_count, prepared.triangles, &rep.located_outside);
+  rep.level_vertices = out.mesh.level_vertices;
+  rep.seconds_subdivision = SecondsSince(start);
+
+  start = std::chrono::steady_clock::now();
+  const SemiregularMesh& m = out.mesh;
+  Animation& a = out.animation;
+  a = EmptyLike(prepared);
+  a.vertex_count = m.vertex_count();
+  a.triangles = m.finest();
+  const size_t frames = prepared.frame_count();
+  a.positions.resize(frames * a.vertex_count * 3);
+  // Affine tracking moves each vertex's average-frame position by the
+  // barycentric blend of its triangle's affine motions (the paper's method);
+  // surface tracking blends the triangle's positions in the frame directly.
+  std::vector<double> rest(size_t(a.vertex_count) * 3, 0.0);
+  for (uint32_t v = 0; v < a.vertex_count; ++v)
+    for (int k = 0; k < 3; ++k)
+      for (int c = 0; c < 3; ++c)
+        rest[3 * v + size_t(c)] += m.source_bary[v][size_t(k)] * average[3 * prepared.triangles[m.source_triangle[v]][size_t(k)] + size_t(c)];
+  ForEachFrame(frames, options.threads, [&](size_t f) {
+    float* dst = a.frame(f);
+    for (uint32_t v = 0; v < a.vertex_count; ++v) {
+      const Triangle& t = prepared.triangles[m.source_triangle[v]];
+      const std::array<float, 3>& b = m.source_bary[v];
+      double p[3] = {0, 0, 0};
+      for (int k = 0; k < 3; ++k) {
+        if (options.tracking == Tracking::kSurface) {
+          const float* q = prepared.vertex(f, t[size_t(k)]);
+          for (int c = 0; c < 3; ++c) p[c] += b[size_t(k)] * q[c];
+        } else {
+          const double* mat = motion.at(f, t[size_t(k)]);
+          for (int r = 0; r < 3; ++r)
+            p[r] += b[size_t(k)] * (mat[4 * r] * rest[3 * v] + mat[4 * r + 1] * rest[3 * v + 1] +
+                                    mat[4 * r + 2] * rest[3 * v + 2] + mat[4 * r + 3]);
+        }
+      }
+      for (int c = 0; c < 3; ++c) dst[3 * v + c] = float(p[c]);
+    }
+  });
+  rep.seconds_frames = SecondsSince(start);
+  return out;
+}
+
+Animation ResampleOnInput(const SemiregularMesh& mesh, const Animation& semiregular, const Animation& prepared) {
+  Animation out = prepared;
+  const std::vector<Triangle>& finest = mesh.finest();
+  for (size_t f = 0; f < prepared.frame_count(); ++f) {
+    float* dst = out.frame(f);
+    for (uint32_t v = 0; v < prepared.vertex_count; ++v) {
+      const uint32_t face = mesh.original_face[v];
+      if (face == UINT32_MAX) continue;  // isolated input vertex: kept as it was
+      double p[3] = {0, 0, 0};
+      for (int k = 0; k < 3; ++k) {
+        const float* q = semiregular.vertex(f, finest[face][size_t(k)]);
+        for (int c = 0; c < 3; ++c) p[c] += mesh.original_bary[v][size_t(k)] * q[c];
+      }
+      for (int c = 0; c < 3; ++c) dst[3 * v + c] = float(p[c]);
+    }
+  }
+  return out;
+}
+
+}  // namespace meshwave

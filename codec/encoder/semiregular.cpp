@@ -1,0 +1,270 @@
+#include "semiregular.h"
+
+#include <Eigen/Core>
+#include <cmath>
+#include <unordered_map>
+
+namespace meshwave::semiregular {
+namespace {
+
+using Vec2 = Eigen::Vector2d;
+using Bary = std::array<double, 3>;
+
+uint64_t PairKey(uint32_t a, uint32_t b) {
+  if (a > b) std::swap(a, b);
+  return (uint64_t(a) << 32) | b;
+}
+
+// A face of some level: its corners (semiregular vertices), its base face and
+// the barycentric coordinates of its corners in that base face.
+struct DomainFace {
+  Triangle corners;
+  uint32_t base;
+  std::array<Bary, 3> bary;
+};
+
+Bary Mid(const Bary& a, const Bary& b) { return {(a[0] + b[0]) / 2, (a[1] + b[1]) / 2, (a[2] + b[2]) / 2}; }
+
+// 2D layouts of the base faces around each base face, for point location.
+class BaseLayouts {
+ public:
+  explicit BaseLayouts(const maps::BaseDomain& d) : d_(d) {
+    for (uint32_t f = 0; f < d.faces.size(); ++f)
+      for (int k = 0; k < 3; ++k) edge_faces_[PairKey(d.faces[f][k], d.faces[f][(k + 1) % 3])].push_back(f);
+  }
+
+  // Corner positions of every base face that shares a vertex with `face`,
+  // unfolded edge by edge into `face`'s plane.
+  std::unordered_map<uint32_t, std::array<Vec2, 3>> Layout(uint32_t face) const {
+    std::unordered_map<uint32_t, std::array<Vec2, 3>> placed;
+    const Triangle& t = d_.faces[face];
+    const double l01 = Length(t[0], t[1]), l02 = Length(t[0], t[2]), l12 = Length(t[1], t[2]);
+    placed[face] = {Vec2(0, 0), Vec2(l01, 0), Apex(Vec2(0, 0), Vec2(l01, 0), l02, l12, Vec2(0, -1))};
+    auto touches = [&](uint32_t f) {
+      for (uint32_t a : d_.faces[f])
+        for (uint32_t b : t)
+          if (a == b) return true;
+      return false;
+    };
+    std::vector<uint32_t> queue{face};
+    for (size_t qi = 0; qi < queue.size(); ++qi) {
+      const uint32_t f = queue[qi];
+      const Triangle& ft = d_.faces[f];
+      const std::array<Vec2, 3> fp = placed[f];
+      for (int k = 0; k < 3; ++k) {
+        const uint32_t a = ft[k], b = ft[(k + 1) % 3];
+        auto it = edge_faces_.find(PairKey(a, b));
+        if (it == edge_faces_.end()) continue;
+        for (uint32_t g : it->second) {
+          if (g == f || placed.count(g) || !touches(g)) continue;
+          const Triangle& gt = d_.faces[g];
+          std::array<Vec2, 3> gp;
+          int third = -1;
+          for (int j = 0; j < 3; ++j) {
+            if (gt[j] == a) gp[j] = fp[k];
+            else if (gt[j] == b) gp[j] = fp[(k + 1) % 3];
+            else third = j;
+          }
+          if (third < 0) continue;
+          gp[third] = Apex(fp[k], fp[(k + 1) % 3], Length(a, gt[third]), Length(b, gt[third]), fp[(k + 2) % 3]);
+          placed[g] = gp;
+          queue.push_back(g);
+        }
+      }
+    }
+    return placed;
+  }
+
+ private:
+  double Length(uint32_t a, uint32_t b) const {
+    double s = 0;
+    for (int k = 0; k < 3; ++k) s += (d_.positions[3 * a + k] - d_.positions[3 * b + k]) * (d_.positions[3 * a + k] - d_.positions[3 * b + k]);
+    return std::sqrt(s);
+  }
+  // The point at distances la from a and lb from b, on the side of ab away from `avoid`.
+  static Vec2 Apex(const Vec2& a, const Vec2& b, double la, double lb, const Vec2& avoid) {
+    const Vec2 ab = b - a;
+    const double d = std::max(ab.norm(), 1e-300);
+    const double x = (la * la - lb * lb + d * d) / (2 * d);
+    const double y = std::sqrt(std::max(la * la - x * x, 0.0));
+    const Vec2 u = ab / d, n(-u.y(), u.x());
+    const double side = (avoid - a).dot(n) > 0 ? -1.0 : 1.0;
+    return a + x * u + side * std::max(y, 1e-9 * d) * n;
+  }
+
+  const maps::BaseDomain& d_;
+  std::unordered_map<uint64_t, std::vector<uint32_t>> edge_faces_;
+};
+
+Bary Barycentric2D(const std::array<Vec2, 3>& t, const Vec2& p) {
+  const Vec2 e1 = t[1] - t[0], e2 = t[2] - t[0], q = p - t[0];
+  const double det = e1.x() * e2.y() - e2.x() * e1.y();
+  if (std::fabs(det) < 1e-300) return {-1e300, -1e300, -1e300};
+  const double l1 = (q.x() * e2.y() - e2.x() * q.y()) / det, l2 = (e1.x() * q.y() - q.x() * e1.y()) / det;
+  return {1 - l1 - l2, l1, l2};
+}
+
+}  // namespace
+
+SemiregularMesh Build(const maps::BaseDomain& domain, uint32_t levels, uint32_t input_vertex_count,
+                      const std::vector<Triangle>& input_triangles, uint32_t* located_outside) {
+  SemiregularMesh m;
+  m.levels = levels;
+  m.base_components = domain.components;
+  // Vertex parameters: base face and barycentric coordinates.
+  std::vector<uint32_t> vertex_base;
+  std::vector<Bary> vertex_bary;
+  std::vector<DomainFace> faces;
+  const uint32_t base_count = uint32_t(domain.vertices.size());
+  vertex_base.resize(base_count, UINT32_MAX);
+  vertex_bary.resize(base_count);
+  for (uint32_t f = 0; f < domain.faces.size(); ++f) {
+    DomainFace df{domain.faces[f], f, {Bary{1, 0, 0}, Bary{0, 1, 0}, Bary{0, 0, 1}}};
+    for (int k = 0; k < 3; ++k)
+      if (vertex_base[df.corners[k]] == UINT32_MAX) vertex_base[df.corners[k]] = f, vertex_bary[df.corners[k]] = df.bary[k];
+    faces.push_back(df);
+  }
+  m.level_vertices.push_back(base_count);
+  m.level_triangles.emplace_back(domain.faces);
+  for (uint32_t level = 0; level < levels; ++level) {
+    std::unordered_map<uint64_t, uint32_t> midpoint;
+    midpoint.reserve(faces.size() * 2);
+    std::vector<DomainFace> next;
+    next.reserve(faces.size() * 4);
+    auto mid = [&](const DomainFace& f, int i, int j) {
+      const uint32_t a = f.corners[i], b = f.corners[j];
+      auto [it, fresh] = midpoint.emplace(PairKey(a, b), uint32_t(vertex_base.size()));
+      if (fresh) {
+        vertex_base.push_back(f.base);
+        vertex_bary.push_back(Mid(f.bary[i], f.bary[j]));
+        m.parent_edge.push_back({a, b});
+      }
+      return it->second;
+    };
+    for (const DomainFace& f : faces) {
+      const uint32_t ab = mid(f, 0, 1), bc = mid(f, 1, 2), ca = mid(f, 2, 0);
+      const Bary mab = Mid(f.bary[0], f.bary[1]), mbc = Mid(f.bary[1], f.bary[2]), mca = Mid(f.bary[2], f.bary[0]);
+      next.push_back({{f.corners[0], ab, ca}, f.base, {f.bary[0], mab, mca}});
+      next.push_back({{ab, f.corners[1], bc}, f.base, {mab, f.bary[1], mbc}});
+      next.push_back({{ca, bc, f.corners[2]}, f.base, {mca, mbc, f.bary[2]}});
+      next.push_back({{ab, bc, ca}, f.base, {mab, mbc, mca}});
+    }
+    faces.swap(next);
+    m.level_vertices.push_back(uint32_t(vertex_base.size()));
+    std::vector<Triangle> tris(faces.size());
+    for (size_t i = 0; i < faces.size(); ++i) tris[i] = faces[i].corners;
+    m.level_triangles.push_back(std::move(tris));
+  }
+
+  // Locate every semiregular vertex on the input mesh, base face by base face:
+  // the input triangles touching the face are laid out in its plane.
+  const uint32_t vertex_count = uint32_t(vertex_base.size());
+  m.source_triangle.assign(vertex_count, 0);
+  m.source_bary.assign(vertex_count, {1, 0, 0});
+  std::vector<std::vector<uint32_t>> vertices_of_face(domain.faces.size()), triangles_of_face(domain.faces.size());
+  for (uint32_t v = 0; v < vertex_count; ++v) vertices_of_face[vertex_base[v]].push_back(v);
+  for (uint32_t t = 0; t < input_triangles.size(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t f = domain.points[input_triangles[t][k]].face;
+      if (f == UINT32_MAX) continue;
+      auto& list = triangles_of_face[f];
+      if (list.empty() || list.back() != t) list.push_back(t);
+    }
+  BaseLayouts layouts(domain);
+  uint32_t outside = 0;
+  struct Candidate {
+    uint32_t triangle;
+    std::array<Vec2, 3> corners;
+  };
+  std::vector<Candidate> candidates;
+  for (uint32_t f = 0; f < domain.faces.size(); ++f) {
+    if (vertices_of_face[f].empty()) continue;
+    const auto layout = layouts.Layout(f);
+    candidates.clear();
+    for (uint32_t t : triangles_of_face[f]) {
+      Candidate c{t, {}};
+      bool ok = true;
+      for (int k = 0; k < 3 && ok; ++k) {
+        const maps::DomainPoint& p = domain.points[input_triangles[t][k]];
+        auto it = layout.find(p.face);
+        ok = it != layout.end();
+        if (ok) c.corners[k] = p.bary[0] * it->second[0] + p.bary[1] * it->second[1] + p.bary[2] * it->second[2];
+      }
+      if (ok) candidates.push_back(c);
+    }
+    const std::array<Vec2, 3>& own = layout.at(f);
+    for (uint32_t v : vertices_of_face[f]) {
+      const Bary& b = vertex_bary[v];
+      const Vec2 q = b[0] * own[0] + b[1] * own[1] + b[2] * own[2];
+      double best_score = -1e300;
+      Bary best{1, 0, 0};
+      uint32_t best_t = candidates.empty() ? 0 : candidates[0].triangle;
+      for (const Candidate& c : candidates) {
+        const Bary l = Barycentric2D(c.corners, q);
+        const double score = std::min({l[0], l[1], l[2]});
+        if (score > best_score) best_score = score, best = l, best_t = c.triangle;
+        if (score >= 0) break;
+      }
+      if (best_score < -1e-9) {
+        ++outside;
+        double sum = 0;
+        for (double& x : best) sum += (x = std::max(x, 0.0));
+        for (double& x : best) x = sum > 0 ? x / sum : 1.0 / 3;
+      }
+      m.source_triangle[v] = best_t;
+      m.source_bary[v] = {float(best[0]), float(best[1]), float(best[2])};
+    }
+  }
+  if (located_outside) *located_outside = outside;
+
+  // Inverse map: the finest faces of each base face form a regular grid of
+  // n = 2^levels steps; an input vertex's barycentric coordinates pick its cell.
+  const uint32_t n = 1u << levels;
+  auto grid = [n](const Bary& b) {
+    return std::array<int64_t, 2>{std::llround(b[1] * n), std::llround(b[2] * n)};
+  };
+  auto cell_key = [](uint32_t base, int64_t i, int64_t j, int up) {
+    return (uint64_t(base) << 32) | (uint64_t(i) << 17) | (uint64_t(j) << 1) | uint64_t(up);
+  };
+  std::unordered_map<uint64_t, uint32_t> cells;
+  cells.reserve(faces.size());
+  for (uint32_t fi = 0; fi < faces.size(); ++fi) {
+    const DomainFace& f = faces[fi];
+    std::array<std::array<int64_t, 2>, 3> g{grid(f.bary[0]), grid(f.bary[1]), grid(f.bary[2])};
+    const int64_t i = std::min({g[0][0], g[1][0], g[2][0]}), j = std::min({g[0][1], g[1][1], g[2][1]});
+    bool has_origin = false;
+    for (const auto& c : g) has_origin |= c[0] == i && c[1] == j;
+    cells[cell_key(f.base, i, j, has_origin ? 0 : 1)] = fi;
+  }
+  m.original_face.assign(input_vertex_count, UINT32_MAX);
+  m.original_bary.assign(input_vertex_count, {1, 0, 0});
+  for (uint32_t v = 0; v < input_vertex_count; ++v) {
+    const maps::DomainPoint& p = domain.points[v];
+    if (p.face == UINT32_MAX) continue;
+    const double u = std::clamp(p.bary[1], 0.0, 1.0) * n, w = std::clamp(p.bary[2], 0.0, 1.0) * n;
+    int64_t i = int64_t(std::floor(u)), j = int64_t(std::floor(w));
+    double fu = u - double(i), fw = w - double(j);
+    while (i + j >= int64_t(n)) {  // on the far edge: step back into a cell
+      if (i > 0) --i, fu += 1;
+      else --j, fw += 1;
+    }
+    const bool up = fu + fw <= 1;
+    auto it = cells.find(cell_key(p.face, i, j, up ? 0 : 1));
+    if (it == cells.end()) continue;
+    // Barycentric coordinates on the cell's grid corners, then in the face's corner order.
+    std::array<std::array<int64_t, 2>, 3> corner;
+    Bary w3;
+    if (up) corner = {{{i, j}, {i + 1, j}, {i, j + 1}}}, w3 = {1 - fu - fw, fu, fw};
+    else corner = {{{i + 1, j + 1}, {i, j + 1}, {i + 1, j}}}, w3 = {fu + fw - 1, 1 - fu, 1 - fw};
+    const DomainFace& f = faces[it->second];
+    std::array<float, 3> out{0, 0, 0};
+    for (int k = 0; k < 3; ++k)
+      for (int c = 0; c < 3; ++c)
+        if (grid(f.bary[k]) == corner[c]) out[k] = float(w3[c]);
+    m.original_face[v] = it->second;
+    m.original_bary[v] = out;
+  }
+  return m;
+}
+
+}  // namespace meshwave::semiregular
