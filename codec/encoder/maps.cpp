@@ -51,42 +51,28 @@ class Parameterization {
 
   // Before v0 goes: lay its 1-ring flat (conformal map z^a) and record where
   // every point in its star lies.
+  // A collapse is legal for the parameterization when the flattened 1-ring of
+  // v0, re-triangulated as a fan from v1, has no flipped triangle.
+  bool FanIsValid(const CollapseInfo& ci) {
+    if (!Flatten(ci.v0)) return false;
+    const auto& p1 = ring_pos_.at(ci.v1.idx());
+    for (size_t i = 0; i < star_faces_.size(); ++i) {
+      const int a = ring_[i], b = ring_[(i + 1) % ring_.size()];
+      if (a == ci.v1.idx() || b == ci.v1.idx()) continue;
+      const auto &pa = ring_pos_.at(a), &pb = ring_pos_.at(b);
+      const double cross = (pa[0] - p1[0]) * (pb[1] - p1[1]) - (pb[0] - p1[0]) * (pa[1] - p1[1]);
+      const double scale = std::hypot(pa[0] - p1[0], pa[1] - p1[1]) * std::hypot(pb[0] - p1[0], pb[1] - p1[1]);
+      if (!(cross > 1e-6 * scale)) return false;
+    }
+    return true;
+  }
+
+  // Before v0 goes: lay its 1-ring flat (conformal map z^a) and record where
+  // every point in its star lies.
   void Before(const CollapseInfo& ci) {
-    ring_.clear();
-    ring_pos_.clear();
-    star_faces_.clear();
     pending_.clear();
+    Flatten(ci.v0);
     const Mesh::VertexHandle v0 = ci.v0;
-    const bool boundary = mesh_.is_boundary(v0);
-    Mesh::HalfedgeHandle start = mesh_.halfedge_handle(v0);
-    std::vector<Mesh::HalfedgeHandle> hs;
-    Mesh::HalfedgeHandle h = boundary ? mesh_.ccw_rotated_halfedge_handle(start) : start;
-    do {
-      hs.push_back(h);
-      h = mesh_.ccw_rotated_halfedge_handle(h);
-    } while (h != (boundary ? mesh_.ccw_rotated_halfedge_handle(start) : start) && hs.size() < 1024);
-    for (Mesh::HalfedgeHandle oh : hs) ring_.push_back(mesh_.to_vertex_handle(oh).idx());
-    // Faces: face(h_i) spans (v0, w_i, w_{i+1}); for a boundary vertex the last wedge is the hole.
-    const size_t faces = boundary ? hs.size() - 1 : hs.size();
-    const Mesh::Point c = mesh_.point(v0);
-    std::vector<double> angle(faces);
-    double total = 0;
-    for (size_t i = 0; i < faces; ++i) {
-      Mesh::Point a = mesh_.point(mesh_.vertex_handle(ring_[i])) - c;
-      Mesh::Point b = mesh_.point(mesh_.vertex_handle(ring_[(i + 1) % ring_.size()])) - c;
-      double cosang = OpenMesh::dot(a, b) / std::max(a.norm() * b.norm(), 1e-300);
-      angle[i] = std::acos(std::clamp(cosang, -1.0, 1.0));
-      total += angle[i];
-      star_faces_.push_back(mesh_.face_handle(hs[i]).idx());
-    }
-    const double scale = total > 1e-12 ? (boundary ? kPi : 2 * kPi) / total : 1.0;
-    double phi = 0;
-    for (size_t i = 0; i < ring_.size(); ++i) {
-      double r = std::pow(std::max((mesh_.point(mesh_.vertex_handle(ring_[i])) - c).norm(), 1e-300), scale);
-      ring_pos_[ring_[i]] = {r * std::cos(phi), r * std::sin(phi)};
-      if (i < faces) phi += scale * angle[i];
-    }
-    ring_pos_[v0.idx()] = {0.0, 0.0};
     // The removed vertex itself and every point in its star.
     pending_.push_back({uint32_t(v0.idx()), 0.0, 0.0});
     for (int f : star_faces_) {
@@ -160,6 +146,46 @@ class Parameterization {
     double x, y;
   };
 
+  // Ring of v0 (ring_), its star faces (star_faces_: face i spans v0, ring_[i],
+  // ring_[i + 1]) and the ring laid flat with v0 at the origin (ring_pos_).
+  bool Flatten(Mesh::VertexHandle v0) {
+    ring_.clear();
+    ring_pos_.clear();
+    star_faces_.clear();
+    const bool boundary = mesh_.is_boundary(v0);
+    const Mesh::HalfedgeHandle start = mesh_.halfedge_handle(v0);
+    const Mesh::HalfedgeHandle first = boundary ? mesh_.ccw_rotated_halfedge_handle(start) : start;
+    std::vector<Mesh::HalfedgeHandle> hs;
+    Mesh::HalfedgeHandle h = first;
+    do {
+      hs.push_back(h);
+      h = mesh_.ccw_rotated_halfedge_handle(h);
+    } while (h != first && hs.size() < 4096);
+    for (Mesh::HalfedgeHandle oh : hs) ring_.push_back(mesh_.to_vertex_handle(oh).idx());
+    const size_t faces = boundary ? hs.size() - 1 : hs.size();
+    const Mesh::Point c = mesh_.point(v0);
+    std::vector<double> angle(faces);
+    double total = 0;
+    for (size_t i = 0; i < faces; ++i) {
+      Mesh::Point a = mesh_.point(mesh_.vertex_handle(ring_[i])) - c;
+      Mesh::Point b = mesh_.point(mesh_.vertex_handle(ring_[(i + 1) % ring_.size()])) - c;
+      double cosang = OpenMesh::dot(a, b) / std::max(a.norm() * b.norm(), 1e-300);
+      angle[i] = std::acos(std::clamp(cosang, -1.0, 1.0));
+      total += angle[i];
+      star_faces_.push_back(mesh_.face_handle(hs[i]).idx());
+    }
+    if (!(total > 1e-12)) return false;
+    const double scale = (boundary ? kPi : 2 * kPi) / total;
+    double phi = 0;
+    for (size_t i = 0; i < ring_.size(); ++i) {
+      double r = std::pow(std::max((mesh_.point(mesh_.vertex_handle(ring_[i])) - c).norm(), 1e-300), scale);
+      ring_pos_[ring_[i]] = {r * std::cos(phi), r * std::sin(phi)};
+      if (i < faces) phi += scale * angle[i];
+    }
+    ring_pos_[v0.idx()] = {0.0, 0.0};
+    return true;
+  }
+
   bool Barycentric(const std::array<int, 3>& corners, double x, double y, std::array<double, 3>* b) const {
     auto pa = ring_pos_.find(corners[0]), pb = ring_pos_.find(corners[1]), pc = ring_pos_.find(corners[2]);
     if (pa == ring_pos_.end() || pb == ring_pos_.end() || pc == ring_pos_.end()) return false;
@@ -196,7 +222,9 @@ class ModMaps : public OpenMesh::Decimater::ModBaseT<Mesh> {
     static const std::string kName("MAPS parameterization");
     return kName;
   }
-  float collapse_priority(const CollapseInfo&) override { return float(LEGAL_COLLAPSE); }
+  float collapse_priority(const CollapseInfo& ci) override {
+    return param_->FanIsValid(ci) ? float(LEGAL_COLLAPSE) : float(ILLEGAL_COLLAPSE);
+  }
   void preprocess_collapse(const CollapseInfo& ci) override { param_->Before(ci); }
   void postprocess_collapse(const CollapseInfo& ci) override { param_->After(ci); }
   void set_parameterization(Parameterization* p) { param_ = p; }

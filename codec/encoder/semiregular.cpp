@@ -1,6 +1,7 @@
 #include "semiregular.h"
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <unordered_map>
 
@@ -33,46 +34,64 @@ class BaseLayouts {
       for (int k = 0; k < 3; ++k) edge_faces_[PairKey(d.faces[f][k], d.faces[f][(k + 1) % 3])].push_back(f);
   }
 
-  // Corner positions of every base face that shares a vertex with `face`,
-  // unfolded edge by edge into `face`'s plane.
-  std::unordered_map<uint32_t, std::array<Vec2, 3>> Layout(uint32_t face) const {
-    std::unordered_map<uint32_t, std::array<Vec2, 3>> placed;
+  // 2D positions of the base vertices of every face that shares a vertex with
+  // `face`, unfolded edge by edge into `face`'s plane. Each vertex is placed
+  // once, so faces that share it agree on where it is.
+  // `depth` receives 0 for the face's corners, 1 for the far corners of its
+  // edge neighbours (laid out exactly) and 2 for the rest (laid out around a vertex).
+  std::unordered_map<uint32_t, Vec2> Layout(uint32_t face, std::unordered_map<uint32_t, int>* depth) const {
+    std::unordered_map<uint32_t, Vec2> pos;
+    depth->clear();
     const Triangle& t = d_.faces[face];
     const double l01 = Length(t[0], t[1]), l02 = Length(t[0], t[2]), l12 = Length(t[1], t[2]);
-    placed[face] = {Vec2(0, 0), Vec2(l01, 0), Apex(Vec2(0, 0), Vec2(l01, 0), l02, l12, Vec2(0, -1))};
+    pos[t[0]] = Vec2(0, 0);
+    pos[t[1]] = Vec2(l01, 0);
+    pos[t[2]] = Apex(Vec2(0, 0), Vec2(l01, 0), l02, l12, Vec2(0, -1));
+    for (uint32_t c : t) (*depth)[c] = 0;
     auto touches = [&](uint32_t f) {
-      for (uint32_t a : d_.faces[f])
-        for (uint32_t b : t)
-          if (a == b) return true;
+      for (uint32_t x : d_.faces[f])
+        for (uint32_t y : t)
+          if (x == y) return true;
       return false;
     };
     std::vector<uint32_t> queue{face};
+    std::unordered_map<uint32_t, bool> seen{{face, true}};
     for (size_t qi = 0; qi < queue.size(); ++qi) {
-      const uint32_t f = queue[qi];
-      const Triangle& ft = d_.faces[f];
-      const std::array<Vec2, 3> fp = placed[f];
+      const Triangle& ft = d_.faces[queue[qi]];
       for (int k = 0; k < 3; ++k) {
-        const uint32_t a = ft[k], b = ft[(k + 1) % 3];
+        const uint32_t a = ft[k], b = ft[(k + 1) % 3], opposite = ft[(k + 2) % 3];
         auto it = edge_faces_.find(PairKey(a, b));
         if (it == edge_faces_.end()) continue;
         for (uint32_t g : it->second) {
-          if (g == f || placed.count(g) || !touches(g)) continue;
+          if (seen.count(g) || !touches(g)) continue;
+          seen[g] = true;
           const Triangle& gt = d_.faces[g];
-          std::array<Vec2, 3> gp;
-          int third = -1;
-          for (int j = 0; j < 3; ++j) {
-            if (gt[j] == a) gp[j] = fp[k];
-            else if (gt[j] == b) gp[j] = fp[(k + 1) % 3];
-            else third = j;
-          }
-          if (third < 0) continue;
-          gp[third] = Apex(fp[k], fp[(k + 1) % 3], Length(a, gt[third]), Length(b, gt[third]), fp[(k + 2) % 3]);
-          placed[g] = gp;
+          for (uint32_t c : gt)
+            if (c != a && c != b && !pos.count(c)) {
+              pos[c] = Apex(pos[a], pos[b], Length(a, c), Length(b, c), pos[opposite]);
+              (*depth)[c] = queue[qi] == face ? 1 : 2;
+            }
           queue.push_back(g);
         }
       }
     }
-    return placed;
+    return pos;
+  }
+
+  // Position of a domain point in a layout; false when a corner it depends on is not laid out.
+  // `depth` is raised to the largest depth of the corners the point depends on.
+  bool Place(const std::unordered_map<uint32_t, Vec2>& layout, const std::unordered_map<uint32_t, int>& depths,
+             const maps::DomainPoint& p, Vec2* out, int* depth) const {
+    *out = Vec2(0, 0);
+    const Triangle& t = d_.faces[p.face];
+    for (int k = 0; k < 3; ++k) {
+      if (p.bary[k] == 0) continue;
+      auto it = layout.find(t[k]);
+      if (it == layout.end()) return false;
+      *out += p.bary[k] * it->second;
+      *depth = std::max(*depth, depths.at(t[k]));
+    }
+    return true;
   }
 
  private:
@@ -163,39 +182,62 @@ SemiregularMesh Build(const maps::BaseDomain& domain, uint32_t levels, uint32_t 
   m.source_bary.assign(vertex_count, {1, 0, 0});
   std::vector<std::vector<uint32_t>> vertices_of_face(domain.faces.size()), triangles_of_face(domain.faces.size());
   for (uint32_t v = 0; v < vertex_count; ++v) vertices_of_face[vertex_base[v]].push_back(v);
-  for (uint32_t t = 0; t < input_triangles.size(); ++t)
+  // An input triangle is a candidate for every base face its corners touch: a
+  // corner on a base vertex touches all faces around it, one on a base edge both faces.
+  std::vector<std::vector<uint32_t>> faces_of_vertex(domain.vertices.size());
+  std::unordered_map<uint64_t, std::vector<uint32_t>> faces_of_edge;
+  for (uint32_t f = 0; f < domain.faces.size(); ++f)
     for (int k = 0; k < 3; ++k) {
-      const uint32_t f = domain.points[input_triangles[t][k]].face;
-      if (f == UINT32_MAX) continue;
-      auto& list = triangles_of_face[f];
-      if (list.empty() || list.back() != t) list.push_back(t);
+      faces_of_vertex[domain.faces[f][k]].push_back(f);
+      faces_of_edge[PairKey(domain.faces[f][k], domain.faces[f][(k + 1) % 3])].push_back(f);
     }
+  std::vector<uint32_t> touched;
+  for (uint32_t t = 0; t < input_triangles.size(); ++t) {
+    touched.clear();
+    for (int k = 0; k < 3; ++k) {
+      const maps::DomainPoint& p = domain.points[input_triangles[t][k]];
+      if (p.face == UINT32_MAX) continue;
+      const Triangle& ft = domain.faces[p.face];
+      int nonzero = 0, first = -1, second = -1;
+      for (int j = 0; j < 3; ++j)
+        if (p.bary[j] != 0) (nonzero++ == 0 ? first : second) = j;
+      if (nonzero == 1) touched.insert(touched.end(), faces_of_vertex[ft[first]].begin(), faces_of_vertex[ft[first]].end());
+      else if (nonzero == 2) {
+        const auto& e = faces_of_edge[PairKey(ft[first], ft[second])];
+        touched.insert(touched.end(), e.begin(), e.end());
+      } else touched.push_back(p.face);
+    }
+    std::sort(touched.begin(), touched.end());
+    touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
+    for (uint32_t f : touched) triangles_of_face[f].push_back(t);
+  }
   BaseLayouts layouts(domain);
   uint32_t outside = 0;
   struct Candidate {
     uint32_t triangle;
     std::array<Vec2, 3> corners;
+    int depth;
   };
   std::vector<Candidate> candidates;
+  std::unordered_map<uint32_t, int> depth;
   for (uint32_t f = 0; f < domain.faces.size(); ++f) {
     if (vertices_of_face[f].empty()) continue;
-    const auto layout = layouts.Layout(f);
+    const auto layout = layouts.Layout(f, &depth);
     candidates.clear();
     for (uint32_t t : triangles_of_face[f]) {
-      Candidate c{t, {}};
+      Candidate c{t, {}, 0};
       bool ok = true;
-      for (int k = 0; k < 3 && ok; ++k) {
-        const maps::DomainPoint& p = domain.points[input_triangles[t][k]];
-        auto it = layout.find(p.face);
-        ok = it != layout.end();
-        if (ok) c.corners[k] = p.bary[0] * it->second[0] + p.bary[1] * it->second[1] + p.bary[2] * it->second[2];
-      }
+      for (int k = 0; k < 3 && ok; ++k)
+        ok = layouts.Place(layout, depth, domain.points[input_triangles[t][k]], &c.corners[k], &c.depth);
       if (ok) candidates.push_back(c);
     }
-    const std::array<Vec2, 3>& own = layout.at(f);
+    // Where the layout around a vertex overlaps itself, the exactly laid out triangles win.
+    std::stable_sort(candidates.begin(), candidates.end(),
+                     [](const Candidate& a, const Candidate& b) { return a.depth < b.depth; });
+    const Triangle& ft = domain.faces[f];
     for (uint32_t v : vertices_of_face[f]) {
       const Bary& b = vertex_bary[v];
-      const Vec2 q = b[0] * own[0] + b[1] * own[1] + b[2] * own[2];
+      const Vec2 q = b[0] * layout.at(ft[0]) + b[1] * layout.at(ft[1]) + b[2] * layout.at(ft[2]);
       double best_score = -1e300;
       Bary best{1, 0, 0};
       uint32_t best_t = candidates.empty() ? 0 : candidates[0].triangle;
@@ -203,7 +245,7 @@ SemiregularMesh Build(const maps::BaseDomain& domain, uint32_t levels, uint32_t 
         const Bary l = Barycentric2D(c.corners, q);
         const double score = std::min({l[0], l[1], l[2]});
         if (score > best_score) best_score = score, best = l, best_t = c.triangle;
-        if (score >= 0) break;
+        if (score >= -1e-12) break;
       }
       if (best_score < -1e-9) {
         ++outside;
