@@ -46,7 +46,7 @@ add_library(meshwave_encoder STATIC
 add_library(meshwave::encoder ALIAS meshwave_encoder)
 set_target_properties(meshwave_encoder PROPERTIES EXPORT_NAME encoder POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(meshwave_encoder PUBLIC meshwave_common
-  PRIVATE Eigen3::Eigen OpenMeshCore OpenMeshTools Threads::Threads $<BUILD_INTERFACE:meshwave_build_flags>)
+  PRIVATE meshwave_metrics Eigen3::Eigen OpenMeshCore OpenMeshTools Threads::Threads $<BUILD_INTERFACE:meshwave_build_flags>)
 
 install(TARGETS meshwave_common meshwave_io meshwave_metrics meshwave_encoder EXPORT meshwaveTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -13,7 +13,7 @@ namespace meshwave::cli {
 namespace {
 
 struct RemeshArgs {
-  std::string input, output, tracking = "surface";
+  std::string input, output, tracking = "surface", maps_frame = "average";
   ReadOptions read;
   RemeshOptions remesh;
   double samples_per_triangle = 1.0;
@@ -28,6 +28,7 @@ int RunRemesh(RemeshArgs& args) {
   Result<Animation> prepared = PrepareAnimation(*input, {}, &prep);
   if (!prepared.ok()) return ReportError(Status(prepared.status().code(), args.input + ": " + prepared.status().message()));
   args.remesh.tracking = args.tracking == "affine" ? Tracking::kAffine : Tracking::kSurface;
+  args.remesh.maps_on_average_frame = args.maps_frame == "average";
   RemeshReport rep;
   Result<Remeshed> r = RemeshAnimation(*prepared, args.remesh, &rep);
   if (!r.ok()) return ReportError(r.status());
@@ -46,7 +47,10 @@ int RunRemesh(RemeshArgs& args) {
   j["level_vertices"] = rep.level_vertices;
   j["semiregular_triangles"] = r->mesh.finest().size();
   j["located_outside"] = rep.located_outside;
+  j["clamped_in_maps"] = rep.clamped_in_maps;
+  j["collapses"] = rep.collapses;
   j["tracking"] = args.tracking;
+  j["maps_frame"] = args.maps_frame;
   j["seconds"] = {{"motion", rep.seconds_motion}, {"maps", rep.seconds_maps},
                   {"subdivision", rep.seconds_subdivision}, {"frames", rep.seconds_frames}, {"total", seconds}};
   if (!args.no_error) {
@@ -97,6 +101,13 @@ void RegisterRemesh(CLI::App& app, int* exit_code) {
   cmd->add_option("--base-vertices", args->remesh.base_vertices, "Target base-mesh vertices (default: 2 V / 4^levels)");
   cmd->add_option("--tracking", args->tracking, "How frames follow the input")
       ->check(CLI::IsMember({"surface", "affine"}))
+      ->capture_default_str();
+  cmd->add_option("--motion-rings", args->remesh.motion.rings, "Affine motion: neighbourhood rings")->capture_default_str();
+  cmd->add_option("--motion-regularization", args->remesh.motion.regularization,
+                  "Affine motion: pull of the linear part towards the identity")
+      ->capture_default_str();
+  cmd->add_option("--maps-frame", args->maps_frame, "Geometry that MAPS simplifies")
+      ->check(CLI::IsMember({"average", "first"}))
       ->capture_default_str();
   cmd->add_option("--threads", args->remesh.threads, "Worker threads (0 = all cores)")->capture_default_str();
   cmd->add_option("--samples-per-triangle", args->samples_per_triangle, "Surface-distance sampling density")->capture_default_str();

@@ -292,6 +292,7 @@ Result<BaseDomain> BuildBaseDomain(uint32_t vertex_count, const std::vector<Tria
   BaseDomain out;
   out.collapses = uint32_t(decimater.decimate_to(std::max<uint32_t>(options.target_vertices, 1)));
   out.components = component_count;
+  out.clamped_points = param.clamped();
 
   // Base vertices and faces in input order.
   std::vector<uint32_t> base_index(vertex_count, UINT32_MAX);

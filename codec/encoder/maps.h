@@ -26,6 +26,7 @@ struct BaseDomain {
   std::vector<double> positions;        // xyz of each base vertex (average frame)
   uint32_t components = 0;
   uint32_t collapses = 0;
+  uint32_t clamped_points = 0;  // relocations that fell outside the new fan and were clamped
 };
 
 struct MapsOptions {

@@ -43,7 +43,9 @@ Result<Remeshed> RemeshAnimation(const Animation& prepared, const RemeshOptions&
   MotionOptions motion_options = options.motion;
   motion_options.threads = options.threads;
   const AffineMotion motion = EstimateAffineMotion(prepared, motion_options);
-  const std::vector<float> average = AverageCompensatedFrame(prepared, motion);
+  const std::vector<float> average = options.maps_on_average_frame
+                                         ? AverageCompensatedFrame(prepared, motion)
+                                         : std::vector<float>(prepared.frame(0), prepared.frame(0) + size_t(prepared.vertex_count) * 3);
   rep.seconds_motion = SecondsSince(start);
 
   start = std::chrono::steady_clock::now();
@@ -58,10 +60,12 @@ Result<Remeshed> RemeshAnimation(const Animation& prepared, const RemeshOptions&
   rep.seconds_maps = SecondsSince(start);
   rep.base_vertices = uint32_t(domain->vertices.size());
   rep.base_triangles = uint32_t(domain->faces.size());
+  rep.clamped_in_maps = domain->clamped_points;
+  rep.collapses = domain->collapses;
 
   start = std::chrono::steady_clock::now();
   Remeshed out;
-  out.mesh = semiregular::Build(*domain, options.levels, prepared.vertex_count, prepared.triangles, &rep.located_outside);
+  out.mesh = semiregular::Build(*domain, options.levels, prepared, average, &rep.located_outside);
   rep.level_vertices = out.mesh.level_vertices;
   rep.seconds_subdivision = SecondsSince(start);
 

@@ -1,6 +1,8 @@
 #include "semiregular.h"
 
-#include <Eigen/Core>
+#include "../metrics/triangle_bvh.h"
+
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <unordered_map>
@@ -123,10 +125,58 @@ Bary Barycentric2D(const std::array<Vec2, 3>& t, const Vec2& p) {
   return {1 - l1 - l2, l1, l2};
 }
 
+// Vertices the parameterization could not place (outside every candidate) go,
+// coarse to fine, to the input-surface point nearest the midpoint of their parents.
+uint32_t PlaceLost(const Animation& input, const std::vector<float>& positions, uint32_t base_count,
+                   const std::vector<std::array<uint32_t, 2>>& parents, std::vector<uint32_t>* lost,
+                   std::vector<uint32_t>* source_triangle, std::vector<std::array<float, 3>>* source_bary) {
+  Animation average = EmptyLike(input);
+  average.vertex_count = input.vertex_count;
+  average.triangles = input.triangles;
+  average.positions = positions;
+  const metrics::TriangleBvh bvh(average, 0);
+  auto position = [&](uint32_t v) {
+    Eigen::Vector3d p(0, 0, 0);
+    const Triangle& t = input.triangles[(*source_triangle)[v]];
+    for (int k = 0; k < 3; ++k)
+      p += double((*source_bary)[v][k]) * Eigen::Vector3d(positions[3 * t[k]], positions[3 * t[k] + 1], positions[3 * t[k] + 2]);
+    return p;
+  };
+  std::sort(lost->begin(), lost->end());
+  std::vector<uint8_t> is_lost(source_triangle->size(), 0);
+  for (uint32_t v : *lost) is_lost[v] = 1;
+  int hint = -1;
+  uint32_t moved = 0;
+  for (uint32_t v = base_count; v < source_triangle->size(); ++v) {
+    const auto& e = parents[v - base_count];
+    const Eigen::Vector3d pa = position(e[0]), pb = position(e[1]), mid = 0.5 * (pa + pb);
+    if (!is_lost[v]) continue;
+    ++moved;
+    Eigen::Vector3d closest;
+    bvh.SquaredDistance(mid, &closest, &hint);
+    if (hint < 0) continue;
+    const Triangle& t = input.triangles[uint32_t(hint)];
+    Eigen::Vector3d a(positions[3 * t[0]], positions[3 * t[0] + 1], positions[3 * t[0] + 2]);
+    Eigen::Vector3d b(positions[3 * t[1]], positions[3 * t[1] + 1], positions[3 * t[1] + 2]);
+    Eigen::Vector3d c(positions[3 * t[2]], positions[3 * t[2] + 1], positions[3 * t[2] + 2]);
+    // Barycentric coordinates of the closest point (least squares on the triangle's plane).
+    Eigen::Matrix<double, 3, 2> basis;
+    basis << b - a, c - a;
+    Eigen::Vector2d uv = basis.colPivHouseholderQr().solve(closest - a);
+    double u = std::clamp(uv[0], 0.0, 1.0), w = std::clamp(uv[1], 0.0, 1.0);
+    if (u + w > 1) u /= (u + w), w = 1 - u;
+    (*source_triangle)[v] = uint32_t(hint);
+    (*source_bary)[v] = {float(1 - u - w), float(u), float(w)};
+  }
+  return moved;
+}
+
 }  // namespace
 
-SemiregularMesh Build(const maps::BaseDomain& domain, uint32_t levels, uint32_t input_vertex_count,
-                      const std::vector<Triangle>& input_triangles, uint32_t* located_outside) {
+SemiregularMesh Build(const maps::BaseDomain& domain, uint32_t levels, const Animation& input,
+                      const std::vector<float>& positions, uint32_t* located_outside) {
+  const uint32_t input_vertex_count = input.vertex_count;
+  const std::vector<Triangle>& input_triangles = input.triangles;
   SemiregularMesh m;
   m.levels = levels;
   m.base_components = domain.components;
@@ -212,43 +262,71 @@ SemiregularMesh Build(const maps::BaseDomain& domain, uint32_t levels, uint32_t 
     for (uint32_t f : touched) triangles_of_face[f].push_back(t);
   }
   BaseLayouts layouts(domain);
-  uint32_t outside = 0;
+  std::vector<uint32_t> lost;
   struct Candidate {
     uint32_t triangle;
     std::array<Vec2, 3> corners;
     int depth;
   };
-  std::vector<Candidate> candidates;
+  std::vector<Candidate> near, wide;
   std::unordered_map<uint32_t, int> depth;
-  for (uint32_t f = 0; f < domain.faces.size(); ++f) {
-    if (vertices_of_face[f].empty()) continue;
-    const auto layout = layouts.Layout(f, &depth);
-    candidates.clear();
-    for (uint32_t t : triangles_of_face[f]) {
+  std::vector<uint32_t> gathered;
+  auto collect = [&](const std::vector<uint32_t>& triangles, const std::unordered_map<uint32_t, Vec2>& layout,
+                     std::vector<Candidate>* out) {
+    out->clear();
+    for (uint32_t t : triangles) {
       Candidate c{t, {}, 0};
       bool ok = true;
       for (int k = 0; k < 3 && ok; ++k)
         ok = layouts.Place(layout, depth, domain.points[input_triangles[t][k]], &c.corners[k], &c.depth);
-      if (ok) candidates.push_back(c);
+      if (ok) out->push_back(c);
     }
     // Where the layout around a vertex overlaps itself, the exactly laid out triangles win.
-    std::stable_sort(candidates.begin(), candidates.end(),
-                     [](const Candidate& a, const Candidate& b) { return a.depth < b.depth; });
+    std::stable_sort(out->begin(), out->end(), [](const Candidate& a, const Candidate& b) { return a.depth < b.depth; });
+  };
+  auto search = [](const std::vector<Candidate>& candidates, const Vec2& q, double* best_score, Bary* best,
+                   uint32_t* best_t) {
+    for (const Candidate& c : candidates) {
+      const Bary l = Barycentric2D(c.corners, q);
+      const double score = std::min({l[0], l[1], l[2]});
+      if (score > *best_score) *best_score = score, *best = l, *best_t = c.triangle;
+      if (score >= -1e-12) return;
+    }
+  };
+  for (uint32_t f = 0; f < domain.faces.size(); ++f) {
+    if (vertices_of_face[f].empty()) continue;
+    const auto layout = layouts.Layout(f, &depth);
+    collect(triangles_of_face[f], layout, &near);
+    bool have_wide = false;
     const Triangle& ft = domain.faces[f];
     for (uint32_t v : vertices_of_face[f]) {
       const Bary& b = vertex_bary[v];
       const Vec2 q = b[0] * layout.at(ft[0]) + b[1] * layout.at(ft[1]) + b[2] * layout.at(ft[2]);
       double best_score = -1e300;
       Bary best{1, 0, 0};
-      uint32_t best_t = candidates.empty() ? 0 : candidates[0].triangle;
-      for (const Candidate& c : candidates) {
-        const Bary l = Barycentric2D(c.corners, q);
-        const double score = std::min({l[0], l[1], l[2]});
-        if (score > best_score) best_score = score, best = l, best_t = c.triangle;
-        if (score >= -1e-12) break;
+      uint32_t best_t = near.empty() ? 0 : near[0].triangle;
+      search(near, q, &best_score, &best, &best_t);
+      if (best_score < -1e-9) {
+        // Not covered by the triangles touching the face: try those of the faces around its corners,
+        // taking one only if it contains the point.
+        if (!have_wide) {
+          gathered.clear();
+          for (uint32_t corner : ft)
+            for (uint32_t g : faces_of_vertex[corner])
+              gathered.insert(gathered.end(), triangles_of_face[g].begin(), triangles_of_face[g].end());
+          std::sort(gathered.begin(), gathered.end());
+          gathered.erase(std::unique(gathered.begin(), gathered.end()), gathered.end());
+          collect(gathered, layout, &wide);
+          have_wide = true;
+        }
+        double wide_score = -1e300;
+        Bary wide_best;
+        uint32_t wide_t = 0;
+        search(wide, q, &wide_score, &wide_best, &wide_t);
+        if (wide_score >= -1e-9) best_score = wide_score, best = wide_best, best_t = wide_t;
       }
       if (best_score < -1e-9) {
-        ++outside;
+        lost.push_back(v);
         double sum = 0;
         for (double& x : best) sum += (x = std::max(x, 0.0));
         for (double& x : best) x = sum > 0 ? x / sum : 1.0 / 3;
@@ -257,7 +335,8 @@ SemiregularMesh Build(const maps::BaseDomain& domain, uint32_t levels, uint32_t 
       m.source_bary[v] = {float(best[0]), float(best[1]), float(best[2])};
     }
   }
-  if (located_outside) *located_outside = outside;
+  const uint32_t moved = PlaceLost(input, positions, base_count, m.parent_edge, &lost, &m.source_triangle, &m.source_bary);
+  if (located_outside) *located_outside = moved;
 
   // Inverse map: the finest faces of each base face form a regular grid of
   // n = 2^levels steps; an input vertex's barycentric coordinates pick its cell.

@@ -7,11 +7,11 @@
 
 namespace meshwave::semiregular {
 
-// Builds the hierarchy with `levels` subdivisions. `positions` (xyz per input
-// vertex) lays out the base triangles for point location; `located_outside`
-// counts semiregular vertices that fell outside every candidate triangle and
-// were clamped to the nearest.
-SemiregularMesh Build(const maps::BaseDomain& domain, uint32_t levels, uint32_t input_vertex_count,
-                      const std::vector<Triangle>& input_triangles, uint32_t* located_outside);
+// Builds the hierarchy with `levels` subdivisions. `located_outside` counts
+// semiregular vertices that fell outside every candidate triangle.
+// `positions` (xyz per input vertex, the average frame) place vertices that the
+// parameterization cannot: they go to the surface point nearest their parents' midpoint.
+SemiregularMesh Build(const maps::BaseDomain& domain, uint32_t levels, const Animation& input,
+                      const std::vector<float>& positions, uint32_t* located_outside);
 
 }  // namespace meshwave::semiregular

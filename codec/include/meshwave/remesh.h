@@ -44,6 +44,8 @@ struct RemeshOptions {
   uint32_t levels = 3;               // 1-to-4 subdivision levels above the base mesh
   uint32_t base_vertices = 0;        // target base size; 0 = original vertices / 4^levels * 2
   Tracking tracking = Tracking::kSurface;
+  // MAPS runs on the motion-compensated average frame (the paper's choice), or on frame 0.
+  bool maps_on_average_frame = true;
   MotionOptions motion;
   double max_normal_flip_degrees = 60;  // per collapse
   double min_aspect_ratio = 0.05;       // per new triangle (shortest height / longest edge)
@@ -73,7 +75,11 @@ struct SemiregularMesh {
 struct RemeshReport {
   uint32_t base_vertices = 0, base_triangles = 0;
   std::vector<uint32_t> level_vertices;
-  uint32_t located_outside = 0;  // semiregular vertices clamped to the nearest input triangle
+  // Semiregular vertices outside every candidate triangle of the parameterization:
+  // snapped to the input surface point nearest their parents' midpoint.
+  uint32_t located_outside = 0;
+  uint32_t clamped_in_maps = 0;  // parameterization points clamped during the collapses
+  uint32_t collapses = 0;
   double seconds_motion = 0, seconds_maps = 0, seconds_subdivision = 0, seconds_frames = 0;
 };
 
