@@ -90,6 +90,22 @@ TEST_F(Cli, EvalComparesChosenFrames) {
   EXPECT_EQ(Meshwave("eval --ref-frame 0 --test-frame 99 " + t + " " + t).exit_code, 2);
 }
 
+TEST_F(Cli, RemeshWritesTheSemiregularAnimationAndReportsIt) {
+  CliRun r = Meshwave("remesh --json --levels 2 " + dir_.path("torus.pc2") + " " + dir_.path("sr.pc2"));
+  ASSERT_EQ(r.exit_code, 0);
+  nlohmann::json j = nlohmann::json::parse(r.out);
+  for (const char* key : {"base_vertices", "base_triangles", "level_vertices", "seconds", "rms_percent_diag",
+                          "hausdorff_percent_diag", "kg_percent"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  ASSERT_EQ(j["level_vertices"].size(), 3u);
+  EXPECT_LT(j["rms_percent_diag"].get<double>(), 0.5);
+  Result<Animation> sr = ReadAnimation(dir_.path("sr.pc2"));
+  ASSERT_TRUE(sr.ok()) << sr.status().ToString();
+  EXPECT_EQ(sr->vertex_count, j["level_vertices"][2].get<uint32_t>());
+  EXPECT_EQ(sr->frame_count(), 8u);
+  EXPECT_EQ(Meshwave("remesh " + dir_.path("torus.pc2") + " --tracking sideways").exit_code, 2);
+}
+
 TEST_F(Cli, ConvertRoundTripsExactly) {
   ASSERT_EQ(Meshwave("convert " + dir_.path("torus.pc2") + " " + dir_.path("ply/") + " --format ply").exit_code, 0);
   ASSERT_EQ(Meshwave("convert " + dir_.path("ply") + " " + dir_.path("back.mdd")).exit_code, 0);

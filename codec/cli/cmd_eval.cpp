@@ -89,6 +89,7 @@ void RegisterEval(CLI::App& app, int* exit_code) {
   cmd->add_option("--samples-per-triangle", args->metrics.sampling.samples_per_triangle,
                   "Area-uniform surface samples per triangle, on average, besides the vertices")
       ->capture_default_str();
+  cmd->add_option("--frame-step", args->metrics.frame_step, "Surface distance on every k-th frame only")->capture_default_str();
   cmd->add_option("--threads", args->metrics.threads, "Worker threads (0 = all cores)")->capture_default_str();
   cmd->add_option("--sted-rings", args->metrics.sted.neighbourhood_rings, "STED spatial neighbourhood in rings")->capture_default_str();
   cmd->add_option("--ref-frame", args->ref_frame, "Compare only this frame of the reference (with --test-frame)");

@@ -17,6 +17,7 @@ struct RemeshArgs {
   ReadOptions read;
   RemeshOptions remesh;
   double samples_per_triangle = 1.0;
+  size_t frame_step = 1;
   bool json = false, no_error = false;
 };
 
@@ -58,6 +59,7 @@ int RunRemesh(RemeshArgs& args) {
     // after resampling the semiregular animation on the input's own vertices.
     AnimationErrorOptions eo;
     eo.sampling.samples_per_triangle = args.samples_per_triangle;
+    eo.frame_step = args.frame_step;
     ProgressBar bar("measuring");
     eo.progress = bar.callback();
     Result<AnimationError> surface = CompareAnimations(*input, r->animation, eo);
@@ -98,7 +100,7 @@ void RegisterRemesh(CLI::App& app, int* exit_code) {
   cmd->add_option("input", args->input, "Input animation")->required();
   cmd->add_option("output", args->output, "Semiregular animation to write (.pc2/.mdd or a directory); optional");
   cmd->add_option("--levels", args->remesh.levels, "Subdivision levels")->check(CLI::Range(0u, 8u))->capture_default_str();
-  cmd->add_option("--base-vertices", args->remesh.base_vertices, "Target base-mesh vertices (default: 2 V / 4^levels)");
+  cmd->add_option("--base-vertices", args->remesh.base_vertices, "Target base-mesh vertices (default: max(input vertices / 8, 128))");
   cmd->add_option("--tracking", args->tracking, "How frames follow the input")
       ->check(CLI::IsMember({"surface", "affine"}))
       ->capture_default_str();
@@ -111,6 +113,7 @@ void RegisterRemesh(CLI::App& app, int* exit_code) {
       ->capture_default_str();
   cmd->add_option("--threads", args->remesh.threads, "Worker threads (0 = all cores)")->capture_default_str();
   cmd->add_option("--samples-per-triangle", args->samples_per_triangle, "Surface-distance sampling density")->capture_default_str();
+  cmd->add_option("--frame-step", args->frame_step, "Surface distance on every k-th frame only")->capture_default_str();
   cmd->add_flag("--no-error", args->no_error, "Skip measuring the remeshing error");
   cmd->add_flag("--json", args->json, "Print one JSON object");
   AddReadOptions(cmd, &args->read);

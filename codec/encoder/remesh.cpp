@@ -50,9 +50,13 @@ Result<Remeshed> RemeshAnimation(const Animation& prepared, const RemeshOptions&
 
   start = std::chrono::steady_clock::now();
   maps::MapsOptions maps_options;
-  const double grow = std::pow(4.0, double(options.levels));
-  maps_options.target_vertices =
-      options.base_vertices ? options.base_vertices : uint32_t(std::max(4.0, 2.0 * prepared.vertex_count / grow));
+  // Default base: an eighth of the input; with 3 levels the finest mesh has
+  // about 8 times the input's vertices (measured: bench/RESULTS-remesh.md).
+  // Small meshes keep at least 128 base vertices: low-poly models have no flat
+  // regions to spare (dolphin-md2: RMS 0.73 % with 64, 0.08 % with 128).
+  maps_options.target_vertices = options.base_vertices
+                                     ? options.base_vertices
+                                     : std::max(prepared.vertex_count / 8, std::min(prepared.vertex_count, 128u));
   maps_options.max_normal_flip_degrees = options.max_normal_flip_degrees;
   maps_options.min_aspect_ratio = options.min_aspect_ratio;
   Result<maps::BaseDomain> domain = maps::BuildBaseDomain(prepared.vertex_count, prepared.triangles, average, maps_options);

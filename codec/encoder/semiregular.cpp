@@ -325,12 +325,11 @@ SemiregularMesh Build(const maps::BaseDomain& domain, uint32_t levels, const Ani
         search(wide, q, &wide_score, &wide_best, &wide_t);
         if (wide_score >= -1e-9) best_score = wide_score, best = wide_best, best_t = wide_t;
       }
-      if (best_score < -1e-9) {
-        lost.push_back(v);
-        double sum = 0;
-        for (double& x : best) sum += (x = std::max(x, 0.0));
-        for (double& x : best) x = sum > 0 ? x / sum : 1.0 / 3;
-      }
+      if (best_score < -1e-9) lost.push_back(v);
+      // Stored coordinates are exact barycentrics: round-off below zero is clamped.
+      double sum = 0;
+      for (double& x : best) sum += (x = std::max(x, 0.0));
+      for (double& x : best) x = sum > 0 ? x / sum : 1.0 / 3;
       m.source_triangle[v] = best_t;
       m.source_bary[v] = {float(best[0]), float(best[1]), float(best[2])};
     }
@@ -369,7 +368,7 @@ SemiregularMesh Build(const maps::BaseDomain& domain, uint32_t levels, const Ani
       if (i > 0) --i, fu += 1;
       else --j, fw += 1;
     }
-    const bool up = fu + fw <= 1;
+    const bool up = fu + fw <= 1 || i + j + 1 >= int64_t(n);  // no inverted cell touches the far edge
     auto it = cells.find(cell_key(p.face, i, j, up ? 0 : 1));
     if (it == cells.end()) continue;
     // Barycentric coordinates on the cell's grid corners, then in the face's corner order.
@@ -377,6 +376,7 @@ SemiregularMesh Build(const maps::BaseDomain& domain, uint32_t levels, const Ani
     Bary w3;
     if (up) corner = {{{i, j}, {i + 1, j}, {i, j + 1}}}, w3 = {1 - fu - fw, fu, fw};
     else corner = {{{i + 1, j + 1}, {i, j + 1}, {i + 1, j}}}, w3 = {fu + fw - 1, 1 - fu, 1 - fw};
+    for (double& x : w3) x = std::max(x, 0.0);  // round-off on the cell's border
     const DomainFace& f = faces[it->second];
     std::array<float, 3> out{0, 0, 0};
     for (int k = 0; k < 3; ++k)

@@ -166,20 +166,22 @@ Result<AnimationError> CompareAnimations(const Animation& ref, const Animation& 
   }
   if (!options.surface_distance) return out;
 
-  out.per_frame.resize(out.frames);
+  const size_t step = std::max<size_t>(options.frame_step, 1);
+  const size_t measured = (out.frames + step - 1) / step;
+  out.per_frame.resize(measured);
   const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
-  const unsigned threads = std::min<unsigned>(options.threads > 0 ? unsigned(options.threads) : hw, unsigned(out.frames));
+  const unsigned threads = std::min<unsigned>(options.threads > 0 ? unsigned(options.threads) : hw, unsigned(measured));
   std::atomic<size_t> next{0}, done{0};
   std::atomic<bool> cancelled{false};
   std::mutex progress_mutex;
   auto worker = [&]() {
-    for (size_t f; !cancelled && (f = next++) < out.frames;) {
-      SurfaceDistance d = FrameSurfaceDistance(ref, f, test, f, options.sampling);
-      out.per_frame[f] = {100.0 * d.rms() / out.diagonal, 100.0 * d.max() / out.diagonal};
+    for (size_t i; !cancelled && (i = next++) < measured;) {
+      SurfaceDistance d = FrameSurfaceDistance(ref, i * step, test, i * step, options.sampling);
+      out.per_frame[i] = {100.0 * d.rms() / out.diagonal, 100.0 * d.max() / out.diagonal};
       size_t finished = ++done;
       if (options.progress) {
         std::lock_guard<std::mutex> lock(progress_mutex);
-        if (!options.progress(double(finished) / double(out.frames))) cancelled = true;
+        if (!options.progress(double(finished) / double(measured))) cancelled = true;
       }
     }
   };
@@ -193,7 +195,7 @@ Result<AnimationError> CompareAnimations(const Animation& ref, const Animation& 
     sum2 += e.rms_percent_diag * e.rms_percent_diag;
     hausdorff = std::max(hausdorff, e.hausdorff_percent_diag);
   }
-  out.rms_percent_diag = std::sqrt(sum2 / double(out.frames));
+  out.rms_percent_diag = std::sqrt(sum2 / double(measured));
   out.hausdorff_percent_diag = hausdorff;
   return out;
 }

@@ -59,6 +59,7 @@ struct AnimationErrorOptions {
   SurfaceSamplingOptions sampling;
   StedOptions sted;
   bool surface_distance = true;
+  size_t frame_step = 1;  // surface distance on frames 0, step, 2 step, ... (KG and STED use every frame)
   int threads = 0;  // 0 = hardware concurrency
   ProgressCallback progress;
 };
@@ -71,7 +72,7 @@ struct FrameError {
 struct AnimationError {
   size_t frames = 0;
   double diagonal = 0;  // of the reference's frame 0
-  std::vector<FrameError> per_frame;
+  std::vector<FrameError> per_frame;  // frames 0, frame_step, 2 frame_step, ...
   std::optional<double> rms_percent_diag;        // RMS over frames of the per-frame RMS
   std::optional<double> hausdorff_percent_diag;  // max over frames
   std::optional<double> kg_percent;              // same vertex count only

@@ -42,7 +42,7 @@ enum class Tracking { kSurface = 0, kAffine = 1 };
 
 struct RemeshOptions {
   uint32_t levels = 3;               // 1-to-4 subdivision levels above the base mesh
-  uint32_t base_vertices = 0;        // target base size; 0 = original vertices / 4^levels * 2
+  uint32_t base_vertices = 0;        // target base size; 0 = max(input vertices / 8, 128)
   Tracking tracking = Tracking::kSurface;
   // MAPS runs on the motion-compensated average frame (the paper's choice), or on frame 0.
   bool maps_on_average_frame = true;

@@ -1,0 +1,192 @@
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <set>
+
+#include "meshwave/io.h"
+#include "meshwave/metrics.h"
+#include "meshwave/prepare.h"
+#include "meshwave/procedural.h"
+#include "meshwave/remesh.h"
+#include "meshwave/topology.h"
+#include "test_support.h"
+
+namespace meshwave {
+namespace {
+
+// Checks the semiregular structure: counts per level, parent edges, valid barycentric maps.
+void ExpectWellFormed(const SemiregularMesh& m, const Animation& input) {
+  ASSERT_EQ(m.level_vertices.size(), m.levels + 1);
+  ASSERT_EQ(m.level_triangles.size(), m.levels + 1);
+  for (uint32_t j = 0; j < m.levels; ++j) {
+    const TopologyStats s = ComputeTopology(m.level_vertices[j], m.level_triangles[j]);
+    EXPECT_EQ(m.level_vertices[j + 1], m.level_vertices[j] + s.edges) << "level " << j;
+    EXPECT_EQ(m.level_triangles[j + 1].size(), 4 * m.level_triangles[j].size()) << "level " << j;
+    // Every new vertex of level j + 1 splits an edge of level j.
+    std::set<std::pair<uint32_t, uint32_t>> edges;
+    for (const Triangle& t : m.level_triangles[j])
+      for (int k = 0; k < 3; ++k) edges.insert(std::minmax(t[k], t[(k + 1) % 3]));
+    for (uint32_t v = m.level_vertices[j]; v < m.level_vertices[j + 1]; ++v) {
+      const auto& e = m.parent_edge[v - m.level_vertices[0]];
+      EXPECT_TRUE(edges.count(std::minmax(e[0], e[1]))) << "vertex " << v;
+    }
+  }
+  ASSERT_EQ(m.source_triangle.size(), m.vertex_count());
+  for (uint32_t v = 0; v < m.vertex_count(); ++v) {
+    ASSERT_LT(m.source_triangle[v], input.triangles.size());
+    const auto& b = m.source_bary[v];
+    EXPECT_GE(std::min({b[0], b[1], b[2]}), 0.0f);
+    EXPECT_NEAR(b[0] + b[1] + b[2], 1.0f, 1e-5f);
+  }
+  ASSERT_EQ(m.original_face.size(), input.vertex_count);
+  for (uint32_t v = 0; v < input.vertex_count; ++v) {
+    ASSERT_LT(m.original_face[v], m.finest().size()) << "input vertex " << v << " not located";
+    const auto& b = m.original_bary[v];
+    EXPECT_GE(std::min({b[0], b[1], b[2]}), -1e-6f);
+    EXPECT_NEAR(b[0] + b[1] + b[2], 1.0f, 1e-5f);
+  }
+}
+
+void ExpectSameTopology(const SemiregularMesh& m, const Animation& input) {
+  const TopologyStats a = ComputeTopology(input.vertex_count, input.triangles);
+  const TopologyStats b = ComputeTopology(m.vertex_count(), m.finest());
+  EXPECT_EQ(b.components, a.components);
+  EXPECT_EQ(b.boundary_loops, a.boundary_loops);
+  EXPECT_EQ(b.genus, a.genus);
+  EXPECT_EQ(b.non_manifold_edges, 0u);
+  EXPECT_EQ(b.non_manifold_vertices, 0u);
+}
+
+TEST(AffineMotion, RecoversARigidMotionAndTheAverageIsFrameZero) {
+  Animation a = MakeWavingTorus(24, 12, 1);
+  const Eigen::Matrix3d r = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  const Eigen::Vector3d shift(0.3, -1.0, 2.0);
+  a.positions.resize(a.positions.size() * 2);
+  for (uint32_t v = 0; v < a.vertex_count; ++v) {
+    Eigen::Vector3d p(a.vertex(0, v)[0], a.vertex(0, v)[1], a.vertex(0, v)[2]);
+    Eigen::Vector3d q = r * p + shift;
+    for (int k = 0; k < 3; ++k) a.frame(1)[3 * v + k] = float(q[k]);
+  }
+  MotionOptions options;
+  options.regularization = 0;
+  const AffineMotion m = EstimateAffineMotion(a, options);
+  for (uint32_t v = 0; v < a.vertex_count; v += 37)
+    for (int row = 0; row < 3; ++row) {
+      for (int col = 0; col < 3; ++col) EXPECT_NEAR(m.at(1, v)[4 * row + col], r(row, col), 1e-4);
+      EXPECT_NEAR(m.at(1, v)[4 * row + 3], shift[row], 1e-4);
+    }
+  const std::vector<float> average = AverageCompensatedFrame(a, m);
+  for (size_t i = 0; i < average.size(); ++i) EXPECT_NEAR(average[i], a.positions[i], 1e-4);
+}
+
+TEST(Remesh, WithoutSimplificationReproducesTheInputExactly) {
+  Animation a = MakeWavingTorus(16, 8, 4);
+  RemeshOptions options;
+  options.levels = 0;
+  options.base_vertices = a.vertex_count;
+  Result<Remeshed> r = RemeshAnimation(a, options);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_EQ(r->mesh.vertex_count(), a.vertex_count);
+  Result<double> kg = KarniGotsmanError(a, ResampleOnInput(r->mesh, r->animation, a));
+  ASSERT_TRUE(kg.ok());
+  EXPECT_LT(*kg, 1e-4);
+}
+
+TEST(Remesh, TorusKeepsItsTopologyThroughTheLevels) {
+  Animation a = MakeWavingTorus(48, 16, 3);
+  RemeshOptions options;
+  options.levels = 3;
+  Result<Remeshed> r = RemeshAnimation(a, options);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  ExpectWellFormed(r->mesh, a);
+  ExpectSameTopology(r->mesh, a);
+  EXPECT_GE(r->mesh.level_vertices[0], 7u);  // a torus needs at least 7 vertices
+  EXPECT_LT(r->mesh.level_vertices[0], a.vertex_count / 4);
+}
+
+TEST(Remesh, DiscAndTwoComponents) {
+  // A grid (one boundary loop) and a sphere, far apart, in one animation.
+  Animation grid = MakeGrid(20, 20, 1, 1, 0, 2), sphere = MakeSphere(12, 24, 0.3, 2);
+  Animation both = grid;
+  both.vertex_count = grid.vertex_count + sphere.vertex_count;
+  for (const Triangle& t : sphere.triangles)
+    both.triangles.push_back({t[0] + grid.vertex_count, t[1] + grid.vertex_count, t[2] + grid.vertex_count});
+  both.positions.clear();
+  for (size_t f = 0; f < 2; ++f) {
+    both.positions.insert(both.positions.end(), grid.frame(f), grid.frame(f) + grid.vertex_count * 3);
+    for (uint32_t v = 0; v < sphere.vertex_count; ++v)
+      for (int k = 0; k < 3; ++k) both.positions.push_back(sphere.vertex(f, v)[k] + (k == 0 ? 3.0f : 0.0f));
+  }
+  RemeshOptions options;
+  options.levels = 2;
+  RemeshReport report;
+  Result<Remeshed> r = RemeshAnimation(both, options, &report);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_EQ(r->mesh.base_components, 2u);
+  ExpectWellFormed(r->mesh, both);
+  ExpectSameTopology(r->mesh, both);
+}
+
+struct SharedRemeshCase {
+  const char* path;
+  double max_rms_percent, max_kg_percent;  // measured with the defaults, with margin
+};
+void PrintTo(const SharedRemeshCase& c, std::ostream* os) { *os << c.path; }
+
+class SharedRemesh : public ::testing::TestWithParam<SharedRemeshCase> {};
+
+TEST_P(SharedRemesh, DefaultRemeshIsWellFormedAndWithinBounds) {
+  MESHWAVE_REQUIRE_DATA();
+  const SharedRemeshCase& c = GetParam();
+  Result<Animation> input = ReadAnimation(test::DataPath(c.path));
+  ASSERT_TRUE(input.ok()) << input.status().ToString();
+  Result<Animation> prepared = PrepareAnimation(*input);
+  ASSERT_TRUE(prepared.ok()) << prepared.status().ToString();
+  Result<Remeshed> r = RemeshAnimation(*prepared);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  ExpectWellFormed(r->mesh, *prepared);
+  ExpectSameTopology(r->mesh, *prepared);
+  AnimationErrorOptions eo;
+  eo.sampling.samples_per_triangle = 1;
+  eo.frame_step = 8;
+  Result<AnimationError> surface = CompareAnimations(*input, r->animation, eo);
+  ASSERT_TRUE(surface.ok());
+  EXPECT_LT(*surface->rms_percent_diag, c.max_rms_percent);
+  Result<double> kg = KarniGotsmanError(*input, Unweld(ResampleOnInput(r->mesh, r->animation, *prepared)));
+  ASSERT_TRUE(kg.ok());
+  EXPECT_LT(*kg, c.max_kg_percent);
+}
+
+INSTANTIATE_TEST_SUITE_P(Data, SharedRemesh,
+                         ::testing::Values(SharedRemeshCase{"horse-gallop.pc2", 0.025, 0.4},
+                                           SharedRemeshCase{"samba.pc2", 0.015, 0.15},
+                                           SharedRemeshCase{"objseq/dolphin-md2", 0.15, 1.5}),
+                         [](const auto& param_info) {
+                           std::string n = param_info.param.path;
+                           for (char& ch : n)
+                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+                           return n;
+                         });
+
+TEST(SharedRemeshTracking, SurfaceTrackingBeatsAffineOnHorse) {
+  MESHWAVE_REQUIRE_DATA();
+  Result<Animation> input = ReadAnimation(test::DataPath("horse-gallop.pc2"));
+  ASSERT_TRUE(input.ok());
+  RemeshOptions options;
+  options.levels = 3;
+  auto rms = [&](Tracking tracking) {
+    options.tracking = tracking;
+    Result<Remeshed> r = RemeshAnimation(*input, options);
+    EXPECT_TRUE(r.ok());
+    AnimationErrorOptions eo;
+    eo.sampling.samples_per_triangle = 1;
+    eo.frame_step = 8;
+    return *CompareAnimations(*input, r->animation, eo)->rms_percent_diag;
+  };
+  const double surface = rms(Tracking::kSurface), affine = rms(Tracking::kAffine);
+  EXPECT_LT(surface, affine);
+}
+
+}  // namespace
+}  // namespace meshwave
