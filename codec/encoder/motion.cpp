@@ -99,6 +99,20 @@ AffineMotion EstimateAffineMotion(const Animation& a, const MotionOptions& optio
 }
 
 std::vector<float> AverageCompensatedFrame(const Animation& a, const AffineMotion& motion) {
+  // A vertex may not move farther back than the reach of its 1-ring: the fit of
+  // a flat neighbourhood leaves the normal direction nearly free, and a plain
+  // inverse would throw such vertices far away (measured on horse-gallop: 279 %
+  // of the diagonal).
+  std::vector<double> reach(a.vertex_count, 0.0);
+  for (const Triangle& t : a.triangles)
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t u = t[k], w = t[(k + 1) % 3];
+      double d2 = 0;
+      for (int c = 0; c < 3; ++c) d2 += (double(a.vertex(0, u)[c]) - a.vertex(0, w)[c]) * (double(a.vertex(0, u)[c]) - a.vertex(0, w)[c]);
+      reach[u] = std::max(reach[u], std::sqrt(d2));
+      reach[w] = std::max(reach[w], std::sqrt(d2));
+    }
+  constexpr double kMinSingularRatio = 0.25;  // singular values below this share of the largest are raised to it
   std::vector<double> sum(size_t(a.vertex_count) * 3, 0.0);
   for (size_t t = 0; t < a.frame_count(); ++t)
     for (uint32_t v = 0; v < a.vertex_count; ++v) {
@@ -109,11 +123,17 @@ std::vector<float> AverageCompensatedFrame(const Animation& a, const AffineMotio
         for (int k = 0; k < 3; ++k) linear(r, k) = m[4 * r + k];
         shift[r] = m[4 * r + 3];
       }
-      Eigen::Vector3d p(a.vertex(t, v)[0], a.vertex(t, v)[1], a.vertex(t, v)[2]);
-      Eigen::FullPivLU<Eigen::Matrix3d> lu(linear);
-      // A degenerate fit (flat, collapsed neighbourhood) falls back to frame 0's position.
-      Eigen::Vector3d back = lu.isInvertible() ? Eigen::Vector3d(lu.solve(p - shift))
-                                               : Eigen::Vector3d(a.vertex(0, v)[0], a.vertex(0, v)[1], a.vertex(0, v)[2]);
+      const Eigen::Vector3d p(a.vertex(t, v)[0], a.vertex(t, v)[1], a.vertex(t, v)[2]);
+      const Eigen::Vector3d rest(a.vertex(0, v)[0], a.vertex(0, v)[1], a.vertex(0, v)[2]);
+      Eigen::JacobiSVD<Eigen::Matrix3d> svd(linear, Eigen::ComputeFullU | Eigen::ComputeFullV);
+      Eigen::Vector3d sigma = svd.singularValues();
+      Eigen::Vector3d back = rest;
+      if (sigma[0] > 0) {
+        for (int k = 0; k < 3; ++k) sigma[k] = 1.0 / std::max(sigma[k], kMinSingularRatio * sigma[0]);
+        back = svd.matrixV() * sigma.asDiagonal() * svd.matrixU().transpose() * (p - shift);
+        const double off = (back - rest).norm();
+        if (off > reach[v] && off > 0) back = rest + (back - rest) * (reach[v] / off);
+      }
       for (int k = 0; k < 3; ++k) sum[3 * v + k] += back[k];
     }
   std::vector<float> out(sum.size());
