@@ -125,7 +125,7 @@ class Parameterization {
           if (best.corners[size_t(k)] == ci.v1.idx()) best.bary[size_t(k)] = 1;
       }
       if (best_score < 0) {
-        ++clamped_;
+        if (best_score < -1e-6) ++clamped_;  // below that it is round-off on an edge
         double sum = 0;
         for (double& b : best.bary) sum += (b = std::max(b, 0.0));
         for (double& b : best.bary) b = sum > 0 ? b / sum : 1.0 / 3;

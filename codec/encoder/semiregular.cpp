@@ -117,6 +117,9 @@ class BaseLayouts {
   std::unordered_map<uint64_t, std::vector<uint32_t>> edge_faces_;
 };
 
+// Barycentric score (smallest coordinate) below which a vertex counts as not located.
+constexpr double kLostScore = -0.01;
+
 Bary Barycentric2D(const std::array<Vec2, 3>& t, const Vec2& p) {
   const Vec2 e1 = t[1] - t[0], e2 = t[2] - t[0], q = p - t[0];
   const double det = e1.x() * e2.y() - e2.x() * e1.y();
@@ -325,7 +328,9 @@ SemiregularMesh Build(const maps::BaseDomain& domain, uint32_t levels, const Ani
         search(wide, q, &wide_score, &wide_best, &wide_t);
         if (wide_score >= -1e-9) best_score = wide_score, best = wide_best, best_t = wide_t;
       }
-      if (best_score < -1e-9) lost.push_back(v);
+      // Just outside the nearest candidate (round-off on a boundary or base edge):
+      // clamp onto it. Clearly outside every candidate: placed from its parents below.
+      if (best_score < kLostScore) lost.push_back(v);
       // Stored coordinates are exact barycentrics: round-off below zero is clamped.
       double sum = 0;
       for (double& x : best) sum += (x = std::max(x, 0.0));
