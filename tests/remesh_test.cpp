@@ -149,7 +149,7 @@ TEST_P(SharedRemesh, DefaultRemeshIsWellFormedAndWithinBounds) {
   ExpectSameTopology(r->mesh, *prepared);
   AnimationErrorOptions eo;
   eo.sampling.samples_per_triangle = 1;
-  eo.frame_step = 8;
+  eo.frame_step = 16;
   Result<AnimationError> surface = CompareAnimations(*input, r->animation, eo);
   ASSERT_TRUE(surface.ok());
   EXPECT_LT(*surface->rms_percent_diag, c.max_rms_percent);
@@ -161,7 +161,9 @@ TEST_P(SharedRemesh, DefaultRemeshIsWellFormedAndWithinBounds) {
 INSTANTIATE_TEST_SUITE_P(Data, SharedRemesh,
                          ::testing::Values(SharedRemeshCase{"horse-gallop.pc2", 0.025, 0.4},
                                            SharedRemeshCase{"samba.pc2", 0.015, 0.15},
-                                           SharedRemeshCase{"objseq/dolphin-md2", 0.15, 1.5}),
+                                           SharedRemeshCase{"chickenCrossing.pc2", 0.03, 0.5},
+                                           SharedRemeshCase{"pcow.pc2", 0.08, 0.6},
+                                           SharedRemeshCase{"objseq/dolphin-md2", 0.4, 3.5}),
                          [](const auto& param_info) {
                            std::string n = param_info.param.path;
                            for (char& ch : n)

@@ -24,7 +24,8 @@ struct MapsTraits : public OpenMesh::DefaultTraits {
 using Mesh = OpenMesh::TriMesh_ArrayKernelT<MapsTraits>;
 using CollapseInfo = OpenMesh::Decimater::CollapseInfoT<Mesh>;
 constexpr double kPi = 3.14159265358979323846;
-constexpr uint32_t kKeepWholeVertices = 64;  // components this small are their own base mesh
+// Each component keeps at least this many base vertices (all of them when smaller).
+constexpr uint32_t kMinComponentBase = 128;
 
 // A point of the parameterization: barycentric coordinates on the corners
 // (current mesh vertices) of the face it lies in.
@@ -270,9 +271,9 @@ Result<BaseDomain> BuildBaseDomain(uint32_t vertex_count, const std::vector<Tria
     comp_tris[tri_comp[t]].push_back(triangles[t]);
   }
   std::vector<uint32_t> minimum(component_count + 1, UINT32_MAX);  // last slot: isolated vertices
-  // Every component keeps at least its share of the target (QSlim alone would
-  // crush small parts first: chickenCrossing's 28-vertex claws became
-  // tetrahedra, 11 % of the diagonal off), and small components stay whole.
+  // Every component keeps at least its share of the target and kMinComponentBase
+  // vertices: QSlim alone crushes small parts first (chickenCrossing's 28-vertex
+  // claws became tetrahedra, 11 % of the diagonal off).
   std::vector<uint32_t> component_size(component_count, 0);
   for (uint32_t v = 0; v < vertex_count; ++v)
     if (vertex_comp[v] < component_count) ++component_size[vertex_comp[v]];
@@ -280,8 +281,8 @@ Result<BaseDomain> BuildBaseDomain(uint32_t vertex_count, const std::vector<Tria
   for (uint32_t c = 0; c < component_count; ++c) {
     TopologyStats s = ComputeTopology(vertex_count, comp_tris[c]);
     const uint32_t by_share = uint32_t(std::ceil(share * component_size[c]));
-    minimum[c] = component_size[c] <= kKeepWholeVertices ? component_size[c]
-                                                         : std::max(MinimumVertices(s.genus, s.boundary_loops), by_share);
+    minimum[c] = std::max({MinimumVertices(s.genus, s.boundary_loops), by_share,
+                           std::min(component_size[c], kMinComponentBase)});
   }
 
   Parameterization param(mesh, vertex_comp, minimum);
