@@ -56,12 +56,7 @@ INSTANTIATE_TEST_SUITE_P(
                       SequenceCase{"chickenCrossing.pc2", 3030, 5664, 400, 41, 31},
                       SequenceCase{"pcow.pc2", 2904, 5804, 204, 1, 0},
                       SequenceCase{"objseq/dolphin-md2", 324, 500, 59, 4, 8}),
-    [](const auto& param_info) {
-      std::string n = param_info.param.path;
-      for (char& ch : n)
-        if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-      return n;
-    });
+    [](const auto& param_info) { return test::ParamName(param_info.param.path); });
 
 TEST(SharedData, NonManifoldHorseIsReportedRepairedOrRejected) {
   MESHWAVE_REQUIRE_DATA();

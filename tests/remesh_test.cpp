@@ -164,12 +164,7 @@ INSTANTIATE_TEST_SUITE_P(Data, SharedRemesh,
                                            SharedRemeshCase{"chickenCrossing.pc2", 0.03, 0.5},
                                            SharedRemeshCase{"pcow.pc2", 0.08, 0.6},
                                            SharedRemeshCase{"objseq/dolphin-md2", 0.4, 3.5}),
-                         [](const auto& param_info) {
-                           std::string n = param_info.param.path;
-                           for (char& ch : n)
-                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-                           return n;
-                         });
+                         [](const auto& param_info) { return test::ParamName(param_info.param.path); });
 
 TEST(SharedRemeshTracking, SurfaceTrackingBeatsAffineOnHorse) {
   MESHWAVE_REQUIRE_DATA();

@@ -1,6 +1,7 @@
 #include "test_support.h"
 
 #include <atomic>
+#include <cctype>
 #include <cstring>
 #include <fstream>
 #include <random>
@@ -39,6 +40,13 @@ bool HaveData() { return std::filesystem::exists(DataPath("README.md")); }
                                              << b.positions[i];
   }
   return ::testing::AssertionSuccess();
+}
+
+std::string ParamName(const std::string& path) {
+  std::string n = path;
+  for (char& ch : n)
+    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+  return n;
 }
 
 void WriteText(const std::string& path, const std::string& bytes) {

@@ -28,6 +28,9 @@ bool HaveData();
 // Exact equality of connectivity and float32 positions (bit for bit).
 ::testing::AssertionResult SameAnimation(const Animation& a, const Animation& b);
 
+// A test-name-safe version of a data path ("objseq/dolphin-md2" -> "objseq_dolphin_md2").
+std::string ParamName(const std::string& path);
+
 // Writes bytes to a file.
 void WriteText(const std::string& path, const std::string& bytes);
 

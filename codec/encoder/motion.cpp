@@ -1,9 +1,8 @@
 // Affine motion estimation per vertex and frame, and the motion-compensated average frame.
 #include <Eigen/Dense>
 #include <algorithm>
-#include <atomic>
-#include <thread>
 
+#include "../common/parallel.h"
 #include "meshwave/remesh.h"
 
 namespace meshwave {
@@ -35,20 +34,6 @@ std::vector<std::vector<uint32_t>> Neighbourhoods(const Animation& a, int rings)
     }
   }
   return out;
-}
-
-template <typename Fn>
-void ParallelFor(size_t n, int threads, Fn fn) {
-  unsigned count = threads > 0 ? unsigned(threads) : std::max(1u, std::thread::hardware_concurrency());
-  count = unsigned(std::min<size_t>(count, std::max<size_t>(n, 1)));
-  std::atomic<size_t> next{0};
-  auto worker = [&]() {
-    for (size_t i; (i = next++) < n;) fn(i);
-  };
-  std::vector<std::thread> pool;
-  for (unsigned i = 1; i < count; ++i) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
 }
 
 }  // namespace

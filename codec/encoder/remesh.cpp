@@ -1,10 +1,9 @@
 // RemeshAnimation: motion, average frame, MAPS base domain, semiregular
 // hierarchy, and every frame resampled on it.
-#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <thread>
 
+#include "../common/parallel.h"
 #include "maps.h"
 #include "meshwave/remesh.h"
 #include "semiregular.h"
@@ -14,20 +13,6 @@ namespace {
 
 double SecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-template <typename Fn>
-void ForEachFrame(size_t frames, int threads, Fn fn) {
-  unsigned count = threads > 0 ? unsigned(threads) : std::max(1u, std::thread::hardware_concurrency());
-  count = unsigned(std::min<size_t>(count, std::max<size_t>(frames, 1)));
-  std::atomic<size_t> next{0};
-  auto worker = [&]() {
-    for (size_t f; (f = next++) < frames;) fn(f);
-  };
-  std::vector<std::thread> pool;
-  for (unsigned i = 1; i < count; ++i) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
 }
 
 }  // namespace
@@ -89,7 +74,7 @@ Result<Remeshed> RemeshAnimation(const Animation& prepared, const RemeshOptions&
     for (int k = 0; k < 3; ++k)
       for (int c = 0; c < 3; ++c)
         rest[3 * v + size_t(c)] += m.source_bary[v][size_t(k)] * average[3 * prepared.triangles[m.source_triangle[v]][size_t(k)] + size_t(c)];
-  ForEachFrame(frames, options.threads, [&](size_t f) {
+  ParallelFor(frames, options.threads, [&](size_t f) {
     float* dst = a.frame(f);
     for (uint32_t v = 0; v < a.vertex_count; ++v) {
       const Triangle& t = prepared.triangles[m.source_triangle[v]];

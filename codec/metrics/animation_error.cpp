@@ -3,8 +3,8 @@
 #include <atomic>
 #include <cmath>
 #include <mutex>
-#include <thread>
 
+#include "../common/parallel.h"
 #include "meshwave/metrics.h"
 
 namespace meshwave {
@@ -169,26 +169,19 @@ Result<AnimationError> CompareAnimations(const Animation& ref, const Animation& 
   const size_t step = std::max<size_t>(options.frame_step, 1);
   const size_t measured = (out.frames + step - 1) / step;
   out.per_frame.resize(measured);
-  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
-  const unsigned threads = std::min<unsigned>(options.threads > 0 ? unsigned(options.threads) : hw, unsigned(measured));
-  std::atomic<size_t> next{0}, done{0};
+  std::atomic<size_t> done{0};
   std::atomic<bool> cancelled{false};
   std::mutex progress_mutex;
-  auto worker = [&]() {
-    for (size_t i; !cancelled && (i = next++) < measured;) {
-      SurfaceDistance d = FrameSurfaceDistance(ref, i * step, test, i * step, options.sampling);
-      out.per_frame[i] = {100.0 * d.rms() / out.diagonal, 100.0 * d.max() / out.diagonal};
-      size_t finished = ++done;
-      if (options.progress) {
-        std::lock_guard<std::mutex> lock(progress_mutex);
-        if (!options.progress(double(finished) / double(measured))) cancelled = true;
-      }
+  ParallelFor(measured, options.threads, [&](size_t i) {
+    if (cancelled) return;
+    SurfaceDistance d = FrameSurfaceDistance(ref, i * step, test, i * step, options.sampling);
+    out.per_frame[i] = {100.0 * d.rms() / out.diagonal, 100.0 * d.max() / out.diagonal};
+    const size_t finished = ++done;
+    if (options.progress) {
+      std::lock_guard<std::mutex> lock(progress_mutex);
+      if (!options.progress(double(finished) / double(measured))) cancelled = true;
     }
-  };
-  std::vector<std::thread> pool;
-  for (unsigned i = 1; i < threads; ++i) pool.emplace_back(worker);
-  worker();
-  for (std::thread& t : pool) t.join();
+  });
   if (cancelled) return Status(StatusCode::kCancelled, "evaluation cancelled");
   double sum2 = 0, hausdorff = 0;
   for (const FrameError& e : out.per_frame) {
