@@ -128,6 +128,18 @@ Bary Barycentric2D(const std::array<Vec2, 3>& t, const Vec2& p) {
   return {1 - l1 - l2, l1, l2};
 }
 
+// Barycentric coordinates of q (a point on triangle abc) by least squares on
+// the triangle's plane, clamped into the triangle.
+Bary PointBarycentric(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+                      const Eigen::Vector3d& q) {
+  Eigen::Matrix<double, 3, 2> basis;
+  basis << b - a, c - a;
+  const Eigen::Vector2d uv = basis.colPivHouseholderQr().solve(q - a);
+  double u = std::clamp(uv[0], 0.0, 1.0), w = std::clamp(uv[1], 0.0, 1.0);
+  if (u + w > 1) u /= (u + w), w = 1 - u;
+  return {1 - u - w, u, w};
+}
+
 // Vertices the parameterization could not place (outside every candidate) go,
 // coarse to fine, to the input-surface point nearest the midpoint of their parents.
 uint32_t PlaceLost(const Animation& input, const std::vector<float>& positions, uint32_t base_count,
@@ -162,16 +174,54 @@ uint32_t PlaceLost(const Animation& input, const std::vector<float>& positions, 
     Eigen::Vector3d a(positions[3 * t[0]], positions[3 * t[0] + 1], positions[3 * t[0] + 2]);
     Eigen::Vector3d b(positions[3 * t[1]], positions[3 * t[1] + 1], positions[3 * t[1] + 2]);
     Eigen::Vector3d c(positions[3 * t[2]], positions[3 * t[2] + 1], positions[3 * t[2] + 2]);
-    // Barycentric coordinates of the closest point (least squares on the triangle's plane).
-    Eigen::Matrix<double, 3, 2> basis;
-    basis << b - a, c - a;
-    Eigen::Vector2d uv = basis.colPivHouseholderQr().solve(closest - a);
-    double u = std::clamp(uv[0], 0.0, 1.0), w = std::clamp(uv[1], 0.0, 1.0);
-    if (u + w > 1) u /= (u + w), w = 1 - u;
+    const Bary bc = PointBarycentric(a, b, c, closest);
     (*source_triangle)[v] = uint32_t(hint);
-    (*source_bary)[v] = {float(1 - u - w), float(u), float(w)};
+    (*source_bary)[v] = {float(bc[0]), float(bc[1]), float(bc[2])};
   }
   return moved;
+}
+
+// The grid cell of an input vertex is where the parameterization puts it; where
+// the semiregular vertices around it were placed less exactly, a finest face of
+// the same or a neighbouring base face may pass closer to the vertex. Take the
+// closest point among those faces (average frame) when it beats the grid cell.
+void RefineInverseMap(const maps::BaseDomain& domain, const std::vector<DomainFace>& faces, const Animation& input,
+                      const std::vector<float>& positions, SemiregularMesh& m) {
+  std::vector<Eigen::Vector3d> sr(m.vertex_count());
+  for (uint32_t v = 0; v < m.vertex_count(); ++v) {
+    const Triangle& t = input.triangles[m.source_triangle[v]];
+    sr[v].setZero();
+    for (int k = 0; k < 3; ++k)
+      sr[v] += double(m.source_bary[v][k]) * Eigen::Vector3d(positions[3 * t[k]], positions[3 * t[k] + 1], positions[3 * t[k] + 2]);
+  }
+  std::vector<std::vector<uint32_t>> finest_of_base(domain.faces.size()), bases_of_vertex(domain.vertices.size());
+  for (uint32_t fi = 0; fi < faces.size(); ++fi) finest_of_base[faces[fi].base].push_back(fi);
+  for (uint32_t f = 0; f < domain.faces.size(); ++f)
+    for (uint32_t c : domain.faces[f]) bases_of_vertex[c].push_back(f);
+  std::vector<uint32_t> near;
+  for (uint32_t v = 0; v < input.vertex_count; ++v) {
+    if (m.original_face[v] == UINT32_MAX) continue;
+    const Eigen::Vector3d p(positions[3 * v], positions[3 * v + 1], positions[3 * v + 2]);
+    const Triangle& cell = m.finest()[m.original_face[v]];
+    Eigen::Vector3d current = Eigen::Vector3d::Zero();
+    for (int k = 0; k < 3; ++k) current += double(m.original_bary[v][k]) * sr[cell[k]];
+    double best = (current - p).squaredNorm();
+    near.clear();
+    for (uint32_t c : domain.faces[domain.points[v].face]) near.insert(near.end(), bases_of_vertex[c].begin(), bases_of_vertex[c].end());
+    std::sort(near.begin(), near.end());
+    near.erase(std::unique(near.begin(), near.end()), near.end());
+    for (uint32_t base : near)
+      for (uint32_t fi : finest_of_base[base]) {
+        const Triangle& t = faces[fi].corners;
+        const Eigen::Vector3d q = metrics::ClosestPointOnTriangle(p, sr[t[0]], sr[t[1]], sr[t[2]]);
+        const double d = (q - p).squaredNorm();
+        if (d >= best) continue;
+        best = d;
+        const Bary b = PointBarycentric(sr[t[0]], sr[t[1]], sr[t[2]], q);
+        m.original_face[v] = fi;
+        m.original_bary[v] = {float(b[0]), float(b[1]), float(b[2])};
+      }
+  }
 }
 
 }  // namespace
@@ -390,6 +440,7 @@ SemiregularMesh Build(const maps::BaseDomain& domain, uint32_t levels, const Ani
     m.original_face[v] = it->second;
     m.original_bary[v] = out;
   }
+  RefineInverseMap(domain, faces, input, positions, m);
   return m;
 }
 
