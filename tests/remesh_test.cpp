@@ -105,6 +105,17 @@ TEST(Remesh, TorusKeepsItsTopologyThroughTheLevels) {
   EXPECT_LT(r->mesh.level_vertices[0], a.vertex_count / 4);
 }
 
+TEST(Remesh, SmoothingKeepsTheStructureValid) {
+  Animation a = MakeWavingTorus(48, 16, 3);
+  RemeshOptions options;
+  options.levels = 2;
+  options.smoothing_iterations = 3;
+  Result<Remeshed> r = RemeshAnimation(a, options);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  ExpectWellFormed(r->mesh, a);
+  ExpectSameTopology(r->mesh, a);
+}
+
 TEST(Remesh, DiscAndTwoComponents) {
   // A grid (one boundary loop) and a sphere, far apart, in one animation.
   Animation grid = MakeGrid(20, 20, 1, 1, 0, 2), sphere = MakeSphere(12, 24, 0.3, 2);

@@ -52,6 +52,7 @@ int RunRemesh(RemeshArgs& args) {
   j["collapses"] = rep.collapses;
   j["tracking"] = args.tracking;
   j["maps_frame"] = args.maps_frame;
+  j["smoothing"] = args.remesh.smoothing_iterations;
   j["seconds"] = {{"motion", rep.seconds_motion}, {"maps", rep.seconds_maps},
                   {"subdivision", rep.seconds_subdivision}, {"frames", rep.seconds_frames}, {"total", seconds}};
   if (!args.no_error) {
@@ -110,6 +111,9 @@ void RegisterRemesh(CLI::App& app, int* exit_code) {
       ->capture_default_str();
   cmd->add_option("--maps-frame", args->maps_frame, "Geometry that MAPS simplifies")
       ->check(CLI::IsMember({"average", "first"}))
+      ->capture_default_str();
+  cmd->add_option("--smoothing", args->remesh.smoothing_iterations,
+                  "Rounds of tangential relaxation of the semiregular vertices")
       ->capture_default_str();
   cmd->add_option("--threads", args->remesh.threads, "Worker threads (0 = all cores)")->capture_default_str();
   cmd->add_option("--samples-per-triangle", args->samples_per_triangle, "Surface-distance sampling density")->capture_default_str();

@@ -54,7 +54,8 @@ Result<Remeshed> RemeshAnimation(const Animation& prepared, const RemeshOptions&
 
   start = std::chrono::steady_clock::now();
   Remeshed out;
-  out.mesh = semiregular::Build(*domain, options.levels, prepared, average, &rep.located_outside);
+  out.mesh = semiregular::Build(*domain, options.levels, prepared, average, options.smoothing_iterations,
+                                &rep.located_outside);
   rep.level_vertices = out.mesh.level_vertices;
   rep.seconds_subdivision = SecondsSince(start);
 

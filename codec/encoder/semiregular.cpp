@@ -181,6 +181,51 @@ uint32_t PlaceLost(const Animation& input, const std::vector<float>& positions, 
   return moved;
 }
 
+// One round of tangential relaxation: every non-base vertex off the boundary
+// moves halfway to the centroid of its neighbours and back onto the input
+// surface, searching the input triangles around its current one.
+void Relax(const Animation& input, const std::vector<float>& positions, uint32_t base_count, SemiregularMesh& m) {
+  const uint32_t n = m.vertex_count();
+  auto at = [&](uint32_t v) { return Eigen::Vector3d(positions[3 * v], positions[3 * v + 1], positions[3 * v + 2]); };
+  std::vector<Eigen::Vector3d> p(n);
+  for (uint32_t v = 0; v < n; ++v) {
+    const Triangle& t = input.triangles[m.source_triangle[v]];
+    p[v] = double(m.source_bary[v][0]) * at(t[0]) + double(m.source_bary[v][1]) * at(t[1]) + double(m.source_bary[v][2]) * at(t[2]);
+  }
+  std::vector<std::vector<uint32_t>> neighbours(n);
+  std::unordered_map<uint64_t, int> edge_uses;
+  for (const Triangle& t : m.finest())
+    for (int k = 0; k < 3; ++k) {
+      neighbours[t[k]].push_back(t[(k + 1) % 3]);
+      ++edge_uses[PairKey(t[k], t[(k + 1) % 3])];
+    }
+  std::vector<uint8_t> boundary(n, 0);
+  for (const auto& [key, uses] : edge_uses)
+    if (uses == 1) boundary[key >> 32] = boundary[key & 0xffffffffu] = 1;
+  std::vector<std::vector<uint32_t>> input_faces_of_vertex(input.vertex_count);
+  for (uint32_t t = 0; t < input.triangles.size(); ++t)
+    for (uint32_t c : input.triangles[t]) input_faces_of_vertex[c].push_back(t);
+  for (uint32_t v = base_count; v < n; ++v) {
+    if (boundary[v] || neighbours[v].empty()) continue;
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+    for (uint32_t w : neighbours[v]) centroid += p[w];
+    centroid /= double(neighbours[v].size());
+    const Eigen::Vector3d target = 0.5 * (p[v] + centroid);
+    double best = 1e300;
+    for (uint32_t c : input.triangles[m.source_triangle[v]])
+      for (uint32_t t : input_faces_of_vertex[c]) {
+        const Triangle& tri = input.triangles[t];
+        const Eigen::Vector3d q = metrics::ClosestPointOnTriangle(target, at(tri[0]), at(tri[1]), at(tri[2]));
+        const double d = (q - target).squaredNorm();
+        if (d >= best) continue;
+        best = d;
+        const Bary b = PointBarycentric(at(tri[0]), at(tri[1]), at(tri[2]), q);
+        m.source_triangle[v] = t;
+        m.source_bary[v] = {float(b[0]), float(b[1]), float(b[2])};
+      }
+  }
+}
+
 // The grid cell of an input vertex is where the parameterization puts it; where
 // the semiregular vertices around it were placed less exactly, a finest face of
 // the same or a neighbouring base face may pass closer to the vertex. Take the
@@ -227,7 +272,7 @@ void RefineInverseMap(const maps::BaseDomain& domain, const std::vector<DomainFa
 }  // namespace
 
 SemiregularMesh Build(const maps::BaseDomain& domain, uint32_t levels, const Animation& input,
-                      const std::vector<float>& positions, uint32_t* located_outside) {
+                      const std::vector<float>& positions, uint32_t smoothing_iterations, uint32_t* located_outside) {
   const uint32_t input_vertex_count = input.vertex_count;
   const std::vector<Triangle>& input_triangles = input.triangles;
   SemiregularMesh m;
@@ -391,6 +436,7 @@ SemiregularMesh Build(const maps::BaseDomain& domain, uint32_t levels, const Ani
   }
   const uint32_t moved = PlaceLost(input, positions, base_count, m.parent_edge, &lost, &m.source_triangle, &m.source_bary);
   if (located_outside) *located_outside = moved;
+  for (uint32_t i = 0; i < smoothing_iterations; ++i) Relax(input, positions, base_count, m);
 
   // Inverse map: the finest faces of each base face form a regular grid of
   // n = 2^levels steps; an input vertex's barycentric coordinates pick its cell.

@@ -11,7 +11,9 @@ namespace meshwave::semiregular {
 // semiregular vertices that fell outside every candidate triangle.
 // `positions` (xyz per input vertex, the average frame) place vertices that the
 // parameterization cannot: they go to the surface point nearest their parents' midpoint.
+// `smoothing_iterations` rounds of tangential relaxation move each non-base,
+// interior vertex halfway to its neighbours' centroid, back onto the input surface.
 SemiregularMesh Build(const maps::BaseDomain& domain, uint32_t levels, const Animation& input,
-                      const std::vector<float>& positions, uint32_t* located_outside);
+                      const std::vector<float>& positions, uint32_t smoothing_iterations, uint32_t* located_outside);
 
 }  // namespace meshwave::semiregular

@@ -46,6 +46,8 @@ struct RemeshOptions {
   Tracking tracking = Tracking::kSurface;
   // MAPS runs on the motion-compensated average frame (the paper's choice), or on frame 0.
   bool maps_on_average_frame = true;
+  // Rounds of tangential relaxation of the semiregular vertices on the input surface.
+  uint32_t smoothing_iterations = 0;
   MotionOptions motion;
   double max_normal_flip_degrees = 60;  // per collapse
   double min_aspect_ratio = 0.05;       // per new triangle (shortest height / longest edge)
