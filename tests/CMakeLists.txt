@@ -16,6 +16,9 @@ foreach(name io_test prepare_test topology_test metrics_test data_test cli_test 
 endforeach()
 add_dependencies(cli_test meshwave)
 
-# find_package(meshwave) from an installed copy, in a separate consumer project.
-add_test(NAME FindPackage.Consumer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/find-package/run.sh ${PROJECT_BINARY_DIR})
-set_tests_properties(FindPackage.Consumer PROPERTIES TIMEOUT 300)
+# find_package(meshwave) from an installed copy, in a separate consumer project
+# (not in sanitizer builds: the consumer is built without the sanitizer runtime).
+if(NOT MESHWAVE_SANITIZE)
+  add_test(NAME FindPackage.Consumer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/find-package/run.sh ${PROJECT_BINARY_DIR})
+  set_tests_properties(FindPackage.Consumer PROPERTIES TIMEOUT 300)
+endif()
