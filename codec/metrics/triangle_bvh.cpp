@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 #include <numeric>
+#include <vector>
 
 namespace meshwave::metrics {
 
@@ -54,51 +55,81 @@ Eigen::Vector3d ClosestPointOnTriangle(const Eigen::Vector3d& p, const Eigen::Ve
 TriangleBvh::TriangleBvh(const Animation& animation, size_t frame) {
   const size_t n = animation.triangles.size();
   corners_.resize(3 * n);
-  std::vector<int> ids(n);
-  std::vector<Eigen::AlignedBox3d> boxes(n);
+  std::vector<Eigen::Vector3d> centroids(n);
   const float* p = animation.frame(frame);
   for (size_t t = 0; t < n; ++t) {
-    ids[t] = int(t);
     for (int k = 0; k < 3; ++k) {
       const uint32_t v = animation.triangles[t][k];
       corners_[3 * t + k] = Eigen::Vector3d(p[3 * v], p[3 * v + 1], p[3 * v + 2]);
-      boxes[t].extend(corners_[3 * t + k]);
     }
+    centroids[t] = (corners_[3 * t] + corners_[3 * t + 1] + corners_[3 * t + 2]) / 3.0;
   }
-  tree_.init(ids.begin(), ids.end(), boxes.begin(), boxes.end());
+  order_.resize(n);
+  std::iota(order_.begin(), order_.end(), 0u);
+  nodes_.reserve(n / 2 + 1);
+  if (n > 0) Build(0, uint32_t(n), centroids);
 }
 
-namespace {
-// Branch and bound for BVMinimize. Volumes that cannot beat the best distance
-// found so far (including a seeded one) report infinity so they are never queued.
-struct ClosestMinimizer {
-  using Scalar = double;
-  const std::vector<Eigen::Vector3d>& corners;
-  Eigen::Vector3d query;
-  Eigen::Vector3d best;
-  double best_d = std::numeric_limits<double>::infinity();
-  int best_triangle = -1;
-  double minimumOnVolume(const Eigen::AlignedBox3d& box) const {
-    double d = box.squaredExteriorDistance(query);
-    return d < best_d ? d : std::numeric_limits<double>::infinity();
+uint32_t TriangleBvh::Build(uint32_t first, uint32_t count, const std::vector<Eigen::Vector3d>& centroids) {
+  constexpr uint32_t kLeafTriangles = 4;
+  const uint32_t index = uint32_t(nodes_.size());
+  nodes_.emplace_back();
+  Eigen::AlignedBox3d box, centre_box;
+  for (uint32_t i = first; i < first + count; ++i) {
+    const uint32_t t = order_[i];
+    for (int k = 0; k < 3; ++k) box.extend(corners_[3 * t + k]);
+    centre_box.extend(centroids[t]);
   }
-  double minimumOnObject(int t) {
-    Eigen::Vector3d q = ClosestPointOnTriangle(query, corners[3 * size_t(t)], corners[3 * size_t(t) + 1],
-                                               corners[3 * size_t(t) + 2]);
-    double d = (q - query).squaredNorm();
-    if (d < best_d) best_d = d, best = q, best_triangle = t;
-    return d;
+  nodes_[index].box = box;
+  if (count <= kLeafTriangles) {
+    nodes_[index].first = first;
+    nodes_[index].count = count;
+    return index;
   }
-};
-}  // namespace
+  int axis = 0;
+  centre_box.sizes().maxCoeff(&axis);
+  const uint32_t half = count / 2;
+  std::nth_element(order_.begin() + first, order_.begin() + first + half, order_.begin() + first + count,
+                   [&](uint32_t a, uint32_t b) { return centroids[a][axis] < centroids[b][axis]; });
+  const uint32_t left = Build(first, half, centroids);
+  const uint32_t right = Build(first + half, count - half, centroids);
+  nodes_[index].left = left;
+  nodes_[index].right = right;
+  return index;
+}
 
 double TriangleBvh::SquaredDistance(const Eigen::Vector3d& p, Eigen::Vector3d* closest, int* hint) const {
-  ClosestMinimizer m{corners_, p, p};
-  if (hint && *hint >= 0 && size_t(*hint) < corners_.size() / 3) m.minimumOnObject(*hint);
-  if (!corners_.empty()) Eigen::BVMinimize(tree_, m);
-  if (closest) *closest = m.best;
-  if (hint) *hint = m.best_triangle;
-  return m.best_d;
+  double best = std::numeric_limits<double>::infinity();
+  Eigen::Vector3d best_point = p;
+  int best_triangle = -1;
+  auto test = [&](uint32_t t) {
+    const Eigen::Vector3d q = ClosestPointOnTriangle(p, corners_[3 * t], corners_[3 * t + 1], corners_[3 * t + 2]);
+    const double d = (q - p).squaredNorm();
+    if (d < best) best = d, best_point = q, best_triangle = int(t);
+  };
+  if (hint && *hint >= 0 && size_t(*hint) < order_.size()) test(uint32_t(*hint));
+  if (!nodes_.empty()) {
+    uint32_t stack[128];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+      const Node& node = nodes_[stack[--top]];
+      if (node.box.squaredExteriorDistance(p) >= best) continue;
+      if (node.count > 0) {
+        for (uint32_t i = node.first; i < node.first + node.count; ++i) test(order_[i]);
+        continue;
+      }
+      // Push the farther child first so the nearer one is searched first.
+      const double dl = nodes_[node.left].box.squaredExteriorDistance(p);
+      const double dr = nodes_[node.right].box.squaredExteriorDistance(p);
+      if (top + 2 > 128) continue;  // unreachable: depth is about log2(triangles / 4)
+      if (dl < dr) stack[top++] = node.right, stack[top++] = node.left;
+      else stack[top++] = node.left, stack[top++] = node.right;
+    }
+  }
+  if (closest) *closest = best_point;
+  if (hint) *hint = best_triangle;
+  return best;
 }
 
 }  // namespace meshwave::metrics

@@ -1,10 +1,10 @@
-// Exact closest-point queries against a triangle soup, through Eigen's KdBVH
-// and branch-and-bound minimization (BVMinimize).
+// Exact closest-point queries against a triangle soup through a bounding-box
+// hierarchy (median splits, leaves of up to 4 triangles), searched depth first,
+// nearer child first, with no allocation per query.
 #pragma once
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
-#include <unsupported/Eigen/BVH>
 #include <vector>
 
 #include "meshwave/animation.h"
@@ -28,8 +28,16 @@ class TriangleBvh {
   double SquaredDistance(const Eigen::Vector3d& p, Eigen::Vector3d* closest = nullptr, int* hint = nullptr) const;
 
  private:
+  struct Node {
+    Eigen::AlignedBox3d box;
+    uint32_t first = 0, count = 0;  // leaf: triangles order_[first, first + count)
+    uint32_t left = 0, right = 0;   // inner node (count == 0): children
+  };
+  uint32_t Build(uint32_t first, uint32_t count, const std::vector<Eigen::Vector3d>& centroids);
+
   std::vector<Eigen::Vector3d> corners_;  // 3 per triangle
-  Eigen::KdBVH<double, 3, int> tree_;
+  std::vector<uint32_t> order_;           // triangle indices, grouped by leaf
+  std::vector<Node> nodes_;               // nodes_[0] is the root
 };
 
 
