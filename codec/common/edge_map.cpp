@@ -1,5 +1,6 @@
 #include "edge_map.h"
 
+#include <algorithm>
 #include <limits>
 
 namespace meshwave {
@@ -54,6 +55,35 @@ void VertexFans(uint32_t vertex_count, const std::vector<Triangle>& triangles,
       (*corner_fan)[c] = it->second;
     }
   }
+}
+
+std::vector<std::vector<uint32_t>> VertexRings(uint32_t vertex_count, const std::vector<Triangle>& triangles, int rings) {
+  std::vector<std::vector<uint32_t>> adjacent(vertex_count);
+  for (const Triangle& t : triangles)
+    for (int k = 0; k < 3; ++k) {
+      adjacent[t[k]].push_back(t[(k + 1) % 3]);
+      adjacent[t[k]].push_back(t[(k + 2) % 3]);
+    }
+  for (auto& n : adjacent) {
+    std::sort(n.begin(), n.end());
+    n.erase(std::unique(n.begin(), n.end()), n.end());
+  }
+  std::vector<std::vector<uint32_t>> out(vertex_count);
+  std::vector<uint32_t> mark(vertex_count, UINT32_MAX);
+  std::vector<uint32_t> frontier, next;
+  for (uint32_t v = 0; v < vertex_count; ++v) {
+    frontier.assign(1, v);
+    out[v].push_back(v);
+    mark[v] = v;
+    for (int r = 0; r < rings; ++r) {
+      next.clear();
+      for (uint32_t u : frontier)
+        for (uint32_t w : adjacent[u])
+          if (mark[w] != v) mark[w] = v, next.push_back(w), out[v].push_back(w);
+      frontier.swap(next);
+    }
+  }
+  return out;
 }
 
 }  // namespace meshwave

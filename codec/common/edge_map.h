@@ -57,4 +57,8 @@ void VertexFans(uint32_t vertex_count, const std::vector<Triangle>& triangles,
                 const std::unordered_map<uint64_t, std::vector<EdgeUse>>& edges,
                 std::vector<uint32_t>* corner_fan, std::vector<uint32_t>* fan_count);
 
+// For every vertex: itself, then the vertices within `rings` edges of it, in
+// breadth-first order (triangles with a repeated index count as edges too).
+std::vector<std::vector<uint32_t>> VertexRings(uint32_t vertex_count, const std::vector<Triangle>& triangles, int rings);
+
 }  // namespace meshwave

@@ -2,48 +2,17 @@
 #include <Eigen/Dense>
 #include <algorithm>
 
+#include "../common/edge_map.h"
 #include "../common/parallel.h"
 #include "meshwave/remesh.h"
 
 namespace meshwave {
-namespace {
-
-std::vector<std::vector<uint32_t>> Neighbourhoods(const Animation& a, int rings) {
-  std::vector<std::vector<uint32_t>> adj(a.vertex_count);
-  for (const Triangle& t : a.triangles)
-    for (int k = 0; k < 3; ++k) {
-      adj[t[k]].push_back(t[(k + 1) % 3]);
-      adj[t[k]].push_back(t[(k + 2) % 3]);
-    }
-  for (auto& n : adj) {
-    std::sort(n.begin(), n.end());
-    n.erase(std::unique(n.begin(), n.end()), n.end());
-  }
-  std::vector<std::vector<uint32_t>> out(a.vertex_count);
-  std::vector<uint32_t> mark(a.vertex_count, UINT32_MAX);
-  for (uint32_t v = 0; v < a.vertex_count; ++v) {
-    std::vector<uint32_t> frontier{v};
-    out[v].push_back(v);
-    mark[v] = v;
-    for (int r = 0; r < rings; ++r) {
-      std::vector<uint32_t> next;
-      for (uint32_t u : frontier)
-        for (uint32_t w : adj[u])
-          if (mark[w] != v) mark[w] = v, next.push_back(w), out[v].push_back(w);
-      frontier.swap(next);
-    }
-  }
-  return out;
-}
-
-}  // namespace
-
 AffineMotion EstimateAffineMotion(const Animation& a, const MotionOptions& options) {
   AffineMotion m;
   m.vertex_count = a.vertex_count;
   m.frame_count = a.frame_count();
   m.matrices.assign(m.frame_count * a.vertex_count * 12, 0.0);
-  const auto hoods = Neighbourhoods(a, std::max(1, options.rings));
+  const auto hoods = VertexRings(a.vertex_count, a.triangles, std::max(1, options.rings));
   ParallelFor(a.vertex_count, options.threads, [&](size_t vi) {
     const uint32_t v = uint32_t(vi);
     const std::vector<uint32_t>& n = hoods[v];

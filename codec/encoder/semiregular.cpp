@@ -1,5 +1,6 @@
 #include "semiregular.h"
 
+#include "../common/edge_map.h"
 #include "../metrics/triangle_bvh.h"
 
 #include <Eigen/Dense>
@@ -13,10 +14,6 @@ namespace {
 using Vec2 = Eigen::Vector2d;
 using Bary = std::array<double, 3>;
 
-uint64_t PairKey(uint32_t a, uint32_t b) {
-  if (a > b) std::swap(a, b);
-  return (uint64_t(a) << 32) | b;
-}
 
 // A face of some level: its corners (semiregular vertices), its base face and
 // the barycentric coordinates of its corners in that base face.
@@ -33,7 +30,7 @@ class BaseLayouts {
  public:
   explicit BaseLayouts(const maps::BaseDomain& d) : d_(d) {
     for (uint32_t f = 0; f < d.faces.size(); ++f)
-      for (int k = 0; k < 3; ++k) edge_faces_[PairKey(d.faces[f][k], d.faces[f][(k + 1) % 3])].push_back(f);
+      for (int k = 0; k < 3; ++k) edge_faces_[EdgeKey(d.faces[f][k], d.faces[f][(k + 1) % 3])].push_back(f);
   }
 
   // 2D positions of the base vertices of every face that shares a vertex with
@@ -62,7 +59,7 @@ class BaseLayouts {
       const Triangle& ft = d_.faces[queue[qi]];
       for (int k = 0; k < 3; ++k) {
         const uint32_t a = ft[k], b = ft[(k + 1) % 3], opposite = ft[(k + 2) % 3];
-        auto it = edge_faces_.find(PairKey(a, b));
+        auto it = edge_faces_.find(EdgeKey(a, b));
         if (it == edge_faces_.end()) continue;
         for (uint32_t g : it->second) {
           if (seen.count(g) || !touches(g)) continue;
@@ -128,6 +125,20 @@ Bary Barycentric2D(const std::array<Vec2, 3>& t, const Vec2& p) {
   return {1 - l1 - l2, l1, l2};
 }
 
+Eigen::Vector3d InputPoint(const std::vector<float>& positions, uint32_t v) {
+  return Eigen::Vector3d(positions[3 * v], positions[3 * v + 1], positions[3 * v + 2]);
+}
+
+// Where semiregular vertex v lies on the input mesh posed by `positions`.
+Eigen::Vector3d SourcePoint(const Animation& input, const std::vector<float>& positions,
+                            const std::vector<uint32_t>& source_triangle,
+                            const std::vector<std::array<float, 3>>& source_bary, uint32_t v) {
+  const Triangle& t = input.triangles[source_triangle[v]];
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  for (int k = 0; k < 3; ++k) p += double(source_bary[v][k]) * InputPoint(positions, t[k]);
+  return p;
+}
+
 // Barycentric coordinates of q (a point on triangle abc) by least squares on
 // the triangle's plane, clamped into the triangle.
 Bary PointBarycentric(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
@@ -150,31 +161,21 @@ uint32_t PlaceLost(const Animation& input, const std::vector<float>& positions, 
   average.triangles = input.triangles;
   average.positions = positions;
   const metrics::TriangleBvh bvh(average, 0);
-  auto position = [&](uint32_t v) {
-    Eigen::Vector3d p(0, 0, 0);
-    const Triangle& t = input.triangles[(*source_triangle)[v]];
-    for (int k = 0; k < 3; ++k)
-      p += double((*source_bary)[v][k]) * Eigen::Vector3d(positions[3 * t[k]], positions[3 * t[k] + 1], positions[3 * t[k] + 2]);
-    return p;
-  };
-  std::sort(lost->begin(), lost->end());
-  std::vector<uint8_t> is_lost(source_triangle->size(), 0);
-  for (uint32_t v : *lost) is_lost[v] = 1;
+  std::sort(lost->begin(), lost->end());  // parents (lower indices) are placed before their children
   int hint = -1;
   uint32_t moved = 0;
-  for (uint32_t v = base_count; v < source_triangle->size(); ++v) {
+  for (uint32_t v : *lost) {
+    if (v < base_count) continue;
     const auto& e = parents[v - base_count];
-    const Eigen::Vector3d pa = position(e[0]), pb = position(e[1]), mid = 0.5 * (pa + pb);
-    if (!is_lost[v]) continue;
+    const Eigen::Vector3d mid = 0.5 * (SourcePoint(input, positions, *source_triangle, *source_bary, e[0]) +
+                                       SourcePoint(input, positions, *source_triangle, *source_bary, e[1]));
     ++moved;
     Eigen::Vector3d closest;
     bvh.SquaredDistance(mid, &closest, &hint);
     if (hint < 0) continue;
     const Triangle& t = input.triangles[uint32_t(hint)];
-    Eigen::Vector3d a(positions[3 * t[0]], positions[3 * t[0] + 1], positions[3 * t[0] + 2]);
-    Eigen::Vector3d b(positions[3 * t[1]], positions[3 * t[1] + 1], positions[3 * t[1] + 2]);
-    Eigen::Vector3d c(positions[3 * t[2]], positions[3 * t[2] + 1], positions[3 * t[2] + 2]);
-    const Bary bc = PointBarycentric(a, b, c, closest);
+    const Bary bc = PointBarycentric(InputPoint(positions, t[0]), InputPoint(positions, t[1]),
+                                     InputPoint(positions, t[2]), closest);
     (*source_triangle)[v] = uint32_t(hint);
     (*source_bary)[v] = {float(bc[0]), float(bc[1]), float(bc[2])};
   }
@@ -186,18 +187,15 @@ uint32_t PlaceLost(const Animation& input, const std::vector<float>& positions, 
 // surface, searching the input triangles around its current one.
 void Relax(const Animation& input, const std::vector<float>& positions, uint32_t base_count, SemiregularMesh& m) {
   const uint32_t n = m.vertex_count();
-  auto at = [&](uint32_t v) { return Eigen::Vector3d(positions[3 * v], positions[3 * v + 1], positions[3 * v + 2]); };
+  auto at = [&](uint32_t v) { return InputPoint(positions, v); };
   std::vector<Eigen::Vector3d> p(n);
-  for (uint32_t v = 0; v < n; ++v) {
-    const Triangle& t = input.triangles[m.source_triangle[v]];
-    p[v] = double(m.source_bary[v][0]) * at(t[0]) + double(m.source_bary[v][1]) * at(t[1]) + double(m.source_bary[v][2]) * at(t[2]);
-  }
+  for (uint32_t v = 0; v < n; ++v) p[v] = SourcePoint(input, positions, m.source_triangle, m.source_bary, v);
   std::vector<std::vector<uint32_t>> neighbours(n);
   std::unordered_map<uint64_t, int> edge_uses;
   for (const Triangle& t : m.finest())
     for (int k = 0; k < 3; ++k) {
       neighbours[t[k]].push_back(t[(k + 1) % 3]);
-      ++edge_uses[PairKey(t[k], t[(k + 1) % 3])];
+      ++edge_uses[EdgeKey(t[k], t[(k + 1) % 3])];
     }
   std::vector<uint8_t> boundary(n, 0);
   for (const auto& [key, uses] : edge_uses)
@@ -233,12 +231,7 @@ void Relax(const Animation& input, const std::vector<float>& positions, uint32_t
 void RefineInverseMap(const maps::BaseDomain& domain, const std::vector<DomainFace>& faces, const Animation& input,
                       const std::vector<float>& positions, SemiregularMesh& m) {
   std::vector<Eigen::Vector3d> sr(m.vertex_count());
-  for (uint32_t v = 0; v < m.vertex_count(); ++v) {
-    const Triangle& t = input.triangles[m.source_triangle[v]];
-    sr[v].setZero();
-    for (int k = 0; k < 3; ++k)
-      sr[v] += double(m.source_bary[v][k]) * Eigen::Vector3d(positions[3 * t[k]], positions[3 * t[k] + 1], positions[3 * t[k] + 2]);
-  }
+  for (uint32_t v = 0; v < m.vertex_count(); ++v) sr[v] = SourcePoint(input, positions, m.source_triangle, m.source_bary, v);
   std::vector<std::vector<uint32_t>> finest_of_base(domain.faces.size()), bases_of_vertex(domain.vertices.size());
   for (uint32_t fi = 0; fi < faces.size(); ++fi) finest_of_base[faces[fi].base].push_back(fi);
   for (uint32_t f = 0; f < domain.faces.size(); ++f)
@@ -246,7 +239,7 @@ void RefineInverseMap(const maps::BaseDomain& domain, const std::vector<DomainFa
   std::vector<uint32_t> near;
   for (uint32_t v = 0; v < input.vertex_count; ++v) {
     if (m.original_face[v] == UINT32_MAX) continue;
-    const Eigen::Vector3d p(positions[3 * v], positions[3 * v + 1], positions[3 * v + 2]);
+    const Eigen::Vector3d p = InputPoint(positions, v);
     const Triangle& cell = m.finest()[m.original_face[v]];
     Eigen::Vector3d current = Eigen::Vector3d::Zero();
     for (int k = 0; k < 3; ++k) current += double(m.original_bary[v][k]) * sr[cell[k]];
@@ -300,7 +293,7 @@ SemiregularMesh Build(const maps::BaseDomain& domain, uint32_t levels, const Ani
     next.reserve(faces.size() * 4);
     auto mid = [&](const DomainFace& f, int i, int j) {
       const uint32_t a = f.corners[i], b = f.corners[j];
-      auto [it, fresh] = midpoint.emplace(PairKey(a, b), uint32_t(vertex_base.size()));
+      auto [it, fresh] = midpoint.emplace(EdgeKey(a, b), uint32_t(vertex_base.size()));
       if (fresh) {
         vertex_base.push_back(f.base);
         vertex_bary.push_back(Mid(f.bary[i], f.bary[j]));
@@ -337,7 +330,7 @@ SemiregularMesh Build(const maps::BaseDomain& domain, uint32_t levels, const Ani
   for (uint32_t f = 0; f < domain.faces.size(); ++f)
     for (int k = 0; k < 3; ++k) {
       faces_of_vertex[domain.faces[f][k]].push_back(f);
-      faces_of_edge[PairKey(domain.faces[f][k], domain.faces[f][(k + 1) % 3])].push_back(f);
+      faces_of_edge[EdgeKey(domain.faces[f][k], domain.faces[f][(k + 1) % 3])].push_back(f);
     }
   std::vector<uint32_t> touched;
   for (uint32_t t = 0; t < input_triangles.size(); ++t) {
@@ -351,7 +344,7 @@ SemiregularMesh Build(const maps::BaseDomain& domain, uint32_t levels, const Ani
         if (p.bary[j] != 0) (nonzero++ == 0 ? first : second) = j;
       if (nonzero == 1) touched.insert(touched.end(), faces_of_vertex[ft[first]].begin(), faces_of_vertex[ft[first]].end());
       else if (nonzero == 2) {
-        const auto& e = faces_of_edge[PairKey(ft[first], ft[second])];
+        const auto& e = faces_of_edge[EdgeKey(ft[first], ft[second])];
         touched.insert(touched.end(), e.begin(), e.end());
       } else touched.push_back(p.face);
     }

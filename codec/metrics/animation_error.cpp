@@ -4,6 +4,7 @@
 #include <cmath>
 #include <mutex>
 
+#include "../common/edge_map.h"
 #include "../common/parallel.h"
 #include "meshwave/metrics.h"
 
@@ -31,42 +32,26 @@ double Length(const float* a, const float* b) {
 std::vector<std::vector<uint32_t>> Neighbourhoods(const Animation& a, int rings,
                                                   std::vector<std::array<uint32_t, 2>>* edges) {
   std::vector<std::vector<uint32_t>> vertex_edges(a.vertex_count);
-  std::vector<std::vector<uint32_t>> adjacent(a.vertex_count);
-  {
-    std::vector<uint64_t> keys;
-    for (const Triangle& t : a.triangles)
-      for (int k = 0; k < 3; ++k) {
-        uint32_t u = t[k], v = t[(k + 1) % 3];
-        if (u == v) continue;
-        keys.push_back((uint64_t(std::min(u, v)) << 32) | std::max(u, v));
-      }
-    std::sort(keys.begin(), keys.end());
-    keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
-    for (uint64_t key : keys) {
-      uint32_t u = uint32_t(key >> 32), v = uint32_t(key & 0xffffffffu);
-      vertex_edges[u].push_back(uint32_t(edges->size()));
-      vertex_edges[v].push_back(uint32_t(edges->size()));
-      adjacent[u].push_back(v);
-      adjacent[v].push_back(u);
-      edges->push_back({u, v});
-    }
+  std::vector<uint64_t> keys;
+  for (const Triangle& t : a.triangles)
+    for (int k = 0; k < 3; ++k)
+      if (t[k] != t[(k + 1) % 3]) keys.push_back(EdgeKey(t[k], t[(k + 1) % 3]));
+  std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  for (uint64_t key : keys) {
+    const uint32_t u = uint32_t(key >> 32), v = uint32_t(key & 0xffffffffu);
+    vertex_edges[u].push_back(uint32_t(edges->size()));
+    vertex_edges[v].push_back(uint32_t(edges->size()));
+    edges->push_back({u, v});
   }
   if (rings <= 1) return vertex_edges;
-  std::vector<std::vector<uint32_t>> out(a.vertex_count);
-  std::vector<uint32_t> mark(a.vertex_count, UINT32_MAX);
-  for (uint32_t v = 0; v < a.vertex_count; ++v) {
-    std::vector<uint32_t> frontier{v}, reached{v};
-    mark[v] = v;
-    for (int r = 1; r < rings; ++r) {
-      std::vector<uint32_t> next;
-      for (uint32_t u : frontier)
-        for (uint32_t w : adjacent[u])
-          if (mark[w] != v) mark[w] = v, next.push_back(w), reached.push_back(w);
-      frontier.swap(next);
-    }
-    for (uint32_t u : reached) out[v].insert(out[v].end(), vertex_edges[u].begin(), vertex_edges[u].end());
-    std::sort(out[v].begin(), out[v].end());
-    out[v].erase(std::unique(out[v].begin(), out[v].end()), out[v].end());
+  std::vector<std::vector<uint32_t>> out = VertexRings(a.vertex_count, a.triangles, rings - 1);
+  for (std::vector<uint32_t>& hood : out) {
+    std::vector<uint32_t> ids;
+    for (uint32_t u : hood) ids.insert(ids.end(), vertex_edges[u].begin(), vertex_edges[u].end());
+    std::sort(ids.begin(), ids.end());
+    ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+    hood.swap(ids);
   }
   return out;
 }
