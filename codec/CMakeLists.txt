@@ -3,7 +3,13 @@ add_library(meshwave_common STATIC
   common/status.cpp
   common/animation.cpp
   common/edge_map.cpp
-  common/topology.cpp)
+  common/topology.cpp
+  common/crc32c.cpp
+  common/range_coder.cpp
+  common/hierarchy.cpp
+  common/wavelet.cpp
+  common/zerotree_decoder.cpp
+  common/format.cpp)
 add_library(meshwave::common ALIAS meshwave_common)
 set_target_properties(meshwave_common PROPERTIES EXPORT_NAME common POSITION_INDEPENDENT_CODE ON)
 target_include_directories(meshwave_common PUBLIC
@@ -37,18 +43,33 @@ set_target_properties(meshwave_metrics PROPERTIES EXPORT_NAME metrics POSITION_I
 target_link_libraries(meshwave_metrics PUBLIC meshwave_common
   PRIVATE Eigen3::Eigen Threads::Threads $<BUILD_INTERFACE:meshwave_build_flags>)
 
-# meshwave::encoder: motion estimation, MAPS remeshing, (later) forward transforms and coding.
+# meshwave::decoder: the .mwv decoder; common + Draco + the standard library only.
+add_library(meshwave_decoder STATIC
+  decoder/decoder.cpp
+  decoder/draco_connectivity.cpp)
+add_library(meshwave::decoder ALIAS meshwave_decoder)
+set_target_properties(meshwave_decoder PROPERTIES EXPORT_NAME decoder POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(meshwave_decoder PUBLIC meshwave_common
+  PRIVATE draco::draco Threads::Threads $<BUILD_INTERFACE:meshwave_build_flags>)
+
+# meshwave::encoder: motion estimation, MAPS remeshing, forward transforms, zerotree coding, rate allocation.
 add_library(meshwave_encoder STATIC
   encoder/motion.cpp
   encoder/maps.cpp
   encoder/semiregular.cpp
-  encoder/remesh.cpp)
+  encoder/remesh.cpp
+  encoder/forward_transform.cpp
+  encoder/zerotree_encoder.cpp
+  encoder/location_coder.cpp
+  encoder/draco_connectivity_encoder.cpp
+  encoder/encoder.cpp)
 add_library(meshwave::encoder ALIAS meshwave_encoder)
 set_target_properties(meshwave_encoder PROPERTIES EXPORT_NAME encoder POSITION_INDEPENDENT_CODE ON)
-target_link_libraries(meshwave_encoder PUBLIC meshwave_common
-  PRIVATE meshwave_metrics Eigen3::Eigen OpenMeshCore OpenMeshTools Threads::Threads $<BUILD_INTERFACE:meshwave_build_flags>)
+target_link_libraries(meshwave_encoder PUBLIC meshwave_common meshwave_decoder
+  PRIVATE meshwave_io meshwave_metrics draco::draco Eigen3::Eigen OpenMeshCore OpenMeshTools Threads::Threads
+  $<BUILD_INTERFACE:meshwave_build_flags>)
 
-install(TARGETS meshwave_common meshwave_io meshwave_metrics meshwave_encoder EXPORT meshwaveTargets
+install(TARGETS meshwave_common meshwave_io meshwave_metrics meshwave_decoder meshwave_encoder EXPORT meshwaveTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/meshwave DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
@@ -60,8 +81,9 @@ if(MESHWAVE_BUILD_CLI)
     cli/cmd_convert.cpp
     cli/cmd_eval.cpp
     cli/cmd_generate.cpp
-    cli/cmd_remesh.cpp)
-  target_link_libraries(meshwave PRIVATE meshwave_io meshwave_metrics meshwave_encoder CLI11::CLI11
+    cli/cmd_remesh.cpp
+    cli/cmd_codec.cpp)
+  target_link_libraries(meshwave PRIVATE meshwave_io meshwave_metrics meshwave_encoder meshwave_decoder CLI11::CLI11
     nlohmann_json::nlohmann_json meshwave_build_flags)
   install(TARGETS meshwave RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()

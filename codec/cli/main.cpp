@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   RegisterEval(app, &exit_code);
   RegisterGenerate(app, &exit_code);
   RegisterRemesh(app, &exit_code);
+  RegisterCodec(app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,0 +1,165 @@
+// meshwave encode IN -o OUT.mwv, meshwave decode IN.mwv -o OUT.
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "meshwave/decoder.h"
+#include "meshwave/encoder.h"
+#include "progress_bar.h"
+
+namespace meshwave::cli {
+namespace {
+
+struct EncodeArgs {
+  std::string input, output, mode = "iii", temporal = "53", spatial = "butterfly", tracking = "surface";
+  ReadOptions read;
+  EncoderSettings settings;
+  bool json = false, no_original = false;
+};
+
+int RunEncode(EncodeArgs& a) {
+  Result<Animation> input = ReadAnimation(a.input, a.read);
+  if (!input.ok()) return ReportError(input.status());
+  EncoderSettings& s = a.settings;
+  s.mode = a.mode == "i" ? EncodeMode::kTemporal : a.mode == "ii" ? EncodeMode::kRemeshedTemporal : EncodeMode::kSpatioTemporal;
+  s.temporal_filter = a.temporal == "haar" ? TemporalWavelet::kHaar : a.temporal == "97" ? TemporalWavelet::kCdf97 : TemporalWavelet::kLeGall53;
+  s.spatial_filter = a.spatial == "loop" ? SpatialWavelet::kLoop : a.spatial == "linear" ? SpatialWavelet::kLinear : SpatialWavelet::kButterfly;
+  s.remesh.tracking = a.tracking == "affine" ? Tracking::kAffine : Tracking::kSurface;
+  s.original_connectivity = !a.no_original;
+  if (s.rate_bpvf > 0 && s.max_error > 0) return ReportError(Status(StatusCode::kInvalidArgument, "give --rate or --max-error, not both"));
+  ProgressBar bar("encoding");
+  s.progress = bar.callback();
+  EncodeReport rep;
+  Result<std::vector<uint8_t>> bytes = Encoder(s).Encode(*input, &rep);
+  if (!bytes.ok()) return ReportError(Status(bytes.status().code(), a.input + ": " + bytes.status().message()));
+  std::ofstream out(a.output, std::ios::binary);
+  out.write(reinterpret_cast<const char*>(bytes->data()), std::streamsize(bytes->size()));
+  if (!out) return ReportError(Status(StatusCode::kIoError, a.output + ": cannot write"));
+  nlohmann::ordered_json j;
+  j["input"] = a.input;
+  j["output"] = a.output;
+  j["mode"] = a.mode;
+  j["bytes"] = rep.bytes;
+  j["bpvf"] = rep.bpvf;
+  j["seconds"] = rep.seconds;
+  j["seconds_remesh"] = rep.seconds_remesh;
+  j["seconds_transform_coding"] = rep.seconds_transform_coding;
+  j["seconds_allocation"] = rep.seconds_allocation;
+  j["frames"] = rep.frames;
+  j["input_vertices"] = rep.input_vertices;
+  j["base_vertices"] = rep.base_vertices;
+  j["semiregular_vertices"] = rep.semiregular_vertices;
+  j["bytes_header"] = rep.bytes_header;
+  j["bytes_base"] = rep.bytes_base;
+  j["bytes_original_connectivity"] = rep.bytes_original;
+  j["bytes_gops"] = rep.bytes_gops;
+  j["estimated_coding_rms_percent_diag"] = rep.estimated_coding_rms;
+  if (rep.measured_rms >= 0) j["measured_rms_percent_diag"] = rep.measured_rms;
+  if (a.json) {
+    std::printf("%s\n", j.dump(2).c_str());
+  } else {
+    std::printf("%s: %llu bytes, %.4f bpvf, %.2f s (remeshing %.2f s)\n", a.output.c_str(),
+                static_cast<unsigned long long>(rep.bytes), rep.bpvf, rep.seconds, rep.seconds_remesh);
+  }
+  return kExitOk;
+}
+
+struct DecodeArgs {
+  std::string input, output, frames;
+  DecodeOptions options;
+  bool json = false;
+};
+
+int RunDecode(DecodeArgs& a) {
+  std::ifstream in(a.input, std::ios::binary);
+  if (!in) return ReportError(Status(StatusCode::kIoError, a.input + ": cannot open"));
+  std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (!a.frames.empty()) {
+    const size_t colon = a.frames.find(':');
+    try {
+      const unsigned long first = std::stoul(a.frames.substr(0, colon));
+      a.options.first_frame = uint32_t(first);
+      if (colon != std::string::npos && colon + 1 < a.frames.size()) {
+        const unsigned long end = std::stoul(a.frames.substr(colon + 1));
+        if (end <= first) return ReportError(Status(StatusCode::kInvalidArgument, "--frames A:B needs B > A"));
+        a.options.frame_count = uint32_t(end - first);
+      }
+    } catch (const std::exception&) {
+      return ReportError(Status(StatusCode::kInvalidArgument, "--frames: expected A:B, got '" + a.frames + "'"));
+    }
+  }
+  DecodeInfo info;
+  Result<Animation> anim = Decoder(a.options).Decode(bytes, &info);
+  if (!anim.ok()) return ReportError(Status(anim.status().code(), a.input + ": " + anim.status().message()));
+  if (!a.output.empty()) {
+    Status s = WriteAnimation(*anim, a.output);
+    if (!s.ok()) return ReportError(s);
+  }
+  nlohmann::ordered_json j;
+  j["input"] = a.input;
+  j["frames"] = anim->frame_count();
+  j["vertices"] = anim->vertex_count;
+  j["triangles"] = anim->triangles.size();
+  j["bytes"] = bytes.size();
+  j["bytes_read"] = info.bytes_read;
+  j["gops"] = info.gops_decoded;
+  j["seconds"] = info.seconds;
+  j["vertex_frames_per_second"] = info.seconds > 0 ? double(anim->vertex_count) * double(anim->frame_count()) / info.seconds : 0.0;
+  if (a.json)
+    std::printf("%s\n", j.dump(2).c_str());
+  else
+    std::printf("%zu frames of %u vertices in %.3f s (%llu of %zu bytes read)\n", anim->frame_count(), anim->vertex_count,
+                info.seconds, static_cast<unsigned long long>(info.bytes_read), bytes.size());
+  return kExitOk;
+}
+
+}  // namespace
+
+void RegisterCodec(CLI::App& app, int* exit_code) {
+  auto* enc = app.add_subcommand("encode", "Compress an animation into a .mwv stream");
+  auto ea = std::make_shared<EncodeArgs>();
+  enc->add_option("input", ea->input, "Input animation")->required();
+  enc->add_option("-o,--output", ea->output, "Output .mwv file")->required();
+  enc->add_option("--rate", ea->settings.rate_bpvf, "Target rate in bits per input vertex per frame");
+  enc->add_option("--max-error", ea->settings.max_error, "Target RMS surface distance, % of the bounding-box diagonal");
+  enc->add_option("--mode", ea->mode, "i: temporal wavelet, ii: temporal after remeshing, iii: spatio-temporal after remeshing")
+      ->check(CLI::IsMember({"i", "ii", "iii"}))
+      ->capture_default_str();
+  enc->add_option("--gop", ea->settings.gop, "Frames per independently decodable group")->check(CLI::Range(1u, 1024u))->capture_default_str();
+  enc->add_option("--temporal-levels", ea->settings.temporal_levels, "Temporal levels (0: log2 of the GOP)")->capture_default_str();
+  enc->add_option("--levels", ea->settings.remesh.levels, "Subdivision levels")->check(CLI::Range(0u, 8u))->capture_default_str();
+  enc->add_option("--base-vertices", ea->settings.remesh.base_vertices, "Target base-mesh vertices");
+  enc->add_option("--temporal-filter", ea->temporal, "Temporal wavelet")->check(CLI::IsMember({"haar", "53", "97"}))->capture_default_str();
+  enc->add_option("--spatial-filter", ea->spatial, "Spatial wavelet")->check(CLI::IsMember({"butterfly", "loop", "linear"}))->capture_default_str();
+  enc->add_flag("!--no-spatial-high-bands", ea->settings.spatial_high_bands,
+                "Mode iii: spatial transform of the low band only, as in the paper (default: every band)");
+  enc->add_flag("!--no-local-frames", ea->settings.local_frames, "Low-band details in x, y, z rather than the local frame");
+  enc->add_option("--reconstruction-offset", ea->settings.reconstruction_offset, "Where in its interval a coefficient is rebuilt")
+      ->check(CLI::Range(0.0, 0.99))->capture_default_str();
+  enc->add_option("--tracking", ea->tracking, "How remeshed frames follow the input")->check(CLI::IsMember({"surface", "affine"}))->capture_default_str();
+  enc->add_option("--precision", ea->settings.precision_bits, "Finest quantizer step: diagonal / 2^N")->check(CLI::Range(4u, 24u))->capture_default_str();
+  enc->add_option("--location-bits", ea->settings.location_bits, "Map precision inside a finest face")->check(CLI::Range(0u, 16u))->capture_default_str();
+  enc->add_flag("--no-original-connectivity", ea->no_original, "Do not store the input's connectivity and map");
+  enc->add_option("--threads", ea->settings.threads, "Worker threads (0 = all cores)")->capture_default_str();
+  enc->add_flag("--json", ea->json, "Print one JSON object");
+  AddReadOptions(enc, &ea->read);
+  enc->callback([ea, exit_code]() { *exit_code = RunEncode(*ea); });
+
+  auto* dec = app.add_subcommand("decode", "Decode a .mwv stream");
+  auto da = std::make_shared<DecodeArgs>();
+  dec->add_option("input", da->input, "Input .mwv file")->required();
+  dec->add_option("-o,--output", da->output, "Animation to write (.pc2/.mdd or a directory of .obj/.ply/.off); optional");
+  dec->add_flag("--original-connectivity", da->options.original_connectivity, "Output on the input's connectivity");
+  dec->add_option("--frames", da->frames, "Frame range A:B (B excluded)");
+  dec->add_option("--temporal-level", da->options.temporal_level, "Every 2^k-th frame")->capture_default_str();
+  dec->add_option("--lod", da->options.lod, "Semiregular level (0 = base mesh; default finest)");
+  dec->add_option("--bytes", da->options.max_bytes, "Decode only this prefix of the stream");
+  dec->add_option("--threads", da->options.threads, "Worker threads (0 = all cores)")->capture_default_str();
+  dec->add_flag("--json", da->json, "Print one JSON object");
+  dec->callback([da, exit_code]() { *exit_code = RunDecode(*da); });
+}
+
+}  // namespace meshwave::cli

@@ -1,0 +1,91 @@
+// The .mwv container: syntax shared by the encoder (writing) and the decoder
+// (parsing). format-spec/README.md is the normative description.
+//
+//   file   = magic (8 bytes) version (u16) flags (u16, 0) chunk*
+//   chunk  = type (4 ASCII bytes) length (u32) payload (length bytes) crc (u32)
+//   crc    = CRC-32C of type and payload
+//
+// Chunks, in this order: HEAD, BASE, ORIG (optional), GOP_ (one per GOP, in
+// frame order), END_. Unknown chunk types are skipped.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "byte_io.h"
+#include "hierarchy.h"
+#include "wavelet.h"
+#include "zerotree.h"
+
+namespace meshwave {
+
+constexpr std::array<uint8_t, 8> kMagic = {0x8A, 'M', 'W', 'V', 0x0D, 0x0A, 0x1A, 0x0A};
+constexpr uint16_t kFormatVersion = 1;
+
+constexpr uint32_t FourCC(const char (&s)[5]) {
+  return uint32_t(uint8_t(s[0])) | uint32_t(uint8_t(s[1])) << 8 | uint32_t(uint8_t(s[2])) << 16 |
+         uint32_t(uint8_t(s[3])) << 24;
+}
+constexpr uint32_t kChunkHead = FourCC("HEAD");
+constexpr uint32_t kChunkBase = FourCC("BASE");
+constexpr uint32_t kChunkOrig = FourCC("ORIG");
+constexpr uint32_t kChunkGop = FourCC("GOP_");
+constexpr uint32_t kChunkEnd = FourCC("END_");
+std::string FourCCName(uint32_t type);
+
+using CodecMode = EncodeMode;
+
+struct SequenceHeader {
+  CodecMode mode = CodecMode::kSpatioTemporal;
+  TemporalFilter temporal_filter = TemporalFilter::kLeGall53;
+  SpatialFilter spatial_filter = SpatialFilter::kButterfly;
+  bool spatial_high_bands = false;
+  bool global_frame_low_band = false;  // low-band details in x, y, z rather than the local frame
+  bool frame_rate_known = false;
+  uint8_t temporal_levels = 4;
+  uint8_t spatial_levels = 3;
+  uint16_t gop_size = 16;
+  uint32_t frame_count = 0;
+  uint32_t input_vertex_count = 0;  // vertices of the (welded) input animation
+  double frame_rate = 30;
+  double start_time = 0;
+  float step = 1;                    // quantizer step, in position units
+  std::array<float, 3> center{0, 0, 0};  // added back to every decoded position
+  float reconstruction_offset = 0.5f;
+  // Coefficient of band kind b (0 = low band of temporal depth d, 1 = high band
+  // of depth d) at spatial level j is stored multiplied by
+  // weight[(b * (temporal_levels + 1) + d) * (spatial_levels + 1) + j].
+  std::vector<float> weights;
+
+  size_t WeightIndex(bool high, uint32_t depth, uint32_t level) const {
+    return ((high ? 1u : 0u) * (temporal_levels + 1u) + depth) * (spatial_levels + 1u) + level;
+  }
+  size_t weight_count() const { return size_t(2) * (temporal_levels + 1u) * (spatial_levels + 1u); }
+};
+
+void WriteSequenceHeader(const SequenceHeader& h, ByteWriter* w);
+Status ReadSequenceHeader(ByteReader* r, SequenceHeader* h);
+
+// Appends a chunk (type, length, payload, CRC) to `out`.
+void WriteChunk(uint32_t type, const std::vector<uint8_t>& payload, ByteWriter* out);
+
+// Per GOP: which frames, and for each block (band row r, component k, block
+// index 3 r + k) its top plane and coded passes; the passes follow in stream
+// order (block index and length each), then the segment bytes in that order.
+struct GopPass {
+  uint32_t block;
+  uint32_t size;
+};
+struct GopHeader {
+  uint32_t first_frame = 0;
+  uint32_t frame_count = 0;
+  std::vector<int8_t> top_plane;  // per block, -1 = empty
+  std::vector<GopPass> passes;    // stream order
+};
+void WriteGopHeader(const GopHeader& g, ByteWriter* w);
+// `max_frames`: the GOP size from HEAD; block counts are checked against it.
+Status ReadGopHeader(ByteReader* r, uint32_t max_frames, GopHeader* g);
+
+}  // namespace meshwave

@@ -1,0 +1,61 @@
+// Shared model of the ORIG location stream (see encoder/location_coder.h).
+#pragma once
+
+#include <algorithm>
+#include <cstdint>
+#include <vector>
+
+#include "meshwave/animation.h"
+
+#include "range_coder.h"
+
+namespace meshwave {
+
+struct LocationModels {
+  BitModel index_unary[34];
+  BitModel located;
+  BitModel same_face;
+  BitModel face_unary[34];
+  BitModel coord_unary[2][2][34];  // [same face][u or v]
+};
+
+// The reference of stream vertex k: its latest neighbour before it in stream
+// order (the triangles are in stream numbering), else k - 1; UINT32_MAX for k = 0.
+inline std::vector<uint32_t> LocationReferences(uint32_t vertex_count, const std::vector<Triangle>& triangles) {
+  std::vector<uint32_t> ref(vertex_count, UINT32_MAX);
+  for (const Triangle& t : triangles)
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) {
+        const uint32_t x = t[size_t(a)], y = t[size_t(b)];
+        if (y < x && (ref[x] == UINT32_MAX || y > ref[x])) ref[x] = y;
+      }
+  for (uint32_t k = 1; k < vertex_count; ++k)
+    if (ref[k] == UINT32_MAX) ref[k] = k - 1;
+  return ref;
+}
+
+// Exp-Golomb binarization with adaptive unary prefix: x + 1 has n + 1 bits;
+// n is sent in unary, then the n low bits of x + 1 directly.
+inline void EncodeExpGolomb(RangeEncoder& rc, BitModel* unary, uint64_t x) {
+  const uint64_t y = x + 1;
+  int n = 0;
+  while ((y >> (n + 1)) != 0) ++n;
+  for (int i = 0; i < n; ++i) rc.Encode(unary[i < 33 ? i : 33], 1);
+  rc.Encode(unary[n < 33 ? n : 33], 0);
+  for (int i = n - 1; i >= 0; --i) rc.EncodeDirect(int((y >> i) & 1));
+}
+// Returns false when the prefix is longer than 40 (no valid stream has that).
+inline bool DecodeExpGolomb(RangeDecoder& rc, BitModel* unary, uint64_t* x) {
+  int n = 0;
+  while (rc.Decode(unary[n < 33 ? n : 33])) {
+    if (++n > 40) return false;
+  }
+  uint64_t y = 1;
+  for (int i = 0; i < n; ++i) y = (y << 1) | uint64_t(rc.DecodeDirect());
+  *x = y - 1;
+  return true;
+}
+inline uint64_t ZigZag(int64_t v) { return v < 0 ? (uint64_t(-(v + 1)) << 1) | 1 : uint64_t(v) << 1; }
+inline int64_t UnZigZag(uint64_t z) { return (z & 1) ? -int64_t(z >> 1) - 1 : int64_t(z >> 1); }
+
+}  // namespace meshwave

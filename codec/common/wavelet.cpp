@@ -1,0 +1,172 @@
+#include "wavelet.h"
+
+#include <cmath>
+#include <cstring>
+
+namespace meshwave {
+
+const LiftingScheme& TemporalScheme(TemporalFilter filter) {
+  static const LiftingScheme haar{{{false, -1.f, 0.f}, {true, 0.f, 0.5f}}, 1.f, 1.f};
+  static const LiftingScheme legall{{{false, -0.5f, -0.5f}, {true, 0.25f, 0.25f}}, 1.f, 1.f};
+  // CDF 9/7 as in JPEG 2000's irreversible path (ISO/IEC 15444-1 Annex F).
+  constexpr float kAlpha = -1.586134342f, kBeta = -0.052980118f, kGamma = 0.882911075f, kDelta = 0.443506852f;
+  constexpr float kK = 1.230174105f;
+  static const LiftingScheme cdf97{{{false, kAlpha, kAlpha}, {true, kBeta, kBeta}, {false, kGamma, kGamma}, {true, kDelta, kDelta}},
+                                   1.f / kK, kK};
+  switch (filter) {
+    case TemporalFilter::kHaar: return haar;
+    case TemporalFilter::kLeGall53: return legall;
+    default: return cdf97;
+  }
+}
+
+TemporalBands MakeTemporalBands(uint32_t frames, uint32_t levels) {
+  TemporalBands b;
+  std::vector<uint32_t> high_counts;
+  uint32_t n = frames;
+  while (b.levels < levels && n > 1) {
+    high_counts.push_back(n / 2);
+    n = (n + 1) / 2;
+    ++b.levels;
+  }
+  b.first.push_back(0);
+  b.count.push_back(n);
+  b.depth.push_back(b.levels);
+  uint32_t row = n;
+  for (uint32_t k = b.levels; k-- > 0;) {
+    b.first.push_back(row);
+    b.count.push_back(high_counts[k]);
+    b.depth.push_back(k + 1);
+    row += high_counts[k];
+  }
+  b.band_of_row.resize(frames);
+  for (uint32_t i = 0; i < b.first.size(); ++i)
+    for (uint32_t r = 0; r < b.count[i]; ++r) b.band_of_row[b.first[i] + r] = i;
+  return b;
+}
+
+namespace wavelet_detail {
+
+void LiftRows(float* rows, uint32_t n, size_t width, const LiftingStep& step, float sign) {
+  if (n < 2) return;
+  auto reflect = [n](int64_t i) -> uint32_t {
+    if (i < 0) return uint32_t(-i);
+    if (i >= int64_t(n)) return uint32_t(2 * int64_t(n) - 2 - i);
+    return uint32_t(i);
+  };
+  const float wl = sign * step.left, wr = sign * step.right;
+  for (uint32_t i = step.update ? 0 : 1; i < n; i += 2) {
+    float* x = rows + size_t(i) * width;
+    const float* l = rows + size_t(reflect(int64_t(i) - 1)) * width;
+    const float* r = rows + size_t(reflect(int64_t(i) + 1)) * width;
+    for (size_t k = 0; k < width; ++k) x[k] += wl * l[k] + wr * r[k];
+  }
+}
+
+void VertexNormals(const Hierarchy& h, uint32_t level, const float* p, std::vector<float>* normals) {
+  normals->assign(size_t(h.level_vertices[level]) * 3, 0.f);
+  float* n = normals->data();
+  for (const Triangle& t : h.level_triangles[level]) {
+    const float* a = p + size_t(t[0]) * 3;
+    const float* b = p + size_t(t[1]) * 3;
+    const float* c = p + size_t(t[2]) * 3;
+    const float u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    const float v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    const float cr[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+    for (uint32_t k : t)
+      for (int d = 0; d < 3; ++d) n[size_t(k) * 3 + d] += cr[d];
+  }
+}
+
+void LocalFrame(const float* normals, const float* p, uint32_t a, uint32_t b, float f[9]) {
+  float n[3], e[3];
+  for (int d = 0; d < 3; ++d) {
+    n[d] = normals[size_t(a) * 3 + d] + normals[size_t(b) * 3 + d];
+    e[d] = p[size_t(b) * 3 + d] - p[size_t(a) * 3 + d];
+  }
+  const float nl = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+  const float el = std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
+  if (!(nl > 1e-30f) || !(el > 1e-30f) || !std::isfinite(nl) || !std::isfinite(el)) {
+    const float identity[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    std::memcpy(f, identity, sizeof(identity));
+    return;
+  }
+  for (float& x : n) x /= nl;
+  const float en = e[0] * n[0] + e[1] * n[1] + e[2] * n[2];
+  float t[3] = {e[0] - en * n[0], e[1] - en * n[1], e[2] - en * n[2]};
+  float tl = std::sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
+  if (!(tl > 1e-6f * el)) {  // edge along the normal: any tangent
+    const int axis = std::fabs(n[0]) < std::fabs(n[1]) ? (std::fabs(n[0]) < std::fabs(n[2]) ? 0 : 2)
+                                                       : (std::fabs(n[1]) < std::fabs(n[2]) ? 1 : 2);
+    float ax[3] = {0, 0, 0};
+    ax[axis] = 1;
+    t[0] = n[1] * ax[2] - n[2] * ax[1], t[1] = n[2] * ax[0] - n[0] * ax[2], t[2] = n[0] * ax[1] - n[1] * ax[0];
+    tl = std::sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
+  }
+  for (float& x : t) x /= tl;
+  const float u[3] = {n[1] * t[2] - n[2] * t[1], n[2] * t[0] - n[0] * t[2], n[0] * t[1] - n[1] * t[0]};
+  for (int d = 0; d < 3; ++d) f[d] = n[d], f[3 + d] = t[d], f[6 + d] = u[d];
+}
+
+}  // namespace wavelet_detail
+
+void InverseTemporal(float* rows, uint32_t n, size_t width, TemporalFilter filter, uint32_t levels, uint32_t stop_level) {
+  const TemporalBands bands = MakeTemporalBands(n, levels);
+  const LiftingScheme& s = TemporalScheme(filter);
+  std::vector<float> tmp;
+  // Level k works on the first len rows, len = frames at that level.
+  std::vector<uint32_t> lengths{n};
+  for (uint32_t k = 0; k < bands.levels; ++k) lengths.push_back((lengths.back() + 1) / 2);
+  for (uint32_t k = bands.levels; k-- > stop_level;) {
+    const uint32_t len = lengths[k], lows = lengths[k + 1];
+    // Interleave: rows [0, lows) are even, [lows, len) odd.
+    tmp.assign(rows, rows + size_t(len) * width);
+    for (uint32_t i = 0; i < len; ++i) {
+      const uint32_t src = (i % 2 == 0) ? i / 2 : lows + i / 2;
+      std::memcpy(rows + size_t(i) * width, tmp.data() + size_t(src) * width, width * sizeof(float));
+    }
+    for (uint32_t i = 0; i < len; ++i) {
+      const float scale = 1.f / ((i % 2 == 0) ? s.even_scale : s.odd_scale);
+      if (scale != 1.f)
+        for (size_t c = 0; c < width; ++c) rows[size_t(i) * width + c] *= scale;
+    }
+    for (size_t st = s.steps.size(); st-- > 0;) wavelet_detail::LiftRows(rows, len, width, s.steps[st], -1.f);
+  }
+}
+
+SpatialTransform MakeSpatialTransform(const Hierarchy& h, SpatialFilter filter, bool local_frames) {
+  SpatialTransform t;
+  t.hierarchy = &h;
+  t.stencils = BuildStencils(h, filter);
+  t.local_frames = local_frames;
+  return t;
+}
+
+void InverseSpatial(const SpatialTransform& t, float* p, uint32_t max_level) {
+  const Hierarchy& h = *t.hierarchy;
+  const uint32_t base = h.base_count();
+  std::vector<float> normals;
+  for (uint32_t level = 1; level <= std::min(max_level, h.levels); ++level) {
+    if (t.local_frames) wavelet_detail::VertexNormals(h, level - 1, p, &normals);
+    for (uint32_t v = h.level_vertices[level - 1]; v < h.level_vertices[level]; ++v) {
+      float* x = p + size_t(v) * 3;
+      float d[3] = {x[0], x[1], x[2]};
+      if (t.local_frames) {
+        const auto [a, b] = h.parent_edge[v - base];
+        float f[9];
+        wavelet_detail::LocalFrame(normals.data(), p, a, b, f);
+        for (int k = 0; k < 3; ++k) d[k] = x[0] * f[k] + x[1] * f[3 + k] + x[2] * f[6 + k];
+      }
+      float pred[3] = {0, 0, 0};
+      const uint32_t i = v - base;
+      for (uint32_t s = t.stencils.begin[i]; s < t.stencils.begin[i + 1]; ++s) {
+        const float* y = p + size_t(t.stencils.index[s]) * 3;
+        const float w = t.stencils.weight[s];
+        pred[0] += w * y[0], pred[1] += w * y[1], pred[2] += w * y[2];
+      }
+      for (int k = 0; k < 3; ++k) x[k] = d[k] + pred[k];
+    }
+  }
+}
+
+}  // namespace meshwave

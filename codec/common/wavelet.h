@@ -1,0 +1,69 @@
+// Lifting wavelets of the codec: temporal (along vertex trajectories, over the
+// frames of a GOP) and spatial (over the semiregular hierarchy, in each
+// vertex's local frame). The inverse transforms live in common (the decoder
+// needs them); the forward ones are in the encoder and share these definitions.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "hierarchy.h"
+
+namespace meshwave {
+
+using TemporalFilter = TemporalWavelet;
+
+// One lifting step over a signal of rows: odd rows (predict) or even rows
+// (update) get weight_left * left neighbour + weight_right * right neighbour,
+// with whole-sample symmetric extension at both ends. Then a scale of the even
+// and odd rows after the last step.
+struct LiftingStep {
+  bool update;  // false: odd rows from even neighbours; true: even rows from odd neighbours
+  float left, right;
+};
+struct LiftingScheme {
+  std::vector<LiftingStep> steps;
+  float even_scale = 1, odd_scale = 1;
+};
+const LiftingScheme& TemporalScheme(TemporalFilter filter);
+
+// Band layout of a GOP of n frames after `levels` levels: band 0 is the low
+// band L_N, then H_N ... H_1. Levels stop early when a band gets to 1 frame.
+struct TemporalBands {
+  uint32_t levels = 0;              // levels actually applied
+  std::vector<uint32_t> first;      // first row of each band in the transformed GOP
+  std::vector<uint32_t> count;      // rows per band
+  std::vector<uint32_t> band_of_row;
+  std::vector<uint32_t> depth;      // temporal level of each band: L_N and H_N are N, H_1 is 1
+};
+TemporalBands MakeTemporalBands(uint32_t frames, uint32_t levels);
+
+// rows: n rows of `width` floats, in band layout on input, frames on output.
+// With stop_level k > 0, levels below k are not undone: the first
+// ceil(n / 2^k) rows are the low band of level k (every 2^k-th frame, filtered).
+void InverseTemporal(float* rows, uint32_t n, size_t width, TemporalFilter filter, uint32_t levels,
+                     uint32_t stop_level = 0);
+
+// Spatial wavelet over one frame of positions (x, y, z per vertex, all levels).
+// With local frames, detail k of vertex v is stored as (normal, tangent,
+// bitangent) components of a frame computed from the coarser level.
+struct SpatialTransform {
+  const Hierarchy* hierarchy = nullptr;
+  Stencils stencils;
+  bool local_frames = true;
+};
+SpatialTransform MakeSpatialTransform(const Hierarchy& h, SpatialFilter filter, bool local_frames);
+// Reconstructs levels 1 .. max_level in place (vertices above max_level are ignored).
+void InverseSpatial(const SpatialTransform& t, float* positions, uint32_t max_level);
+
+// Shared by both directions.
+namespace wavelet_detail {
+void LiftRows(float* rows, uint32_t n, size_t width, const LiftingStep& step, float sign);
+// Area-weighted vertex normals of level `level`'s triangles for vertices < V_level.
+void VertexNormals(const Hierarchy& h, uint32_t level, const float* positions, std::vector<float>* normals);
+// Orthonormal frame (normal, tangent, bitangent) for the vertex splitting (a, b).
+void LocalFrame(const float* normals, const float* positions, uint32_t a, uint32_t b, float frame[9]);
+}  // namespace wavelet_detail
+
+}  // namespace meshwave

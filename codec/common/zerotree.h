@@ -1,0 +1,58 @@
+// Embedded zerotree coding of one block of scalar coefficients over the
+// semiregular hierarchy (Hierarchy::tree_parent / children), bitplane by
+// bitplane from the top plane down, one range-coder segment per bitplane.
+//
+// Each plane is a set-partitioning pass: (1) every visible coefficient not yet
+// significant gets a significance bit (then a sign bit when significant);
+// (2) every visible coefficient whose descendants are still unopened gets a
+// bit saying whether any descendant is significant at this plane; when one is,
+// its children become visible and get their significance bits at once, and
+// those with children are queued for (2) in the same plane; (3) coefficients
+// significant before this plane get their next magnitude bit. Roots (base and
+// level-1 vertices) are visible from the start.
+//
+// Contexts: the level of the coefficient and whether its tree parent is
+// significant (significance), whether the coefficient itself is significant
+// (descendant test), the level (sign), and first or later refinement.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "hierarchy.h"
+#include "range_coder.h"
+#include "meshwave/status.h"
+
+namespace meshwave {
+
+constexpr int kMaxPlanes = 31;
+constexpr int kContextLevels = 8;
+
+struct ZerotreeModels {
+  BitModel significance[kContextLevels][3];  // parent: insignificant, significant, none (root)
+  BitModel child_significance[kContextLevels][2];  // when the parent's set opens; parent significant?
+  BitModel descendants[kContextLevels][2];
+  BitModel sign[kContextLevels];
+  BitModel refinement[2];
+};
+
+inline int ContextLevel(uint8_t level) { return level < kContextLevels ? level : kContextLevels - 1; }
+
+// Per-vertex level (capped for contexts) of a hierarchy.
+std::vector<uint8_t> VertexLevels(const Hierarchy& h);
+
+struct PassSpan {
+  const uint8_t* data;
+  size_t size;
+};
+
+// Decodes the first passes.size() planes of a block whose top plane is
+// top_plane, writing each coefficient in units of the quantizer step to out
+// (vertex_count values): 0, or the centre of the interval its known bits leave.
+// `reconstruction_offset` in [0, 1): where in that interval (0.5 = centre).
+// Segments are read as if followed by zeros, so any bytes decode to some
+// coefficients; integrity is the container's CRC's job.
+Status DecodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& levels, int top_plane,
+                           const std::vector<PassSpan>& passes, float reconstruction_offset, float* out);
+
+}  // namespace meshwave

@@ -1,0 +1,92 @@
+#include "zerotree.h"
+
+#include <cmath>
+
+namespace meshwave {
+
+std::vector<uint8_t> VertexLevels(const Hierarchy& h) {
+  std::vector<uint8_t> levels(h.vertex_count());
+  uint8_t j = 0;
+  for (uint32_t v = 0; v < h.vertex_count(); ++v) {
+    while (v >= h.level_vertices[j]) ++j;
+    levels[v] = j;
+  }
+  return levels;
+}
+
+Status DecodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& levels, int top_plane,
+                           const std::vector<PassSpan>& passes, float offset, float* out) {
+  const uint32_t n = h.vertex_count();
+  for (uint32_t v = 0; v < n; ++v) out[v] = 0;
+  if (passes.empty() || top_plane < 0) return Status::Ok();
+  if (top_plane > kMaxPlanes || passes.size() > size_t(top_plane) + 1)
+    return Status(StatusCode::kParseError, "zerotree block: more passes than planes");
+  ZerotreeModels m;
+  std::vector<uint32_t> mag(n, 0);
+  std::vector<uint8_t> negative(n, 0), significant(n, 0), refined(n, 0);
+  std::vector<uint32_t> lip, lis, lsp;
+  for (uint32_t v = 0; v < n; ++v)
+    if (h.tree_parent[v] == UINT32_MAX) {
+      lip.push_back(v);
+      if (h.child_begin[v + 1] > h.child_begin[v]) lis.push_back(v);
+    }
+  int plane = top_plane;
+  for (const PassSpan& span : passes) {
+    RangeDecoder rc(span.data, span.size);
+    const uint32_t bit = 1u << plane;
+    const size_t old_lsp = lsp.size();
+    auto parent_state = [&](uint32_t v) {
+      const uint32_t p = h.tree_parent[v];
+      return p == UINT32_MAX ? 2 : significant[p];
+    };
+    auto become_significant = [&](uint32_t v, int cl) {
+      significant[v] = 1;
+      mag[v] = bit;
+      negative[v] = uint8_t(rc.Decode(m.sign[cl]));
+      lsp.push_back(v);
+    };
+    size_t keep = 0;
+    for (size_t i = 0; i < lip.size(); ++i) {
+      const uint32_t v = lip[i];
+      const int cl = ContextLevel(levels[v]);
+      if (rc.Decode(m.significance[cl][parent_state(v)]))
+        become_significant(v, cl);
+      else
+        lip[keep++] = v;
+    }
+    lip.resize(keep);
+    keep = 0;
+    for (size_t i = 0; i < lis.size(); ++i) {
+      const uint32_t v = lis[i];
+      const int cl = ContextLevel(levels[v]);
+      if (!rc.Decode(m.descendants[cl][significant[v]])) {
+        lis[keep++] = v;
+        continue;
+      }
+      for (uint32_t c = h.child_begin[v]; c < h.child_begin[v + 1]; ++c) {
+        const uint32_t child = h.child_list[c];
+        const int ccl = ContextLevel(levels[child]);
+        if (rc.Decode(m.child_significance[ccl][significant[v]]))
+          become_significant(child, ccl);
+        else
+          lip.push_back(child);
+        if (h.child_begin[child + 1] > h.child_begin[child]) lis.push_back(child);
+      }
+    }
+    lis.resize(keep);  // opened sets leave; sets queued in this pass were tested in it
+    for (size_t i = 0; i < old_lsp; ++i) {
+      const uint32_t v = lsp[i];
+      if (rc.Decode(m.refinement[refined[v]])) mag[v] |= bit;
+      refined[v] = 1;
+    }
+    --plane;
+  }
+  const float step = float(1u << (plane + 1));  // the last decoded plane's weight
+  for (uint32_t v : lsp) {
+    const float value = float(mag[v]) + offset * step;
+    out[v] = negative[v] ? -value : value;
+  }
+  return Status::Ok();
+}
+
+}  // namespace meshwave

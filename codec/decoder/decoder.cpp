@@ -1,0 +1,440 @@
+// One-shot decoder: container, HEAD, BASE (Draco), ORIG, GOPs in parallel.
+#include "meshwave/decoder.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <mutex>
+
+#include "../common/byte_io.h"
+#include "../common/format.h"
+#include "../common/hierarchy.h"
+#include "../common/location_model.h"
+#include "../common/parallel.h"
+#include "../common/wavelet.h"
+#include "../common/zerotree.h"
+#include "../common/edge_map.h"
+#include "draco_connectivity.h"
+
+namespace meshwave {
+namespace {
+
+struct ChunkRef {
+  uint32_t type;
+  size_t offset;  // of the payload in the file
+  size_t size;    // payload bytes present (less than declared when cut by a prefix)
+  bool complete;
+};
+
+struct OrigData {
+  uint32_t vertex_count = 0;
+  std::vector<Triangle> triangles;        // in the input's vertex numbering
+  std::vector<uint32_t> input_index;      // Draco vertex k is input vertex input_index[k]
+  uint32_t location_bits = 0;
+  struct Loc {
+    bool located;
+    uint32_t face, u, v;
+  };
+  std::vector<Loc> locations;             // by Draco vertex
+  std::vector<float> raw;                 // trajectories of unlocated vertices, in Draco order
+};
+
+// Counts after subdivision (Euler): V' = V + E, E' = 2E + 3F, F' = 4F.
+bool LevelCounts(uint64_t v, uint64_t e, uint64_t f, uint32_t levels, uint64_t limit, std::vector<uint64_t>* out) {
+  out->push_back(v);
+  for (uint32_t j = 0; j < levels; ++j) {
+    v += e;
+    e = 2 * e + 3 * f;
+    f = 4 * f;
+    if (v > limit) return false;
+    out->push_back(v);
+  }
+  return true;
+}
+
+Status ParseOrig(const ChunkRef& c, const uint8_t* file, uint32_t frames, uint32_t levels, uint32_t base_faces,
+                 uint64_t max_vertices, OrigData* o) {
+  ByteReader r(file + c.offset, c.size, c.offset);
+  uint32_t tri_count, draco_size;
+  if (!r.U32(&o->vertex_count) || !r.U32(&tri_count) || !r.U32(&draco_size)) return r.Error("ORIG", "truncated");
+  if (o->vertex_count == 0 || o->vertex_count > max_vertices)
+    return r.Error("ORIG.vertex_count", "0 or above the vertex limit");
+  if (tri_count == 0 || tri_count > 4 * uint64_t(o->vertex_count) + 16)
+    return r.Error("ORIG.triangle_count", "implausible for the vertex count");
+  if (draco_size > r.remaining()) return r.Error("ORIG.draco_size", "larger than the chunk");
+  Result<DecodedConnectivity> conn = DecodeConnectivity(r.cursor(), draco_size, o->vertex_count, tri_count, false, "ORIG.draco");
+  if (!conn.ok()) return conn.status();
+  r.Skip(draco_size);
+  uint8_t bits;
+  uint32_t loc_size;
+  if (!r.U8(&bits) || !r.U32(&loc_size)) return r.Error("ORIG.locations", "truncated");
+  if (bits > 16) return r.Error("ORIG.location_bits", "must be at most 16");
+  if (loc_size > r.remaining()) return r.Error("ORIG.location_size", "larger than the chunk");
+  o->location_bits = uint32_t(bits) + levels;
+  const int64_t one = int64_t(1) << o->location_bits;
+  RangeDecoder rc(r.cursor(), loc_size);
+  r.Skip(loc_size);
+  LocationModels m;
+  o->locations.resize(o->vertex_count);
+  uint32_t unlocated = 0;
+  const std::vector<uint32_t> reference = LocationReferences(o->vertex_count, conn->triangles);
+  o->input_index.resize(o->vertex_count);
+  std::vector<uint8_t> seen(o->vertex_count, 0);
+  for (uint32_t k = 0; k < o->vertex_count; ++k) {
+    OrigData::Loc& l = o->locations[k];
+    const uint32_t ref = reference[k];
+    const OrigData::Loc prev = ref == UINT32_MAX ? OrigData::Loc{false, 0, 0, 0} : o->locations[ref];
+    uint64_t zi;
+    if (!DecodeExpGolomb(rc, m.index_unary, &zi)) return r.Error("ORIG.locations.index", "bad index delta");
+    const int64_t index = (ref == UINT32_MAX ? 0 : int64_t(o->input_index[ref]) + 1) + UnZigZag(zi);
+    if (index < 0 || index >= int64_t(o->vertex_count) || seen[size_t(index)])
+      return r.Error("ORIG.locations.index", "vertex indices are not a permutation");
+    seen[size_t(index)] = 1;
+    o->input_index[k] = uint32_t(index);
+    l.located = rc.Decode(m.located);
+    if (!l.located) {
+      ++unlocated;
+      continue;
+    }
+    const bool same = rc.Decode(m.same_face);
+    if (same && !prev.located) return r.Error("ORIG.locations", "same-face flag without a previous vertex");
+    l.face = prev.face;
+    if (!same) {
+      uint64_t z;
+      if (!DecodeExpGolomb(rc, m.face_unary, &z)) return r.Error("ORIG.locations", "bad face delta");
+      const int64_t f = int64_t(prev.face) + UnZigZag(z);
+      if (f < 0 || f >= int64_t(base_faces)) return r.Error("ORIG.locations", "base face out of range");
+      l.face = uint32_t(f);
+    }
+    const int64_t ref_u = same ? prev.u : 0, ref_v = same ? prev.v : 0;
+    uint64_t zu, zv;
+    if (!DecodeExpGolomb(rc, m.coord_unary[same][0], &zu) || !DecodeExpGolomb(rc, m.coord_unary[same][1], &zv))
+      return r.Error("ORIG.locations", "bad coordinate");
+    const int64_t u = ref_u + UnZigZag(zu), v = ref_v + UnZigZag(zv);
+    if (u < 0 || v < 0 || u + v > one) return r.Error("ORIG.locations", "barycentric coordinate out of range");
+    l.u = uint32_t(u);
+    l.v = uint32_t(v);
+  }
+  o->triangles.resize(conn->triangles.size());
+  for (size_t t = 0; t < conn->triangles.size(); ++t)
+    for (int k = 0; k < 3; ++k) o->triangles[t][size_t(k)] = o->input_index[conn->triangles[t][size_t(k)]];
+  const uint64_t raw = uint64_t(unlocated) * frames * 3;
+  if (raw > r.remaining() / 4 || raw * 4 != r.remaining()) return r.Error("ORIG.raw", "size does not match the unlocated vertices");
+  o->raw.resize(raw);
+  for (float& x : o->raw)
+    if (!r.F32(&x) || !std::isfinite(x)) return r.Error("ORIG.raw", "not a finite number");
+  return Status::Ok();
+}
+
+// The face of level `level` holding a point of base face `face` at (u, v) / 2^bits,
+// and the point's barycentric coordinates in it.
+uint32_t Locate(uint32_t face, uint32_t u, uint32_t v, uint32_t bits, uint32_t level, double b[3]) {
+  const double one = std::ldexp(1.0, int(bits));
+  b[1] = u / one, b[2] = v / one, b[0] = 1 - b[1] - b[2];
+  for (uint32_t j = 0; j < level; ++j) {
+    uint32_t child;
+    double n[3];
+    if (b[0] >= 0.5) child = 0, n[0] = 2 * b[0] - 1, n[1] = 2 * b[1], n[2] = 2 * b[2];
+    else if (b[1] >= 0.5) child = 1, n[0] = 2 * b[0], n[1] = 2 * b[1] - 1, n[2] = 2 * b[2];
+    else if (b[2] >= 0.5) child = 2, n[0] = 2 * b[0], n[1] = 2 * b[1], n[2] = 2 * b[2] - 1;
+    else child = 3, n[0] = 1 - 2 * b[2], n[1] = 1 - 2 * b[0], n[2] = 1 - 2 * b[1];
+    face = 4 * face + child;
+    b[0] = n[0], b[1] = n[1], b[2] = n[2];
+  }
+  return face;
+}
+
+}  // namespace
+
+Result<Animation> Decoder::Decode(const uint8_t* data, size_t size, DecodeInfo* info_out) const {
+  const auto start = std::chrono::steady_clock::now();
+  DecodeInfo local;
+  DecodeInfo& info = info_out ? *info_out : local;
+  info = DecodeInfo();
+  const DecodeOptions& opt = options_;
+  const size_t avail = opt.max_bytes ? std::min<uint64_t>(size, opt.max_bytes) : size;
+  ByteReader r(data, avail);
+  if (avail < 12) return Status(StatusCode::kParseError, "stream: shorter than the file header (needs more data)");
+  if (std::memcmp(data, kMagic.data(), kMagic.size()) != 0) return Status(StatusCode::kParseError, "stream: not a .mwv file (bad magic)");
+  r.Skip(8);
+  uint16_t version, flags;
+  r.U16(&version);
+  r.U16(&flags);
+  if (version != kFormatVersion)
+    return r.Error("file header.version", "version " + std::to_string(version) + " is not supported (this decoder reads " +
+                                              std::to_string(kFormatVersion) + ")");
+  if (flags != 0) return r.Error("file header.flags", "reserved bits set");
+
+  // Chunk directory.
+  std::vector<ChunkRef> chunks;
+  bool ended = false;
+  while (r.remaining() > 0 && !ended) {
+    const size_t at = r.offset();
+    uint32_t type, length;
+    if (!r.U32(&type) || !r.U32(&length)) break;  // cut inside a chunk header: stop (prefix)
+    const bool complete = uint64_t(length) + 4 <= r.remaining();
+    ChunkRef c{type, r.offset(), complete ? length : std::min<size_t>(length, r.remaining()), complete};
+    if (complete) {
+      uint8_t t[4];
+      for (int i = 0; i < 4; ++i) t[i] = uint8_t(type >> (8 * i));
+      const uint32_t crc = Crc32c(r.cursor(), length, Crc32c(t, 4));
+      r.Skip(length);
+      uint32_t stored;
+      r.U32(&stored);
+      if (crc != stored) {
+        ByteReader at_reader(data, avail, 0);
+        at_reader.Skip(at);
+        return at_reader.Error("chunk " + FourCCName(type) + ".crc", "CRC-32C mismatch (corrupt data)");
+      }
+    } else {
+      r.Skip(r.remaining());
+    }
+    if (type == kChunkEnd) ended = true;
+    chunks.push_back(c);
+  }
+  if (chunks.empty() || chunks[0].type != kChunkHead || !chunks[0].complete)
+    return Status(StatusCode::kParseError, "stream: the first chunk must be a complete HEAD (needs more data?)");
+  SequenceHeader head;
+  {
+    ByteReader hr(data + chunks[0].offset, chunks[0].size, chunks[0].offset);
+    MESHWAVE_RETURN_IF_ERROR(ReadSequenceHeader(&hr, &head));
+  }
+  if (head.frame_count > opt.limits.max_frames)
+    return Status(StatusCode::kLimitExceeded, "HEAD.frame_count " + std::to_string(head.frame_count) + " above the frame limit");
+  if (chunks.size() < 2 || chunks[1].type != kChunkBase || !chunks[1].complete)
+    return Status(StatusCode::kParseError, "stream: a complete BASE chunk must follow HEAD (needs more data?)");
+  info.mode = int(head.mode);
+  info.frames_in_stream = head.frame_count;
+  info.input_vertex_count = head.input_vertex_count;
+
+  // BASE.
+  Hierarchy h;
+  std::vector<uint32_t> base_input_index;  // mode (i): Draco vertex k is input vertex base_input_index[k]
+  {
+    const ChunkRef& c = chunks[1];
+    ByteReader br(data + c.offset, c.size, c.offset);
+    uint32_t vcount, tcount;
+    uint8_t bflags;
+    if (!br.U32(&vcount) || !br.U32(&tcount) || !br.U8(&bflags)) return br.Error("BASE", "truncated");
+    if (bflags & ~1u) return br.Error("BASE.flags", "reserved bits set");
+    if (vcount == 0 || vcount > opt.limits.max_vertices) return br.Error("BASE.vertex_count", "0 or above the vertex limit");
+    if (tcount == 0 || tcount > 4 * uint64_t(vcount) + 16) return br.Error("BASE.triangle_count", "implausible for the vertex count");
+    if ((bflags & 1) && head.mode != CodecMode::kTemporal) return br.Error("BASE.flags", "vertex indices only in mode 1");
+    Result<DecodedConnectivity> conn = DecodeConnectivity(br.cursor(), br.remaining(), vcount, tcount, bflags & 1, "BASE.draco");
+    if (!conn.ok()) return conn.status();
+    std::unordered_map<uint64_t, int> edges;
+    for (const Triangle& t : conn->triangles)
+      for (int k = 0; k < 3; ++k) edges[EdgeKey(t[size_t(k)], t[size_t((k + 1) % 3)])] = 1;
+    std::vector<uint64_t> counts;
+    if (!LevelCounts(vcount, edges.size(), tcount, head.spatial_levels, opt.limits.max_vertices, &counts))
+      return Status(StatusCode::kLimitExceeded, "BASE: the finest level has more vertices than the limit");
+    h = BuildHierarchy(vcount, conn->triangles, head.spatial_levels);
+    base_input_index = std::move(conn->original_index);
+  }
+  info.base_vertices = h.base_count();
+  info.levels = h.levels;
+  info.level_vertices = h.level_vertices;
+
+  // ORIG and the GOPs.
+  OrigData orig;
+  bool has_orig = false;
+  std::vector<const ChunkRef*> gop_chunks;
+  for (size_t i = 2; i < chunks.size(); ++i) {
+    const ChunkRef& c = chunks[i];
+    if (c.type == kChunkOrig && c.complete && !has_orig && gop_chunks.empty()) {
+      if (opt.original_connectivity) {
+        MESHWAVE_RETURN_IF_ERROR(ParseOrig(c, data, head.frame_count, h.levels, uint32_t(h.level_triangles[0].size()),
+                                           opt.limits.max_vertices, &orig));
+        if (orig.vertex_count != head.input_vertex_count)
+          return Status(StatusCode::kParseError, "ORIG.vertex_count differs from HEAD.input_vertex_count");
+      }
+      has_orig = true;
+    } else if (c.type == kChunkGop) {
+      gop_chunks.push_back(&c);
+    }
+  }
+  info.has_original_connectivity = has_orig || !base_input_index.empty();
+  if (opt.original_connectivity && !info.has_original_connectivity)
+    return Status(StatusCode::kInvalidArgument, "decode: the stream has no original connectivity (encoded without it)");
+  if (!base_input_index.empty() && base_input_index.size() != head.input_vertex_count)
+    return Status(StatusCode::kParseError, "BASE.vertex_count differs from HEAD.input_vertex_count");
+
+  // What to decode.
+  const uint32_t lod = opt.lod < 0 ? h.levels : uint32_t(std::min<int>(opt.lod, int(h.levels)));
+  if (opt.original_connectivity && has_orig && lod != h.levels && opt.lod >= 0) {
+    // The map works on any level: a point of a base face is located at that level.
+  }
+  const uint32_t first = opt.first_frame;
+  if (first >= head.frame_count) return Status(StatusCode::kInvalidArgument, "decode: first frame beyond the stream's frames");
+  const uint32_t last = opt.frame_count ? uint32_t(std::min<uint64_t>(head.frame_count, uint64_t(first) + opt.frame_count))
+                                        : head.frame_count;
+  const uint32_t tlevel = std::min<uint32_t>(opt.temporal_level, 30);
+  const uint32_t stride = 1u << tlevel;
+  const uint32_t nv_lod = h.level_vertices[lod];
+  const uint32_t nv = h.vertex_count();
+  const size_t width = size_t(nv) * 3;
+  const uint32_t out_vertices = opt.original_connectivity ? head.input_vertex_count : nv_lod;
+  // Output frames: every stride-th frame of [first, last) measured from each GOP's start.
+  struct GopJob {
+    const ChunkRef* chunk;
+    GopHeader header;
+    std::vector<uint32_t> out_frames;  // output frame index of each kept row
+  };
+  std::vector<GopJob> jobs;
+  uint64_t expected_first = 0;
+  for (const ChunkRef* c : gop_chunks) {
+    ByteReader gr(data + c->offset, c->size, c->offset);
+    GopJob job{c, {}, {}};
+    Status st = ReadGopHeader(&gr, head.gop_size, &job.header);
+    if (!st.ok()) {
+      if (!c->complete) break;  // cut by the prefix inside the GOP header
+      return st;
+    }
+    if (job.header.first_frame != expected_first)
+      return Status(StatusCode::kParseError, "GOP_.first_frame " + std::to_string(job.header.first_frame) + " at byte " +
+                                                 std::to_string(c->offset) + ": expected " + std::to_string(expected_first));
+    if (uint64_t(job.header.first_frame) + job.header.frame_count > head.frame_count)
+      return Status(StatusCode::kParseError, "GOP_.frame_count at byte " + std::to_string(c->offset) + ": beyond HEAD.frame_count");
+    if (job.header.frame_count != head.gop_size && uint64_t(job.header.first_frame) + job.header.frame_count != head.frame_count)
+      return Status(StatusCode::kParseError, "GOP_.frame_count at byte " + std::to_string(c->offset) + ": only the last GOP may be short");
+    expected_first += job.header.frame_count;
+    const uint32_t gf = job.header.first_frame, gl = gf + job.header.frame_count;
+    if (gl <= first || gf >= last) continue;
+    jobs.push_back(std::move(job));
+  }
+  uint64_t out_frame_count = 0;
+  for (GopJob& j : jobs) {
+    const uint32_t gf = j.header.first_frame;
+    for (uint32_t f = gf; f < gf + j.header.frame_count; f += stride)
+      if (f >= first && f < last) j.out_frames.push_back(uint32_t(out_frame_count++));
+      else j.out_frames.push_back(UINT32_MAX);
+  }
+  if (out_frame_count == 0) return Status(StatusCode::kParseError, "decode: no GOP of the requested frames is in the stream (needs more data?)");
+  const uint64_t bytes_out = out_frame_count * out_vertices * 12;
+  const uint64_t working = uint64_t(std::max<int>(1, opt.threads > 0 ? opt.threads : 2)) * head.gop_size * uint64_t(width) * 4 * 2;
+  if (bytes_out + working > opt.limits.max_memory_bytes)
+    return Status(StatusCode::kLimitExceeded, "decode: output and buffers need " + std::to_string(bytes_out + working) +
+                                                  " bytes, above the memory limit");
+
+  Animation out;
+  out.vertex_count = out_vertices;
+  out.frame_rate = head.frame_rate / stride;
+  out.frame_rate_known = head.frame_rate_known;
+  out.start_time = head.start_time + double(first) / head.frame_rate;
+  out.positions.assign(out_frame_count * out_vertices * 3, 0.f);
+  if (opt.original_connectivity) {
+    out.triangles = !base_input_index.empty() ? std::vector<Triangle>() : orig.triangles;
+    if (!base_input_index.empty()) {
+      out.triangles = h.level_triangles[0];
+      for (Triangle& t : out.triangles)
+        for (uint32_t& x : t) x = base_input_index[x];
+    }
+  } else {
+    out.triangles = h.level_triangles[lod];
+  }
+
+  const std::vector<uint8_t> levels = VertexLevels(h);
+  const bool spatial = head.mode == CodecMode::kSpatioTemporal;
+  const SpatialTransform low_t = MakeSpatialTransform(h, head.spatial_filter, !head.global_frame_low_band);
+  const SpatialTransform high_t = MakeSpatialTransform(h, head.spatial_filter, false);
+  std::atomic<uint64_t> bytes_used{0};
+  std::mutex error_mutex;
+  Status first_error;
+  ParallelFor(jobs.size(), opt.threads, [&](size_t ji) {
+    GopJob& j = jobs[ji];
+    const uint32_t n = j.header.frame_count;
+    const TemporalBands bands = MakeTemporalBands(n, head.temporal_levels);
+    const uint32_t stop = std::min(tlevel, bands.levels);
+    // Rows needed: bands of depth > stop (the low band always).
+    std::vector<float> rows(size_t(n) * width, 0.f);
+    // Segment positions per block, in stream order, cut at the prefix.
+    const ChunkRef& c = *j.chunk;
+    ByteReader gr(data + c.offset, c.size, c.offset);
+    GopHeader tmp;
+    (void)ReadGopHeader(&gr, head.gop_size, &tmp);  // positions the reader after the header
+    std::vector<std::vector<PassSpan>> spans(j.header.top_plane.size());
+    size_t pos = gr.position();
+    uint64_t used = pos;
+    for (const GopPass& p : j.header.passes) {
+      if (pos + p.size > c.size) break;  // the prefix ends inside this segment
+      const uint32_t row = p.block / 3;
+      const uint32_t band = bands.band_of_row[row];
+      const bool needed = band == 0 || bands.depth[band] > stop;
+      if (needed) {
+        spans[p.block].push_back({data + c.offset + pos, p.size});
+        used = pos + p.size;
+      }
+      pos += p.size;
+    }
+    bytes_used += used + 12;
+    std::vector<float> block(nv);
+    for (uint32_t row = 0; row < n; ++row) {
+      const uint32_t band = bands.band_of_row[row];
+      const bool high = band > 0;
+      if (high && bands.depth[band] <= stop) continue;
+      float* dst = rows.data() + size_t(row) * width;
+      for (int comp = 0; comp < 3; ++comp) {
+        const uint32_t b = row * 3 + uint32_t(comp);
+        Status st = DecodeZerotreeBlock(h, levels, j.header.top_plane[b], spans[b], head.reconstruction_offset, block.data());
+        if (!st.ok()) {
+          std::lock_guard<std::mutex> lock(error_mutex);
+          if (first_error.ok()) first_error = st;
+          return;
+        }
+        for (uint32_t v = 0; v < nv; ++v) {
+          if (block[v] == 0) continue;
+          const float w = head.weights[head.WeightIndex(high, bands.depth[band], levels[v])];
+          dst[size_t(v) * 3 + size_t(comp)] = block[v] * head.step / w;
+        }
+      }
+      if (spatial && !high) InverseSpatial(low_t, dst, lod);
+      if (spatial && high && head.spatial_high_bands) InverseSpatial(high_t, dst, lod);
+    }
+    InverseTemporal(rows.data(), n, width, head.temporal_filter, head.temporal_levels, stop);
+    // Row i of the result is frame gf + i * 2^stop; keep every 2^(tlevel - stop)-th.
+    const uint32_t sub = 1u << (tlevel - stop);
+    uint32_t k = 0;
+    for (uint32_t i = 0; i * (1u << stop) < n; i += sub, ++k) {
+      if (k >= j.out_frames.size() || j.out_frames[k] == UINT32_MAX) continue;
+      const float* src = rows.data() + size_t(i) * width;
+      float* o = out.positions.data() + size_t(j.out_frames[k]) * out_vertices * 3;
+      if (!opt.original_connectivity) {
+        for (size_t x = 0; x < size_t(nv_lod) * 3; ++x) o[x] = src[x] + head.center[x % 3];
+      } else if (!base_input_index.empty()) {
+        for (uint32_t v = 0; v < nv; ++v)
+          for (int d = 0; d < 3; ++d) o[size_t(base_input_index[v]) * 3 + size_t(d)] = src[size_t(v) * 3 + size_t(d)] + head.center[size_t(d)];
+      } else {
+        const std::vector<Triangle>& faces = h.level_triangles[lod];
+        size_t raw_i = 0;
+        const uint32_t frame_in_stream = j.header.first_frame + i * (1u << stop);
+        for (uint32_t kk = 0; kk < orig.vertex_count; ++kk) {
+          const OrigData::Loc& l = orig.locations[kk];
+          float* dv = o + size_t(orig.input_index[kk]) * 3;
+          if (!l.located) {
+            const float* rv = orig.raw.data() + (raw_i++ * head.frame_count + frame_in_stream) * 3;
+            for (int d = 0; d < 3; ++d) dv[d] = rv[d] + head.center[size_t(d)];
+            continue;
+          }
+          double b[3];
+          const uint32_t face = Locate(l.face, l.u, l.v, orig.location_bits, lod, b);
+          const Triangle& t = faces[face];
+          for (int d = 0; d < 3; ++d)
+            dv[d] = float(b[0] * src[size_t(t[0]) * 3 + size_t(d)] + b[1] * src[size_t(t[1]) * 3 + size_t(d)] +
+                          b[2] * src[size_t(t[2]) * 3 + size_t(d)]) + head.center[size_t(d)];
+        }
+      }
+    }
+  });
+  if (!first_error.ok()) return first_error;
+  info.gops_decoded = uint32_t(jobs.size());
+  info.bytes_read = 12 + chunks[0].size + 12 + chunks[1].size + 12;  // file header, HEAD, BASE
+  for (size_t i = 2; i < chunks.size(); ++i)
+    if (chunks[i].type == kChunkOrig && opt.original_connectivity) info.bytes_read += chunks[i].size + 12;
+  info.bytes_read += bytes_used;
+  info.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+}  // namespace meshwave

@@ -1,0 +1,557 @@
+// Encoder: prepare, remesh (modes ii, iii), put the hierarchy in Draco's base
+// order, transform every GOP, code every block on all its planes, then choose
+// each block's truncation point for the target (rate or error) and write the
+// container.
+#include "meshwave/encoder.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cmath>
+#include <map>
+#include <unordered_map>
+
+#include "../common/byte_io.h"
+#include "../common/edge_map.h"
+#include "../common/format.h"
+#include "../common/hierarchy.h"
+#include "../common/parallel.h"
+#include "../common/wavelet.h"
+#include "draco_connectivity_encoder.h"
+#include "forward_transform.h"
+#include "location_coder.h"
+#include "../common/location_model.h"
+#include "meshwave/decoder.h"
+#include "meshwave/metrics.h"
+#include "meshwave/prepare.h"
+#include "zerotree_encoder.h"
+
+namespace meshwave {
+namespace {
+
+double SecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// Truncation points of a block on the upper convex hull of its (rate, distortion drop) curve.
+struct BlockHull {
+  std::vector<uint32_t> passes;  // cumulative pass count at each hull point (first is 0)
+  std::vector<double> slopes;    // slope of the segment ending at each hull point (index >= 1)
+};
+
+BlockHull MakeHull(const CodedBlock& b) {
+  BlockHull h;
+  std::vector<double> rate{0}, drop{0};
+  for (size_t i = 0; i < b.passes.size(); ++i) {
+    rate.push_back(rate.back() + double(b.passes[i].size()) + 2.0);  // + pass table entry
+    drop.push_back(drop.back() + b.distortion_drop[i]);
+  }
+  h.passes.push_back(0);
+  h.slopes.push_back(INFINITY);
+  for (uint32_t i = 1; i < rate.size(); ++i) {
+    if (drop[i] <= drop[h.passes.back()]) continue;
+    for (;;) {
+      const uint32_t last = h.passes.back();
+      const double s = (drop[i] - drop[last]) / std::max(rate[i] - rate[last], 1e-9);
+      if (h.passes.size() > 1 && s >= h.slopes.back()) {
+        h.passes.pop_back();
+        h.slopes.pop_back();
+        continue;
+      }
+      h.passes.push_back(i);
+      h.slopes.push_back(s);
+      break;
+    }
+  }
+  return h;
+}
+
+struct GopCode {
+  uint32_t first_frame = 0, frame_count = 0;
+  std::vector<CodedBlock> blocks;  // 3 per row: components
+  std::vector<BlockHull> hulls;
+};
+
+uint32_t VarintSize(uint64_t v) {
+  uint32_t n = 1;
+  while (v >= 0x80) v >>= 7, ++n;
+  return n;
+}
+
+// The GOP chunk for a given number of passes per block.
+std::vector<uint8_t> AssembleGop(const GopCode& g, const std::vector<uint32_t>& keep) {
+  GopHeader header;
+  header.first_frame = g.first_frame;
+  header.frame_count = g.frame_count;
+  struct Entry {
+    double slope;
+    uint32_t block, pass;
+  };
+  std::vector<Entry> order;
+  for (uint32_t b = 0; b < g.blocks.size(); ++b) {
+    header.top_plane.push_back(int8_t(g.blocks[b].top_plane));
+    const BlockHull& h = g.hulls[b];
+    // Passes inside one hull segment share its slope.
+    for (size_t k = 1; k < h.passes.size() && h.passes[k] <= keep[b]; ++k)
+      for (uint32_t p = h.passes[k - 1]; p < h.passes[k]; ++p) order.push_back({h.slopes[k], b, p});
+  }
+  std::stable_sort(order.begin(), order.end(), [](const Entry& a, const Entry& b) {
+    if (a.slope != b.slope) return a.slope > b.slope;
+    if (a.block != b.block) return a.block < b.block;
+    return a.pass < b.pass;
+  });
+  for (const Entry& e : order) header.passes.push_back({e.block, uint32_t(g.blocks[e.block].passes[e.pass].size())});
+  ByteWriter w;
+  WriteGopHeader(header, &w);
+  for (const Entry& e : order) w.Bytes(g.blocks[e.block].passes[e.pass]);
+  return std::move(w.bytes());
+}
+
+// Passes kept per block at slope threshold lambda.
+std::vector<uint32_t> KeepAt(const GopCode& g, double lambda) {
+  std::vector<uint32_t> keep(g.blocks.size(), 0);
+  for (size_t b = 0; b < g.blocks.size(); ++b) {
+    const BlockHull& h = g.hulls[b];
+    for (size_t k = 1; k < h.passes.size() && h.slopes[k] >= lambda; ++k) keep[b] = h.passes[k];
+  }
+  return keep;
+}
+
+uint64_t GopBytesAt(const GopCode& g, const std::vector<uint32_t>& keep) {
+  uint64_t n = 12 + VarintSize(g.first_frame) + VarintSize(g.frame_count) + g.blocks.size();
+  uint64_t passes = 0;
+  for (size_t b = 0; b < g.blocks.size(); ++b)
+    for (uint32_t p = 0; p < keep[b]; ++p) {
+      const uint64_t size = g.blocks[b].passes[p].size();
+      n += size + VarintSize(b) + VarintSize(size);
+      ++passes;
+    }
+  return n + VarintSize(passes);
+}
+
+double RemainingDistortion(const GopCode& g, const std::vector<uint32_t>& keep) {
+  double d = 0;
+  for (size_t b = 0; b < g.blocks.size(); ++b) {
+    d += g.blocks[b].initial_distortion;
+    for (uint32_t p = 0; p < keep[b]; ++p) d -= g.blocks[b].distortion_drop[p];
+  }
+  return std::max(d, 0.0);
+}
+
+// Base face and barycentric coordinates (of corners 1, 2) of a point of finest
+// face `face` at barycentric `bary`, through the hierarchical face numbering.
+void ToBaseBary(uint32_t levels, uint32_t face, const std::array<float, 3>& bary, uint32_t* base_face, double out[3]) {
+  using B = std::array<double, 3>;
+  std::array<B, 3> c = {B{1, 0, 0}, B{0, 1, 0}, B{0, 0, 1}};
+  auto mid = [](const B& a, const B& b) { return B{(a[0] + b[0]) / 2, (a[1] + b[1]) / 2, (a[2] + b[2]) / 2}; };
+  for (uint32_t j = levels; j >= 1; --j) {
+    const uint32_t child = (face >> (2 * (j - 1))) & 3;
+    const B ab = mid(c[0], c[1]), bc = mid(c[1], c[2]), ca = mid(c[2], c[0]);
+    if (child == 0) c = {c[0], ab, ca};
+    else if (child == 1) c = {ab, c[1], bc};
+    else if (child == 2) c = {ca, bc, c[2]};
+    else c = {ab, bc, ca};
+  }
+  *base_face = face >> (2 * levels);
+  for (int d = 0; d < 3; ++d) out[d] = bary[0] * c[0][d] + bary[1] * c[1][d] + bary[2] * c[2][d];
+}
+
+struct Plan {
+  SequenceHeader head;
+  Hierarchy hierarchy;              // canonical (Draco) order
+  std::vector<float> positions;     // frame-major, canonical order, centred
+  std::vector<uint8_t> base_chunk, orig_chunk;
+  uint32_t input_vertices = 0;
+  double diagonal = 1;
+};
+
+Status BuildOrigChunk(const Animation& prepared, const SemiregularMesh& old_mesh, const Hierarchy& old_h,
+                      const std::vector<uint32_t>& new_of_old, const Hierarchy& new_h, uint32_t location_bits,
+                      const std::vector<float>& centred_input, std::vector<uint8_t>* chunk) {
+  Result<EncodedConnectivity> conn = EncodeConnectivity(prepared.vertex_count, prepared.triangles, false);
+  if (!conn.ok()) return conn.status();
+  const uint32_t levels = new_h.levels;
+  const uint32_t bits = levels + location_bits;
+  const double scale = double(1u << bits);
+  // New base faces by corner set.
+  std::map<std::array<uint32_t, 3>, uint32_t> face_of;
+  for (uint32_t f = 0; f < new_h.level_triangles[0].size(); ++f) {
+    std::array<uint32_t, 3> k = new_h.level_triangles[0][f];
+    std::sort(k.begin(), k.end());
+    face_of[k] = f;
+  }
+  std::vector<SurfaceLocation> locations(prepared.vertex_count);
+  std::vector<uint32_t> unlocated;
+  for (uint32_t k = 0; k < prepared.vertex_count; ++k) {
+    const uint32_t i = conn->input_vertex[k];
+    const uint32_t face = old_mesh.original_face[i];
+    if (face == UINT32_MAX) {
+      unlocated.push_back(i);
+      continue;
+    }
+    uint32_t old_base;
+    double b[3];
+    ToBaseBary(old_h.levels, face, old_mesh.original_bary[i], &old_base, b);
+    const Triangle& ot = old_h.level_triangles[0][old_base];
+    std::array<uint32_t, 3> nt = {new_of_old[ot[0]], new_of_old[ot[1]], new_of_old[ot[2]]};
+    std::array<uint32_t, 3> key = nt;
+    std::sort(key.begin(), key.end());
+    auto it = face_of.find(key);
+    if (it == face_of.end()) return Status(StatusCode::kInvalidData, "ORIG: base face lost in reordering");
+    const Triangle& t = new_h.level_triangles[0][it->second];
+    double nb[3] = {0, 0, 0};
+    for (int c = 0; c < 3; ++c)
+      for (int d = 0; d < 3; ++d)
+        if (t[size_t(d)] == nt[size_t(c)]) nb[d] = b[c];
+    SurfaceLocation& l = locations[k];
+    l.located = true;
+    l.base_face = it->second;
+    const double u = std::clamp(nb[1], 0.0, 1.0), v = std::clamp(nb[2], 0.0, 1.0);
+    l.u = uint32_t(std::lround(u * scale));
+    l.v = uint32_t(std::lround(v * scale));
+    if (l.u + l.v > (1u << bits)) l.v = (1u << bits) - l.u;
+  }
+  ByteWriter w;
+  w.U32(prepared.vertex_count);
+  w.U32(uint32_t(prepared.triangles.size()));
+  w.U32(uint32_t(conn->bytes.size()));
+  w.Bytes(conn->bytes);
+  w.U8(uint8_t(location_bits));
+  const std::vector<uint8_t> loc = EncodeLocations(conn->input_vertex, locations,
+                                                   LocationReferences(prepared.vertex_count, conn->decoded.triangles));
+  w.U32(uint32_t(loc.size()));
+  w.Bytes(loc);
+  // Vertices the map does not reach: their trajectories, raw (as centred float32).
+  const size_t frames = prepared.frame_count();
+  for (uint32_t i : unlocated)
+    for (size_t f = 0; f < frames; ++f)
+      for (int c = 0; c < 3; ++c) w.F32(centred_input[(f * prepared.vertex_count + i) * 3 + size_t(c)]);
+  *chunk = std::move(w.bytes());
+  return Status::Ok();
+}
+
+}  // namespace
+
+Result<std::vector<uint8_t>> Encoder::Encode(const Animation& input, EncodeReport* report) const {
+  const auto start = std::chrono::steady_clock::now();
+  EncodeReport local;
+  EncodeReport& rep = report ? *report : local;
+  rep = EncodeReport();
+  const EncoderSettings& s = settings_;
+  if (s.rate_bpvf > 0 && s.max_error > 0) return Status(StatusCode::kInvalidArgument, "encode: give --rate or --max-error, not both");
+  if (s.rate_bpvf < 0 || s.max_error < 0 || !std::isfinite(s.rate_bpvf) || !std::isfinite(s.max_error))
+    return Status(StatusCode::kInvalidArgument, "encode: the target must be positive");
+  if (s.gop < 1 || s.gop > 1024) return Status(StatusCode::kInvalidArgument, "encode: GOP size must be 1..1024");
+  if (s.precision_bits < 4 || s.precision_bits > 24) return Status(StatusCode::kInvalidArgument, "encode: precision must be 4..24 bits");
+  if (s.location_bits > 16) return Status(StatusCode::kInvalidArgument, "encode: location bits must be at most 16");
+  PrepareOptions prepare_options;
+  prepare_options.validate.min_frames = 1;
+  Result<Animation> prepared_or = PrepareAnimation(input, prepare_options);
+  if (!prepared_or.ok()) return prepared_or.status();
+  const Animation& prepared = *prepared_or;
+  const size_t frames = prepared.frame_count();
+  if (frames > UINT32_MAX || prepared.vertex_count == 0) return Status(StatusCode::kInvalidArgument, "encode: empty animation");
+
+  const BoundingBox box = FrameBoundingBox(prepared, 0);
+  const double diagonal = box.diagonal() > 0 ? box.diagonal() : 1.0;
+  const std::array<float, 3> center = {float((box.min[0] + box.max[0]) / 2), float((box.min[1] + box.max[1]) / 2),
+                                       float((box.min[2] + box.max[2]) / 2)};
+
+  // The signal to code and its hierarchy, in the encoder's order.
+  SemiregularMesh old_mesh;
+  std::vector<float> old_positions;
+  uint32_t levels = 0;
+  const bool remeshed = s.mode != EncodeMode::kTemporal;
+  auto t0 = std::chrono::steady_clock::now();
+  if (remeshed) {
+    RemeshOptions ro = s.remesh;
+    ro.threads = s.threads;
+    Result<Remeshed> r = RemeshAnimation(prepared, ro, &rep.remesh);
+    if (!r.ok()) return r.status();
+    old_mesh = std::move(r->mesh);
+    old_positions = std::move(r->animation.positions);
+    levels = old_mesh.levels;
+  } else {
+    old_mesh.levels = 0;
+    old_mesh.level_vertices = {prepared.vertex_count};
+    old_mesh.level_triangles = {prepared.triangles};
+    old_positions = prepared.positions;
+  }
+  rep.seconds_remesh = SecondsSince(t0);
+  const uint32_t base_count = old_mesh.level_vertices[0];
+  const Hierarchy old_h = BuildHierarchy(base_count, old_mesh.level_triangles[0], levels);
+  if (old_h.level_vertices != old_mesh.level_vertices)
+    return Status(StatusCode::kInvalidData, "encode: the remesher's hierarchy differs from the canonical subdivision");
+
+  // Base connectivity through Draco; its decoded order is canonical. In mode
+  // (i) with the original connectivity, the base stream carries the input's indices.
+  const bool base_with_index = !remeshed && s.original_connectivity;
+  Result<EncodedConnectivity> base = EncodeConnectivity(base_count, old_mesh.level_triangles[0], base_with_index);
+  if (!base.ok()) return base.status();
+  const Hierarchy h = BuildHierarchy(base_count, base->decoded.triangles, levels);
+  if (h.level_vertices != old_h.level_vertices) return Status(StatusCode::kInvalidData, "encode: reordered hierarchy differs");
+  // Canonical vertex -> encoder vertex, through parent edges.
+  std::vector<uint32_t> old_of_new(h.vertex_count()), new_of_old(h.vertex_count());
+  {
+    std::unordered_map<uint64_t, uint32_t> old_mid;
+    for (uint32_t v = base_count; v < old_h.vertex_count(); ++v) {
+      const auto e = old_h.parent_edge[v - base_count];
+      old_mid[EdgeKey(e[0], e[1])] = v;
+    }
+    for (uint32_t v = 0; v < base_count; ++v) old_of_new[v] = base->input_vertex[v];
+    for (uint32_t v = base_count; v < h.vertex_count(); ++v) {
+      const auto e = h.parent_edge[v - base_count];
+      auto it = old_mid.find(EdgeKey(old_of_new[e[0]], old_of_new[e[1]]));
+      if (it == old_mid.end()) return Status(StatusCode::kInvalidData, "encode: reordered hierarchy has an unknown edge");
+      old_of_new[v] = it->second;
+    }
+    for (uint32_t v = 0; v < h.vertex_count(); ++v) new_of_old[old_of_new[v]] = v;
+  }
+  const uint32_t nv = h.vertex_count();
+  std::vector<float> positions(frames * nv * 3);
+  for (size_t f = 0; f < frames; ++f)
+    for (uint32_t v = 0; v < nv; ++v)
+      for (int c = 0; c < 3; ++c)
+        positions[(f * nv + v) * 3 + size_t(c)] = old_positions[(f * nv + old_of_new[v]) * 3 + size_t(c)] - center[size_t(c)];
+  old_positions.clear();
+  old_positions.shrink_to_fit();
+
+  SequenceHeader head;
+  head.mode = s.mode;
+  head.temporal_filter = TemporalFilter(s.temporal_filter);
+  head.spatial_filter = SpatialFilter(s.spatial_filter);
+  head.spatial_high_bands = s.mode == EncodeMode::kSpatioTemporal && s.spatial_high_bands;
+  head.frame_rate_known = prepared.frame_rate_known;
+  head.global_frame_low_band = s.mode == EncodeMode::kSpatioTemporal && !s.local_frames;
+  uint32_t tl = s.temporal_levels;
+  if (tl == 0)
+    while ((2u << tl) <= s.gop) ++tl;
+  head.temporal_levels = uint8_t(std::min<uint32_t>(tl, 10));
+  head.spatial_levels = uint8_t(levels);
+  head.gop_size = uint16_t(s.gop);
+  head.frame_count = uint32_t(frames);
+  head.input_vertex_count = prepared.vertex_count;
+  head.frame_rate = prepared.frame_rate;
+  head.start_time = prepared.start_time;
+  head.step = float(diagonal * std::ldexp(1.0, -int(s.precision_bits)));
+  head.center = center;
+  head.reconstruction_offset = s.reconstruction_offset;
+
+  // Weights: square roots of the synthesis gains, so that equal steps in every
+  // block mean equal output error.
+  const bool spatial = s.mode == EncodeMode::kSpatioTemporal;
+  const std::vector<double> sgain = spatial ? SpatialLevelGains(h, head.spatial_filter) : std::vector<double>(levels + 1, 1.0);
+  head.weights.assign(head.weight_count(), 1.f);
+  {
+    std::vector<uint32_t> lengths{std::min<uint32_t>(s.gop, uint32_t(frames))};
+    if (frames % s.gop && frames > s.gop) lengths.push_back(uint32_t(frames % s.gop));
+    std::vector<uint8_t> set(head.weight_count(), 0);
+    for (uint32_t n : lengths) {
+      const TemporalBands bands = MakeTemporalBands(n, head.temporal_levels);
+      const std::vector<double> tgain = TemporalBandGains(n, head.temporal_filter, head.temporal_levels);
+      for (size_t b = 0; b < tgain.size(); ++b) {
+        const bool high = b > 0;
+        const bool sp = spatial && (!high || head.spatial_high_bands);
+        for (uint32_t j = 0; j <= levels; ++j) {
+          const size_t i = head.WeightIndex(high, bands.depth[b], j);
+          if (set[i]) continue;
+          set[i] = 1;
+          head.weights[i] = float(std::sqrt(tgain[b] * (sp ? sgain[j] : 1.0)));
+        }
+      }
+    }
+  }
+
+  // Chunks before the GOPs.
+  ByteWriter base_payload;
+  base_payload.U32(base_count);
+  base_payload.U32(uint32_t(old_mesh.level_triangles[0].size()));
+  base_payload.U8(base_with_index ? 1 : 0);
+  base_payload.Bytes(base->bytes);
+  std::vector<uint8_t> orig_payload;
+  if (remeshed && s.original_connectivity) {
+    std::vector<float> centred(prepared.positions);
+    for (size_t i = 0; i < centred.size(); ++i) centred[i] -= center[i % 3];
+    MESHWAVE_RETURN_IF_ERROR(BuildOrigChunk(prepared, old_mesh, old_h, new_of_old, h, s.location_bits, centred, &orig_payload));
+  }
+  ByteWriter head_payload;
+  WriteSequenceHeader(head, &head_payload);
+  ByteWriter prefix;
+  prefix.Bytes(kMagic.data(), kMagic.size());
+  prefix.U16(kFormatVersion);
+  prefix.U16(0);
+  WriteChunk(kChunkHead, head_payload.bytes(), &prefix);
+  rep.bytes_header = prefix.size();
+  WriteChunk(kChunkBase, base_payload.bytes(), &prefix);
+  rep.bytes_base = prefix.size() - rep.bytes_header;
+  if (!orig_payload.empty()) WriteChunk(kChunkOrig, orig_payload, &prefix);
+  rep.bytes_original = prefix.size() - rep.bytes_header - rep.bytes_base;
+
+  // Transform and code every GOP (in parallel).
+  t0 = std::chrono::steady_clock::now();
+  const uint32_t gop_count = uint32_t((frames + s.gop - 1) / s.gop);
+  std::vector<GopCode> gops(gop_count);
+  const std::vector<uint8_t> vertex_levels = VertexLevels(h);
+  const SpatialTransform low_transform = MakeSpatialTransform(h, head.spatial_filter, !head.global_frame_low_band);
+  const SpatialTransform high_transform = MakeSpatialTransform(h, head.spatial_filter, false);
+  const size_t width = size_t(nv) * 3;
+  std::atomic<size_t> done{0};
+  std::atomic<bool> cancelled{false};
+  ParallelFor(gop_count, s.threads, [&](size_t gi) {
+    if (cancelled) return;
+    GopCode& g = gops[gi];
+    g.first_frame = uint32_t(gi * s.gop);
+    g.frame_count = uint32_t(std::min<size_t>(s.gop, frames - g.first_frame));
+    std::vector<float> rows(positions.begin() + ptrdiff_t(size_t(g.first_frame) * width),
+                            positions.begin() + ptrdiff_t(size_t(g.first_frame + g.frame_count) * width));
+    ForwardTemporal(rows.data(), g.frame_count, width, head.temporal_filter, head.temporal_levels);
+    const TemporalBands bands = MakeTemporalBands(g.frame_count, head.temporal_levels);
+    std::vector<float> block(nv);
+    for (uint32_t r = 0; r < g.frame_count; ++r) {
+      const uint32_t band = bands.band_of_row[r];
+      const bool high = band > 0;
+      float* row = rows.data() + size_t(r) * width;
+      if (spatial && !high) ForwardSpatial(low_transform, row);
+      if (spatial && high && head.spatial_high_bands) ForwardSpatial(high_transform, row);
+      for (int c = 0; c < 3; ++c) {
+        for (uint32_t v = 0; v < nv; ++v)
+          block[v] = row[size_t(v) * 3 + size_t(c)] * head.weights[head.WeightIndex(high, bands.depth[band], vertex_levels[v])] / head.step;
+        g.blocks.push_back(EncodeZerotreeBlock(h, vertex_levels, block.data(), head.reconstruction_offset));
+        g.hulls.push_back(MakeHull(g.blocks.back()));
+      }
+    }
+    const size_t d = ++done;
+    if (s.progress && !s.progress(double(d) / gop_count)) cancelled = true;
+  });
+  if (cancelled) return Status(StatusCode::kCancelled, "encode: cancelled");
+  rep.seconds_transform_coding = SecondsSince(t0);
+
+  // Rate allocation: one slope threshold for every block of every GOP.
+  t0 = std::chrono::steady_clock::now();
+  const uint64_t fixed = prefix.size() + 12;  // + END_
+  auto bytes_at = [&](double lambda) {
+    uint64_t n = fixed;
+    for (const GopCode& g : gops) n += GopBytesAt(g, KeepAt(g, lambda));
+    return n;
+  };
+  auto distortion_at = [&](double lambda) {
+    double d = 0;
+    for (const GopCode& g : gops) d += RemainingDistortion(g, KeepAt(g, lambda));
+    return d;
+  };
+  const double vertex_frames = double(input.vertex_count) * double(frames);
+  const double step2 = double(head.step) * head.step;
+  auto coding_rms = [&](double distortion) {
+    return 100.0 * std::sqrt(distortion * step2 / (double(nv) * double(frames))) / diagonal;
+  };
+  double lambda = 0;  // keep everything
+  if (s.rate_bpvf > 0) {
+    const uint64_t target = uint64_t(s.rate_bpvf * vertex_frames / 8.0);
+    if (bytes_at(INFINITY) > target)
+      return Status(StatusCode::kInvalidArgument,
+                    "encode: --rate " + std::to_string(s.rate_bpvf) + " is below what the headers, base mesh and map need (" +
+                        std::to_string(double(bytes_at(INFINITY)) * 8 / vertex_frames) + " bpvf)");
+    if (bytes_at(0) > target) {
+      double lo = -40, hi = 40;  // log2 lambda: bytes fall as lambda grows
+      for (int it = 0; it < 60; ++it) {
+        const double mid = (lo + hi) / 2;
+        if (bytes_at(std::exp2(mid)) > target) lo = mid; else hi = mid;
+      }
+      lambda = std::exp2(hi);
+    }
+  }
+  auto assemble = [&](double lam) {
+    ByteWriter file;
+    file.Bytes(prefix.bytes());
+    for (const GopCode& g : gops) WriteChunk(kChunkGop, AssembleGop(g, KeepAt(g, lam)), &file);
+    WriteChunk(kChunkEnd, {}, &file);
+    return std::move(file.bytes());
+  };
+  std::vector<uint8_t> out;
+  if (s.max_error > 0) {
+    // Bisection on the measured RMS surface distance (about 24 sampled frames).
+    AnimationErrorOptions eo;
+    eo.frame_step = std::max<size_t>(1, frames / 24);
+    eo.threads = s.threads;
+    DecodeOptions dopt;
+    dopt.threads = s.threads;
+    const Decoder decoder(dopt);
+    auto measure = [&](double lam, std::vector<uint8_t>* bytes) -> Result<double> {
+      *bytes = assemble(lam);
+      Result<Animation> dec = decoder.Decode(*bytes);
+      if (!dec.ok()) return dec.status();
+      Result<AnimationError> err = CompareAnimations(prepared, *dec, eo);
+      if (!err.ok()) return err.status();
+      return *err->rms_percent_diag;
+    };
+    std::vector<uint8_t> best;
+    Result<double> e0 = measure(0, &best);
+    if (!e0.ok()) return e0.status();
+    rep.measured_rms = *e0;
+    if (*e0 > s.max_error)
+      return Status(StatusCode::kInvalidArgument,
+                    "encode: --max-error " + std::to_string(s.max_error) + " is below what this remeshing reaches (" +
+                        std::to_string(*e0) + " % with every plane kept); try more levels or mode 1");
+    {
+      double lo = -40, hi = 40;
+      // Start the bracket from the coefficient-domain estimate.
+      for (int it = 0; it < 60; ++it) {
+        const double mid = (lo + hi) / 2;
+        if (coding_rms(distortion_at(std::exp2(mid))) > s.max_error) hi = mid; else lo = mid;
+      }
+      lo = std::max(-40.0, lo - 4);
+      hi = std::min(40.0, hi + 2);
+      for (int it = 0; it < 8; ++it) {
+        const double mid = (lo + hi) / 2;
+        std::vector<uint8_t> bytes;
+        Result<double> e = measure(std::exp2(mid), &bytes);
+        if (!e.ok()) return e.status();
+        if (*e <= s.max_error) {
+          lo = mid;
+          best = std::move(bytes);
+          rep.measured_rms = *e;
+          lambda = std::exp2(mid);
+        } else {
+          hi = mid;
+        }
+      }
+    }
+    out = std::move(best);
+  } else {
+    out = assemble(lambda);
+  }
+  rep.seconds_allocation = SecondsSince(t0);
+  if (std::getenv("MESHWAVE_DEBUG_ALLOCATION")) {
+    const GopCode& g = gops[0];
+    const std::vector<uint32_t> keep = KeepAt(g, lambda);
+    for (size_t b = 0; b < g.blocks.size(); ++b) {
+      uint64_t bytes = 0;
+      for (uint32_t p = 0; p < keep[b]; ++p) bytes += g.blocks[b].passes[p].size();
+      std::fprintf(stderr, "block %zu top %d passes %zu kept %u bytes %llu initial %.3g remaining %.3g\n", b, g.blocks[b].top_plane,
+                   g.blocks[b].passes.size(), keep[b], (unsigned long long)bytes, g.blocks[b].initial_distortion,
+                   RemainingDistortion(GopCode{0, 0, {g.blocks[b]}, {g.hulls[b]}}, {keep[b]}));
+    }
+    std::fprintf(stderr, "lambda %g\n", lambda);
+  }
+  rep.estimated_coding_rms = coding_rms(distortion_at(lambda));
+  rep.bytes = out.size();
+  rep.bytes_gops = out.size() - prefix.size() - 12;
+  rep.bpvf = double(out.size()) * 8.0 / vertex_frames;
+  rep.input_vertices = input.vertex_count;
+  rep.frames = uint32_t(frames);
+  rep.semiregular_vertices = nv;
+  rep.base_vertices = base_count;
+  rep.seconds = SecondsSince(start);
+  return out;
+}
+
+Status Encoder::Encode(const Animation& input, std::ostream& out, EncodeReport* report) const {
+  Result<std::vector<uint8_t>> bytes = Encode(input, report);
+  if (!bytes.ok()) return bytes.status();
+  out.write(reinterpret_cast<const char*>(bytes->data()), std::streamsize(bytes->size()));
+  if (!out) return Status(StatusCode::kIoError, "encode: could not write the stream");
+  return Status::Ok();
+}
+
+}  // namespace meshwave

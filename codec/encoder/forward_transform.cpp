@@ -1,0 +1,96 @@
+#include "forward_transform.h"
+
+#include <cstring>
+#include <random>
+
+namespace meshwave {
+
+void ForwardTemporal(float* rows, uint32_t n, size_t width, TemporalFilter filter, uint32_t levels) {
+  const TemporalBands bands = MakeTemporalBands(n, levels);
+  const LiftingScheme& s = TemporalScheme(filter);
+  std::vector<float> tmp;
+  uint32_t len = n;
+  for (uint32_t k = 0; k < bands.levels; ++k) {
+    for (const LiftingStep& step : s.steps) wavelet_detail::LiftRows(rows, len, width, step, 1.f);
+    for (uint32_t i = 0; i < len; ++i) {
+      const float scale = (i % 2 == 0) ? s.even_scale : s.odd_scale;
+      if (scale != 1.f)
+        for (size_t c = 0; c < width; ++c) rows[size_t(i) * width + c] *= scale;
+    }
+    const uint32_t lows = (len + 1) / 2;
+    tmp.assign(rows, rows + size_t(len) * width);
+    for (uint32_t i = 0; i < len; ++i) {
+      const uint32_t dst = (i % 2 == 0) ? i / 2 : lows + i / 2;
+      std::memcpy(rows + size_t(dst) * width, tmp.data() + size_t(i) * width, width * sizeof(float));
+    }
+    len = lows;
+  }
+}
+
+void ForwardSpatial(const SpatialTransform& t, float* p) {
+  const Hierarchy& h = *t.hierarchy;
+  const uint32_t base = h.base_count();
+  std::vector<float> normals;
+  // Prediction only (no update): coarser levels keep their values, so every
+  // level is predicted from the original positions, as the decoder will.
+  for (uint32_t level = h.levels; level >= 1; --level) {
+    if (t.local_frames) wavelet_detail::VertexNormals(h, level - 1, p, &normals);
+    for (uint32_t v = h.level_vertices[level - 1]; v < h.level_vertices[level]; ++v) {
+      float* x = p + size_t(v) * 3;
+      float pred[3] = {0, 0, 0};
+      const uint32_t i = v - base;
+      for (uint32_t s = t.stencils.begin[i]; s < t.stencils.begin[i + 1]; ++s) {
+        const float* y = p + size_t(t.stencils.index[s]) * 3;
+        const float w = t.stencils.weight[s];
+        pred[0] += w * y[0], pred[1] += w * y[1], pred[2] += w * y[2];
+      }
+      const float d[3] = {x[0] - pred[0], x[1] - pred[1], x[2] - pred[2]};
+      if (t.local_frames) {
+        const auto [a, b] = h.parent_edge[i];
+        float f[9];
+        wavelet_detail::LocalFrame(normals.data(), p, a, b, f);
+        for (int k = 0; k < 3; ++k) x[k] = d[0] * f[3 * k] + d[1] * f[3 * k + 1] + d[2] * f[3 * k + 2];
+      } else {
+        for (int k = 0; k < 3; ++k) x[k] = d[k];
+      }
+    }
+  }
+}
+
+std::vector<double> TemporalBandGains(uint32_t n, TemporalFilter filter, uint32_t levels) {
+  const TemporalBands bands = MakeTemporalBands(n, levels);
+  std::vector<double> gains(bands.first.size(), 0.0);
+  std::vector<float> signal(n);
+  for (uint32_t r = 0; r < n; ++r) {
+    std::fill(signal.begin(), signal.end(), 0.f);
+    signal[r] = 1.f;
+    InverseTemporal(signal.data(), n, 1, filter, levels);
+    double e = 0;
+    for (float x : signal) e += double(x) * x;
+    gains[bands.band_of_row[r]] += e / bands.count[bands.band_of_row[r]];
+  }
+  return gains;
+}
+
+std::vector<double> SpatialLevelGains(const Hierarchy& h, SpatialFilter filter) {
+  SpatialTransform t = MakeSpatialTransform(h, filter, false);
+  std::vector<double> gains(h.levels + 1, 1.0);
+  std::mt19937 rng(12345);
+  std::vector<float> p(size_t(h.vertex_count()) * 3);
+  for (uint32_t j = 0; j <= h.levels; ++j) {
+    std::fill(p.begin(), p.end(), 0.f);
+    const uint32_t first = j == 0 ? 0 : h.level_vertices[j - 1];
+    double in = 0;
+    for (size_t i = size_t(first) * 3; i < size_t(h.level_vertices[j]) * 3; ++i) {
+      p[i] = (rng() & 1) ? 1.f : -1.f;
+      in += 1;
+    }
+    InverseSpatial(t, p.data(), h.levels);
+    double out = 0;
+    for (float x : p) out += double(x) * x;
+    gains[j] = in > 0 ? out / in : 1.0;
+  }
+  return gains;
+}
+
+}  // namespace meshwave

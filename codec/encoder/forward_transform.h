@@ -1,0 +1,19 @@
+// Forward lifting transforms (the inverses are in common/wavelet.h).
+#pragma once
+
+#include "../common/wavelet.h"
+
+namespace meshwave {
+
+// rows: n frames of `width` floats, replaced by the band layout of MakeTemporalBands.
+void ForwardTemporal(float* rows, uint32_t n, size_t width, TemporalFilter filter, uint32_t levels);
+// One frame of positions (all levels) replaced by base positions and details.
+void ForwardSpatial(const SpatialTransform& t, float* positions);
+
+// Energy of the synthesis (inverse) basis functions, per coefficient: for the
+// temporal bands of a GOP of n frames (one value per band of MakeTemporalBands),
+// and for the spatial levels 0..L of a hierarchy (random-sign fields, fixed seed).
+std::vector<double> TemporalBandGains(uint32_t n, TemporalFilter filter, uint32_t levels);
+std::vector<double> SpatialLevelGains(const Hierarchy& h, SpatialFilter filter);
+
+}  // namespace meshwave

@@ -1,0 +1,61 @@
+// Decoding .mwv streams. The decoder depends on the standard library and Draco
+// only, and treats every byte as hostile: counts and lengths are checked
+// against the bytes present and against the caller's limits, and errors are
+// returned as values naming the syntax element and byte offset.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "meshwave/animation.h"
+#include "meshwave/status.h"
+
+namespace meshwave {
+
+struct DecodeLimits {
+  uint64_t max_vertices = uint64_t(1) << 24;   // per output frame, at the finest level decoded
+  uint64_t max_frames = uint64_t(1) << 20;
+  uint64_t max_memory_bytes = uint64_t(8) << 30;  // decoded positions and working buffers
+};
+
+struct DecodeOptions {
+  // Output on the input's connectivity (needs the stream's ORIG chunk) rather
+  // than the semiregular mesh.
+  bool original_connectivity = false;
+  uint32_t first_frame = 0;
+  uint32_t frame_count = 0;     // 0: to the end
+  int lod = -1;                 // semiregular level; -1: finest
+  uint32_t temporal_level = 0;  // k: every 2^k-th frame (the temporal low band at level k)
+  uint64_t max_bytes = 0;       // decode only this prefix of the stream (0: all)
+  DecodeLimits limits;
+  int threads = 0;  // 0: all cores
+};
+
+struct DecodeInfo {
+  int mode = 0;
+  uint32_t frames_in_stream = 0;
+  uint32_t input_vertex_count = 0;
+  uint32_t base_vertices = 0;
+  uint32_t levels = 0;
+  std::vector<uint32_t> level_vertices;
+  bool has_original_connectivity = false;
+  uint64_t bytes_read = 0;      // bytes of the stream the decode depended on
+  uint32_t gops_decoded = 0;
+  double seconds = 0;
+};
+
+class Decoder {
+ public:
+  explicit Decoder(DecodeOptions options = {}) : options_(std::move(options)) {}
+  Result<Animation> Decode(const uint8_t* data, size_t size, DecodeInfo* info = nullptr) const;
+  Result<Animation> Decode(const std::vector<uint8_t>& bytes, DecodeInfo* info = nullptr) const {
+    return Decode(bytes.data(), bytes.size(), info);
+  }
+
+ private:
+  DecodeOptions options_;
+};
+
+}  // namespace meshwave

@@ -1,0 +1,64 @@
+// Encoding animations into .mwv streams (DESIGN.md 1.6-1.8, 2): remeshing,
+// temporal and spatial lifting wavelets, embedded zerotree coding, and rate
+// allocation over every block's truncation points.
+#pragma once
+
+#include <cstdint>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "meshwave/animation.h"
+#include "meshwave/codec_types.h"
+#include "meshwave/progress.h"
+#include "meshwave/remesh.h"
+#include "meshwave/status.h"
+
+namespace meshwave {
+
+struct EncoderSettings {
+  EncodeMode mode = EncodeMode::kSpatioTemporal;
+  // Exactly one target, or neither (every plane down to the finest step is kept).
+  double rate_bpvf = 0;  // bits per input vertex per frame, everything counted
+  double max_error = 0;  // RMS surface distance to the input, % of frame 0's bounding-box diagonal
+  uint32_t gop = 16;
+  uint32_t temporal_levels = 0;  // 0: log2(gop)
+  TemporalWavelet temporal_filter = TemporalWavelet::kLeGall53;
+  SpatialWavelet spatial_filter = SpatialWavelet::kButterfly;
+  bool spatial_high_bands = true;  // spatial transform of the temporal high bands too (global frame)
+  bool local_frames = true;  // low-band details in (normal, tangent, bitangent)
+  bool original_connectivity = true;  // store the ORIG chunk (input triangles and the map onto the surface)
+  uint32_t precision_bits = 16;  // finest quantizer step = diagonal * 2^-precision_bits
+  uint32_t location_bits = 5;    // map precision inside a finest face (ORIG chunk)
+  float reconstruction_offset = 0.5f;
+  RemeshOptions remesh;  // modes (ii) and (iii); remesh.levels is the spatial level count
+  int threads = 0;
+  ProgressCallback progress;
+};
+
+struct EncodeReport {
+  uint64_t bytes = 0;
+  double bpvf = 0;
+  double seconds = 0, seconds_remesh = 0, seconds_transform_coding = 0, seconds_allocation = 0;
+  uint64_t bytes_header = 0, bytes_base = 0, bytes_original = 0, bytes_gops = 0;
+  uint32_t input_vertices = 0, frames = 0, semiregular_vertices = 0, base_vertices = 0;
+  // Coding error against the (remeshed) signal, estimated from the kept passes:
+  // RMS vertex error in % of the diagonal.
+  double estimated_coding_rms = 0;
+  // --max-error: measured RMS surface distance of the chosen stream (sampled frames).
+  double measured_rms = -1;
+  RemeshReport remesh;
+};
+
+class Encoder {
+ public:
+  explicit Encoder(EncoderSettings settings = {}) : settings_(std::move(settings)) {}
+  // `input`: any animation (it is validated and prepared: welded, repaired).
+  Result<std::vector<uint8_t>> Encode(const Animation& input, EncodeReport* report = nullptr) const;
+  Status Encode(const Animation& input, std::ostream& out, EncodeReport* report = nullptr) const;
+
+ private:
+  EncoderSettings settings_;
+};
+
+}  // namespace meshwave
