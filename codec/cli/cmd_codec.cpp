@@ -14,7 +14,7 @@ namespace meshwave::cli {
 namespace {
 
 struct EncodeArgs {
-  std::string input, output, mode = "iii", temporal = "53", spatial = "butterfly", tracking = "surface";
+  std::string input, output, mode = "iii", temporal = "97", spatial = "linear", tracking = "surface";
   ReadOptions read;
   EncoderSettings settings;
   bool json = false, no_original = false;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -19,6 +20,11 @@ struct LocationModels {
   BitModel coord_unary[2][2][34];  // [same face][u or v]
 };
 
+struct UnweldModels {
+  BitModel map_unary[34];
+  BitModel corner_unary[3][34];
+};
+
 // The reference of stream vertex k: its latest neighbour before it in stream
 // order (the triangles are in stream numbering), else k - 1; UINT32_MAX for k = 0.
 inline std::vector<uint32_t> LocationReferences(uint32_t vertex_count, const std::vector<Triangle>& triangles) {
@@ -32,6 +38,24 @@ inline std::vector<uint32_t> LocationReferences(uint32_t vertex_count, const std
   for (uint32_t k = 1; k < vertex_count; ++k)
     if (ref[k] == UINT32_MAX) ref[k] = k - 1;
   return ref;
+}
+
+// The face of level `level` holding a point of base face `face` at (u, v) / 2^bits,
+// and the point's barycentric coordinates in it.
+inline uint32_t Locate(uint32_t face, uint32_t u, uint32_t v, uint32_t bits, uint32_t level, double b[3]) {
+  const double one = std::ldexp(1.0, int(bits));
+  b[1] = u / one, b[2] = v / one, b[0] = 1 - b[1] - b[2];
+  for (uint32_t j = 0; j < level; ++j) {
+    uint32_t child;
+    double n[3];
+    if (b[0] >= 0.5) child = 0, n[0] = 2 * b[0] - 1, n[1] = 2 * b[1], n[2] = 2 * b[2];
+    else if (b[1] >= 0.5) child = 1, n[0] = 2 * b[0], n[1] = 2 * b[1] - 1, n[2] = 2 * b[2];
+    else if (b[2] >= 0.5) child = 2, n[0] = 2 * b[0], n[1] = 2 * b[1], n[2] = 2 * b[2] - 1;
+    else child = 3, n[0] = 1 - 2 * b[2], n[1] = 1 - 2 * b[0], n[2] = 1 - 2 * b[1];
+    face = 4 * face + child;
+    b[0] = n[0], b[1] = n[1], b[2] = n[2];
+  }
+  return face;
 }
 
 // Exp-Golomb binarization with adaptive unary prefix: x + 1 has n + 1 bits;

@@ -25,7 +25,7 @@ struct BitModel {
   }
 };
 
-constexpr int kAdaptShift = 5;
+constexpr int kAdaptShift = 4;
 
 class RangeEncoder {
  public:

@@ -29,14 +29,28 @@ constexpr int kMaxPlanes = 31;
 constexpr int kContextLevels = 8;
 
 struct ZerotreeModels {
-  BitModel significance[kContextLevels][3];  // parent: insignificant, significant, none (root)
-  BitModel child_significance[kContextLevels][2];  // when the parent's set opens; parent significant?
+  // [level][parent: insignificant, significant, none (root)][significant siblings: 0, 1, 2+]
+  BitModel significance[kContextLevels][3][3];
+  // When the parent's set opens: [level][parent significant?][siblings found significant so far: 0, 1, 2+]
+  BitModel child_significance[kContextLevels][2][3];
   BitModel descendants[kContextLevels][2];
   BitModel sign[kContextLevels];
   BitModel refinement[2];
 };
 
 inline int ContextLevel(uint8_t level) { return level < kContextLevels ? level : kContextLevels - 1; }
+
+// Significant siblings of v (the other children of its tree parent), capped at 2.
+inline int SignificantSiblings(const Hierarchy& h, const uint8_t* significant, uint32_t v) {
+  const uint32_t p = h.tree_parent[v];
+  if (p == UINT32_MAX) return 0;
+  int n = 0;
+  for (uint32_t c = h.child_begin[p]; c < h.child_begin[p + 1]; ++c) {
+    const uint32_t s = h.child_list[c];
+    n += s != v && significant[s];
+  }
+  return n < 2 ? n : 2;
+}
 
 // Per-vertex level (capped for contexts) of a hierarchy.
 std::vector<uint8_t> VertexLevels(const Hierarchy& h);

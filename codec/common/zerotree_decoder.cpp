@@ -49,7 +49,7 @@ Status DecodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& level
     for (size_t i = 0; i < lip.size(); ++i) {
       const uint32_t v = lip[i];
       const int cl = ContextLevel(levels[v]);
-      if (rc.Decode(m.significance[cl][parent_state(v)]))
+      if (rc.Decode(m.significance[cl][parent_state(v)][SignificantSiblings(h, significant.data(), v)]))
         become_significant(v, cl);
       else
         lip[keep++] = v;
@@ -63,11 +63,12 @@ Status DecodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& level
         lis[keep++] = v;
         continue;
       }
+      int found = 0;
       for (uint32_t c = h.child_begin[v]; c < h.child_begin[v + 1]; ++c) {
         const uint32_t child = h.child_list[c];
         const int ccl = ContextLevel(levels[child]);
-        if (rc.Decode(m.child_significance[ccl][significant[v]]))
-          become_significant(child, ccl);
+        if (rc.Decode(m.child_significance[ccl][significant[v]][found < 2 ? found : 2]))
+          become_significant(child, ccl), ++found;
         else
           lip.push_back(child);
         if (h.child_begin[child + 1] > h.child_begin[child]) lis.push_back(child);

@@ -39,6 +39,11 @@ struct OrigData {
   };
   std::vector<Loc> locations;             // by Draco vertex
   std::vector<float> raw;                 // trajectories of unlocated vertices, in Draco order
+  bool has_map = false;
+  // Unweld table: the input's vertices (each a prepared vertex) and triangles.
+  bool has_unweld = false;
+  std::vector<uint32_t> input_to_vertex;
+  std::vector<Triangle> input_triangles;
 };
 
 // Counts after subdivision (Euler): V' = V + E, E' = 2E + 3F, F' = 4F.
@@ -54,9 +59,7 @@ bool LevelCounts(uint64_t v, uint64_t e, uint64_t f, uint32_t levels, uint64_t l
   return true;
 }
 
-Status ParseOrig(const ChunkRef& c, const uint8_t* file, uint32_t frames, uint32_t levels, uint32_t base_faces,
-                 uint64_t max_vertices, OrigData* o) {
-  ByteReader r(file + c.offset, c.size, c.offset);
+Status ParseMap(ByteReader& r, uint32_t frames, uint32_t levels, uint32_t base_faces, uint64_t max_vertices, OrigData* o) {
   uint32_t tri_count, draco_size;
   if (!r.U32(&o->vertex_count) || !r.U32(&tri_count) || !r.U32(&draco_size)) return r.Error("ORIG", "truncated");
   if (o->vertex_count == 0 || o->vertex_count > max_vertices)
@@ -121,29 +124,62 @@ Status ParseOrig(const ChunkRef& c, const uint8_t* file, uint32_t frames, uint32
   for (size_t t = 0; t < conn->triangles.size(); ++t)
     for (int k = 0; k < 3; ++k) o->triangles[t][size_t(k)] = o->input_index[conn->triangles[t][size_t(k)]];
   const uint64_t raw = uint64_t(unlocated) * frames * 3;
-  if (raw > r.remaining() / 4 || raw * 4 != r.remaining()) return r.Error("ORIG.raw", "size does not match the unlocated vertices");
+  if (raw > r.remaining() / 4) return r.Error("ORIG.raw", "shorter than the unlocated vertices need");
   o->raw.resize(raw);
   for (float& x : o->raw)
     if (!r.F32(&x) || !std::isfinite(x)) return r.Error("ORIG.raw", "not a finite number");
   return Status::Ok();
 }
 
-// The face of level `level` holding a point of base face `face` at (u, v) / 2^bits,
-// and the point's barycentric coordinates in it.
-uint32_t Locate(uint32_t face, uint32_t u, uint32_t v, uint32_t bits, uint32_t level, double b[3]) {
-  const double one = std::ldexp(1.0, int(bits));
-  b[1] = u / one, b[2] = v / one, b[0] = 1 - b[1] - b[2];
-  for (uint32_t j = 0; j < level; ++j) {
-    uint32_t child;
-    double n[3];
-    if (b[0] >= 0.5) child = 0, n[0] = 2 * b[0] - 1, n[1] = 2 * b[1], n[2] = 2 * b[2];
-    else if (b[1] >= 0.5) child = 1, n[0] = 2 * b[0], n[1] = 2 * b[1] - 1, n[2] = 2 * b[2];
-    else if (b[2] >= 0.5) child = 2, n[0] = 2 * b[0], n[1] = 2 * b[1], n[2] = 2 * b[2] - 1;
-    else child = 3, n[0] = 1 - 2 * b[2], n[1] = 1 - 2 * b[0], n[2] = 1 - 2 * b[1];
-    face = 4 * face + child;
-    b[0] = n[0], b[1] = n[1], b[2] = n[2];
+Status ParseUnweld(ByteReader& r, uint32_t prepared_count, uint64_t max_vertices, OrigData* o) {
+  uint32_t n, tris, size;
+  if (!r.U32(&n) || !r.U32(&tris) || !r.U32(&size)) return r.Error("ORIG.unweld", "truncated");
+  if (n == 0 || n > max_vertices) return r.Error("ORIG.unweld.vertex_count", "0 or above the vertex limit");
+  if (tris > 4 * uint64_t(n) + 16) return r.Error("ORIG.unweld.triangle_count", "implausible for the vertex count");
+  if (size != r.remaining()) return r.Error("ORIG.unweld.size", "does not match the chunk");
+  RangeDecoder rc(r.cursor(), size);
+  UnweldModels m;
+  o->input_to_vertex.resize(n);
+  int64_t prev = -1;
+  for (uint32_t& v : o->input_to_vertex) {
+    uint64_t z;
+    if (!DecodeExpGolomb(rc, m.map_unary, &z)) return r.Error("ORIG.unweld.map", "bad delta");
+    const int64_t x = prev + 1 + UnZigZag(z);
+    if (x < 0 || x >= int64_t(prepared_count)) return r.Error("ORIG.unweld.map", "vertex out of range");
+    v = uint32_t(x);
+    prev = x;
   }
-  return face;
+  o->input_triangles.resize(tris);
+  Triangle last{0, 0, 0};
+  for (Triangle& t : o->input_triangles) {
+    for (int c = 0; c < 3; ++c) {
+      uint64_t z;
+      if (!DecodeExpGolomb(rc, m.corner_unary[c], &z)) return r.Error("ORIG.unweld.triangles", "bad delta");
+      const int64_t x = int64_t(last[size_t(c)]) + UnZigZag(z);
+      if (x < 0 || x >= int64_t(n)) return r.Error("ORIG.unweld.triangles", "index out of range");
+      t[size_t(c)] = uint32_t(x);
+    }
+    last = t;
+  }
+  r.Skip(size);
+  o->has_unweld = true;
+  return Status::Ok();
+}
+
+Status ParseOrig(const ChunkRef& c, const uint8_t* file, uint32_t frames, uint32_t levels, uint32_t base_count,
+                 uint32_t base_faces, bool mode_one, uint64_t max_vertices, OrigData* o) {
+  ByteReader r(file + c.offset, c.size, c.offset);
+  uint8_t flags;
+  if (!r.U8(&flags)) return r.Error("ORIG.flags", "truncated");
+  if (flags & ~3u) return r.Error("ORIG.flags", "reserved bits set");
+  if (mode_one == bool(flags & 1)) return r.Error("ORIG.flags", mode_one ? "no map in mode 1" : "modes 2 and 3 need the map");
+  if (flags & 1) {
+    MESHWAVE_RETURN_IF_ERROR(ParseMap(r, frames, levels, base_faces, max_vertices, o));
+    o->has_map = true;
+  }
+  if (flags & 2) MESHWAVE_RETURN_IF_ERROR(ParseUnweld(r, o->has_map ? o->vertex_count : base_count, max_vertices, o));
+  if (r.remaining() != 0) return r.Error("ORIG", "unexpected bytes at the end");
+  return Status::Ok();
 }
 
 }  // namespace
@@ -245,21 +281,26 @@ Result<Animation> Decoder::Decode(const uint8_t* data, size_t size, DecodeInfo* 
     const ChunkRef& c = chunks[i];
     if (c.type == kChunkOrig && c.complete && !has_orig && gop_chunks.empty()) {
       if (opt.original_connectivity) {
-        MESHWAVE_RETURN_IF_ERROR(ParseOrig(c, data, head.frame_count, h.levels, uint32_t(h.level_triangles[0].size()),
+        MESHWAVE_RETURN_IF_ERROR(ParseOrig(c, data, head.frame_count, h.levels, h.base_count(),
+                                           uint32_t(h.level_triangles[0].size()), head.mode == CodecMode::kTemporal,
                                            opt.limits.max_vertices, &orig));
-        if (orig.vertex_count != head.input_vertex_count)
-          return Status(StatusCode::kParseError, "ORIG.vertex_count differs from HEAD.input_vertex_count");
       }
       has_orig = true;
     } else if (c.type == kChunkGop) {
       gop_chunks.push_back(&c);
     }
   }
-  info.has_original_connectivity = has_orig || !base_input_index.empty();
+  info.has_original_connectivity = head.mode == CodecMode::kTemporal ? !base_input_index.empty() : has_orig;
   if (opt.original_connectivity && !info.has_original_connectivity)
     return Status(StatusCode::kInvalidArgument, "decode: the stream has no original connectivity (encoded without it)");
-  if (!base_input_index.empty() && base_input_index.size() != head.input_vertex_count)
-    return Status(StatusCode::kParseError, "BASE.vertex_count differs from HEAD.input_vertex_count");
+  // Vertices of the prepared mesh, and of the output on the input's connectivity.
+  const uint32_t prepared_count = orig.has_map ? orig.vertex_count : h.base_count();
+  if (opt.original_connectivity) {
+    const uint32_t n = orig.has_unweld ? uint32_t(orig.input_to_vertex.size()) : prepared_count;
+    if (n != head.input_vertex_count)
+      return Status(StatusCode::kParseError, "ORIG: " + std::to_string(n) + " input vertices, HEAD.input_vertex_count says " +
+                                                 std::to_string(head.input_vertex_count));
+  }
 
   // What to decode.
   const uint32_t lod = opt.lod < 0 ? h.levels : uint32_t(std::min<int>(opt.lod, int(h.levels)));
@@ -325,11 +366,14 @@ Result<Animation> Decoder::Decode(const uint8_t* data, size_t size, DecodeInfo* 
   out.start_time = head.start_time + double(first) / head.frame_rate;
   out.positions.assign(out_frame_count * out_vertices * 3, 0.f);
   if (opt.original_connectivity) {
-    out.triangles = !base_input_index.empty() ? std::vector<Triangle>() : orig.triangles;
-    if (!base_input_index.empty()) {
+    if (orig.has_unweld) {
+      out.triangles = orig.input_triangles;
+    } else if (!base_input_index.empty()) {
       out.triangles = h.level_triangles[0];
       for (Triangle& t : out.triangles)
         for (uint32_t& x : t) x = base_input_index[x];
+    } else {
+      out.triangles = orig.triangles;
     }
   } else {
     out.triangles = h.level_triangles[lod];
@@ -395,11 +439,13 @@ Result<Animation> Decoder::Decode(const uint8_t* data, size_t size, DecodeInfo* 
     InverseTemporal(rows.data(), n, width, head.temporal_filter, head.temporal_levels, stop);
     // Row i of the result is frame gf + i * 2^stop; keep every 2^(tlevel - stop)-th.
     const uint32_t sub = 1u << (tlevel - stop);
+    std::vector<float> prep(opt.original_connectivity && orig.has_unweld ? size_t(prepared_count) * 3 : 0);
     uint32_t k = 0;
     for (uint32_t i = 0; i * (1u << stop) < n; i += sub, ++k) {
       if (k >= j.out_frames.size() || j.out_frames[k] == UINT32_MAX) continue;
       const float* src = rows.data() + size_t(i) * width;
-      float* o = out.positions.data() + size_t(j.out_frames[k]) * out_vertices * 3;
+      float* frame_out = out.positions.data() + size_t(j.out_frames[k]) * out_vertices * 3;
+      float* o = orig.has_unweld && opt.original_connectivity ? prep.data() : frame_out;
       if (!opt.original_connectivity) {
         for (size_t x = 0; x < size_t(nv_lod) * 3; ++x) o[x] = src[x] + head.center[x % 3];
       } else if (!base_input_index.empty()) {
@@ -425,6 +471,9 @@ Result<Animation> Decoder::Decode(const uint8_t* data, size_t size, DecodeInfo* 
                           b[2] * src[size_t(t[2]) * 3 + size_t(d)]) + head.center[size_t(d)];
         }
       }
+      if (opt.original_connectivity && orig.has_unweld)
+        for (size_t v = 0; v < orig.input_to_vertex.size(); ++v)
+          std::memcpy(frame_out + v * 3, prep.data() + size_t(orig.input_to_vertex[v]) * 3, 12);
     }
   });
   if (!first_error.ok()) return first_error;

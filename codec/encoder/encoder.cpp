@@ -93,8 +93,8 @@ std::vector<uint8_t> AssembleGop(const GopCode& g, const std::vector<uint32_t>& 
     header.top_plane.push_back(int8_t(g.blocks[b].top_plane));
     const BlockHull& h = g.hulls[b];
     // Passes inside one hull segment share its slope.
-    for (size_t k = 1; k < h.passes.size() && h.passes[k] <= keep[b]; ++k)
-      for (uint32_t p = h.passes[k - 1]; p < h.passes[k]; ++p) order.push_back({h.slopes[k], b, p});
+    for (size_t k = 1; k < h.passes.size() && h.passes[k - 1] < keep[b]; ++k)
+      for (uint32_t p = h.passes[k - 1]; p < h.passes[k] && p < keep[b]; ++p) order.push_back({h.slopes[k], b, p});
   }
   std::stable_sort(order.begin(), order.end(), [](const Entry& a, const Entry& b) {
     if (a.slope != b.slope) return a.slope > b.slope;
@@ -157,18 +157,9 @@ void ToBaseBary(uint32_t levels, uint32_t face, const std::array<float, 3>& bary
   for (int d = 0; d < 3; ++d) out[d] = bary[0] * c[0][d] + bary[1] * c[1][d] + bary[2] * c[2][d];
 }
 
-struct Plan {
-  SequenceHeader head;
-  Hierarchy hierarchy;              // canonical (Draco) order
-  std::vector<float> positions;     // frame-major, canonical order, centred
-  std::vector<uint8_t> base_chunk, orig_chunk;
-  uint32_t input_vertices = 0;
-  double diagonal = 1;
-};
-
 Status BuildOrigChunk(const Animation& prepared, const SemiregularMesh& old_mesh, const Hierarchy& old_h,
                       const std::vector<uint32_t>& new_of_old, const Hierarchy& new_h, uint32_t location_bits,
-                      const std::vector<float>& centred_input, std::vector<uint8_t>* chunk) {
+                      const std::vector<float>& centred_input, ByteWriter* out) {
   Result<EncodedConnectivity> conn = EncodeConnectivity(prepared.vertex_count, prepared.triangles, false);
   if (!conn.ok()) return conn.status();
   const uint32_t levels = new_h.levels;
@@ -212,7 +203,7 @@ Status BuildOrigChunk(const Animation& prepared, const SemiregularMesh& old_mesh
     l.v = uint32_t(std::lround(v * scale));
     if (l.u + l.v > (1u << bits)) l.v = (1u << bits) - l.u;
   }
-  ByteWriter w;
+  ByteWriter& w = *out;
   w.U32(prepared.vertex_count);
   w.U32(uint32_t(prepared.triangles.size()));
   w.U32(uint32_t(conn->bytes.size()));
@@ -227,7 +218,6 @@ Status BuildOrigChunk(const Animation& prepared, const SemiregularMesh& old_mesh
   for (uint32_t i : unlocated)
     for (size_t f = 0; f < frames; ++f)
       for (int c = 0; c < 3; ++c) w.F32(centred_input[(f * prepared.vertex_count + i) * 3 + size_t(c)]);
-  *chunk = std::move(w.bytes());
   return Status::Ok();
 }
 
@@ -331,7 +321,7 @@ Result<std::vector<uint8_t>> Encoder::Encode(const Animation& input, EncodeRepor
   head.spatial_levels = uint8_t(levels);
   head.gop_size = uint16_t(s.gop);
   head.frame_count = uint32_t(frames);
-  head.input_vertex_count = prepared.vertex_count;
+  head.input_vertex_count = input.vertex_count;
   head.frame_rate = prepared.frame_rate;
   head.start_time = prepared.start_time;
   head.step = float(diagonal * std::ldexp(1.0, -int(s.precision_bits)));
@@ -369,11 +359,27 @@ Result<std::vector<uint8_t>> Encoder::Encode(const Animation& input, EncodeRepor
   base_payload.U32(uint32_t(old_mesh.level_triangles[0].size()));
   base_payload.U8(base_with_index ? 1 : 0);
   base_payload.Bytes(base->bytes);
+  // ORIG: the map onto the surface (modes 2, 3) and the input's own vertex
+  // list when preparation welded or split vertices.
   std::vector<uint8_t> orig_payload;
-  if (remeshed && s.original_connectivity) {
-    std::vector<float> centred(prepared.positions);
-    for (size_t i = 0; i < centred.size(); ++i) centred[i] -= center[i % 3];
-    MESHWAVE_RETURN_IF_ERROR(BuildOrigChunk(prepared, old_mesh, old_h, new_of_old, h, s.location_bits, centred, &orig_payload));
+  const bool orig_map = remeshed && s.original_connectivity;
+  const bool orig_unweld = s.original_connectivity && prepared.has_provenance_map();
+  if (orig_map || orig_unweld) {
+    ByteWriter w;
+    w.U8(uint8_t((orig_map ? 1 : 0) | (orig_unweld ? 2 : 0)));
+    if (orig_map) {
+      std::vector<float> centred(prepared.positions);
+      for (size_t i = 0; i < centred.size(); ++i) centred[i] -= center[i % 3];
+      MESHWAVE_RETURN_IF_ERROR(BuildOrigChunk(prepared, old_mesh, old_h, new_of_old, h, s.location_bits, centred, &w));
+    }
+    if (orig_unweld) {
+      const std::vector<uint8_t> table = EncodeUnweld(prepared.input_to_vertex, prepared.input_triangles);
+      w.U32(uint32_t(prepared.input_to_vertex.size()));
+      w.U32(uint32_t(prepared.input_triangles.size()));
+      w.U32(uint32_t(table.size()));
+      w.Bytes(table);
+    }
+    orig_payload = std::move(w.bytes());
   }
   ByteWriter head_payload;
   WriteSequenceHeader(head, &head_payload);
@@ -430,14 +436,20 @@ Result<std::vector<uint8_t>> Encoder::Encode(const Animation& input, EncodeRepor
   // Rate allocation: one slope threshold for every block of every GOP.
   t0 = std::chrono::steady_clock::now();
   const uint64_t fixed = prefix.size() + 12;  // + END_
-  auto bytes_at = [&](double lambda) {
+  using Selection = std::vector<std::vector<uint32_t>>;  // passes kept, per GOP and block
+  auto select_at = [&](double lambda) {
+    Selection sel;
+    for (const GopCode& g : gops) sel.push_back(KeepAt(g, lambda));
+    return sel;
+  };
+  auto bytes_of = [&](const Selection& sel) {
     uint64_t n = fixed;
-    for (const GopCode& g : gops) n += GopBytesAt(g, KeepAt(g, lambda));
+    for (size_t i = 0; i < gops.size(); ++i) n += GopBytesAt(gops[i], sel[i]);
     return n;
   };
-  auto distortion_at = [&](double lambda) {
+  auto distortion_of = [&](const Selection& sel) {
     double d = 0;
-    for (const GopCode& g : gops) d += RemainingDistortion(g, KeepAt(g, lambda));
+    for (size_t i = 0; i < gops.size(); ++i) d += RemainingDistortion(gops[i], sel[i]);
     return d;
   };
   const double vertex_frames = double(input.vertex_count) * double(frames);
@@ -445,26 +457,59 @@ Result<std::vector<uint8_t>> Encoder::Encode(const Animation& input, EncodeRepor
   auto coding_rms = [&](double distortion) {
     return 100.0 * std::sqrt(distortion * step2 / (double(nv) * double(frames))) / diagonal;
   };
-  double lambda = 0;  // keep everything
+  Selection chosen = select_at(0);  // everything
   if (s.rate_bpvf > 0) {
     const uint64_t target = uint64_t(s.rate_bpvf * vertex_frames / 8.0);
-    if (bytes_at(INFINITY) > target)
+    const uint64_t minimum = bytes_of(select_at(INFINITY));
+    if (minimum > target)
       return Status(StatusCode::kInvalidArgument,
                     "encode: --rate " + std::to_string(s.rate_bpvf) + " is below what the headers, base mesh and map need (" +
-                        std::to_string(double(bytes_at(INFINITY)) * 8 / vertex_frames) + " bpvf)");
-    if (bytes_at(0) > target) {
+                        std::to_string(double(minimum) * 8 / vertex_frames) + " bpvf)");
+    if (bytes_of(chosen) > target) {
       double lo = -40, hi = 40;  // log2 lambda: bytes fall as lambda grows
       for (int it = 0; it < 60; ++it) {
         const double mid = (lo + hi) / 2;
-        if (bytes_at(std::exp2(mid)) > target) lo = mid; else hi = mid;
+        if (bytes_of(select_at(std::exp2(mid))) > target) lo = mid; else hi = mid;
       }
-      lambda = std::exp2(hi);
+      chosen = select_at(std::exp2(hi));
+      // Fill what the last hull step left: single passes by falling slope, while they fit.
+      struct Candidate {
+        double slope;
+        size_t gop, block;
+      };
+      for (int round = 0; round < 4; ++round) {
+        std::vector<Candidate> next;
+        for (size_t gi = 0; gi < gops.size(); ++gi)
+          for (size_t b = 0; b < gops[gi].blocks.size(); ++b) {
+            const uint32_t p = chosen[gi][b];
+            if (p >= gops[gi].blocks[b].passes.size()) continue;
+            next.push_back({gops[gi].blocks[b].distortion_drop[p] / (double(gops[gi].blocks[b].passes[p].size()) + 2), gi, b});
+          }
+        std::sort(next.begin(), next.end(), [](const Candidate& a, const Candidate& b) {
+          if (a.slope != b.slope) return a.slope > b.slope;
+          return a.gop != b.gop ? a.gop < b.gop : a.block < b.block;
+        });
+        uint64_t total = bytes_of(chosen);
+        bool added = false;
+        for (const Candidate& c : next) {
+          const uint64_t before = GopBytesAt(gops[c.gop], chosen[c.gop]);
+          ++chosen[c.gop][c.block];
+          const uint64_t after = GopBytesAt(gops[c.gop], chosen[c.gop]);
+          if (total - before + after <= target) {
+            total = total - before + after;
+            added = true;
+          } else {
+            --chosen[c.gop][c.block];
+          }
+        }
+        if (!added) break;
+      }
     }
   }
-  auto assemble = [&](double lam) {
+  auto assemble = [&](const Selection& sel) {
     ByteWriter file;
     file.Bytes(prefix.bytes());
-    for (const GopCode& g : gops) WriteChunk(kChunkGop, AssembleGop(g, KeepAt(g, lam)), &file);
+    for (size_t i = 0; i < gops.size(); ++i) WriteChunk(kChunkGop, AssembleGop(gops[i], sel[i]), &file);
     WriteChunk(kChunkEnd, {}, &file);
     return std::move(file.bytes());
   };
@@ -477,8 +522,8 @@ Result<std::vector<uint8_t>> Encoder::Encode(const Animation& input, EncodeRepor
     DecodeOptions dopt;
     dopt.threads = s.threads;
     const Decoder decoder(dopt);
-    auto measure = [&](double lam, std::vector<uint8_t>* bytes) -> Result<double> {
-      *bytes = assemble(lam);
+    auto measure = [&](const Selection& sel, std::vector<uint8_t>* bytes) -> Result<double> {
+      *bytes = assemble(sel);
       Result<Animation> dec = decoder.Decode(*bytes);
       if (!dec.ok()) return dec.status();
       Result<AnimationError> err = CompareAnimations(prepared, *dec, eo);
@@ -486,55 +531,52 @@ Result<std::vector<uint8_t>> Encoder::Encode(const Animation& input, EncodeRepor
       return *err->rms_percent_diag;
     };
     std::vector<uint8_t> best;
-    Result<double> e0 = measure(0, &best);
+    Result<double> e0 = measure(chosen, &best);
     if (!e0.ok()) return e0.status();
     rep.measured_rms = *e0;
     if (*e0 > s.max_error)
       return Status(StatusCode::kInvalidArgument,
                     "encode: --max-error " + std::to_string(s.max_error) + " is below what this remeshing reaches (" +
                         std::to_string(*e0) + " % with every plane kept); try more levels or mode 1");
-    {
-      double lo = -40, hi = 40;
-      // Start the bracket from the coefficient-domain estimate.
-      for (int it = 0; it < 60; ++it) {
-        const double mid = (lo + hi) / 2;
-        if (coding_rms(distortion_at(std::exp2(mid))) > s.max_error) hi = mid; else lo = mid;
-      }
-      lo = std::max(-40.0, lo - 4);
-      hi = std::min(40.0, hi + 2);
-      for (int it = 0; it < 8; ++it) {
-        const double mid = (lo + hi) / 2;
-        std::vector<uint8_t> bytes;
-        Result<double> e = measure(std::exp2(mid), &bytes);
-        if (!e.ok()) return e.status();
-        if (*e <= s.max_error) {
-          lo = mid;
-          best = std::move(bytes);
-          rep.measured_rms = *e;
-          lambda = std::exp2(mid);
-        } else {
-          hi = mid;
-        }
+    double lo = -40, hi = 40;
+    // Bracket from the coefficient-domain estimate, then bisect on the measurement.
+    for (int it = 0; it < 60; ++it) {
+      const double mid = (lo + hi) / 2;
+      if (coding_rms(distortion_of(select_at(std::exp2(mid)))) > s.max_error) hi = mid; else lo = mid;
+    }
+    lo = std::max(-40.0, lo - 4);
+    hi = std::min(40.0, hi + 2);
+    for (int it = 0; it < 8; ++it) {
+      const double mid = (lo + hi) / 2;
+      std::vector<uint8_t> bytes;
+      const Selection sel = select_at(std::exp2(mid));
+      Result<double> e = measure(sel, &bytes);
+      if (!e.ok()) return e.status();
+      if (*e <= s.max_error) {
+        lo = mid;
+        best = std::move(bytes);
+        rep.measured_rms = *e;
+        chosen = sel;
+      } else {
+        hi = mid;
       }
     }
     out = std::move(best);
   } else {
-    out = assemble(lambda);
+    out = assemble(chosen);
   }
   rep.seconds_allocation = SecondsSince(t0);
   if (std::getenv("MESHWAVE_DEBUG_ALLOCATION")) {
     const GopCode& g = gops[0];
-    const std::vector<uint32_t> keep = KeepAt(g, lambda);
     for (size_t b = 0; b < g.blocks.size(); ++b) {
       uint64_t bytes = 0;
-      for (uint32_t p = 0; p < keep[b]; ++p) bytes += g.blocks[b].passes[p].size();
+      for (uint32_t p = 0; p < chosen[0][b]; ++p) bytes += g.blocks[b].passes[p].size();
       std::fprintf(stderr, "block %zu top %d passes %zu kept %u bytes %llu initial %.3g remaining %.3g\n", b, g.blocks[b].top_plane,
-                   g.blocks[b].passes.size(), keep[b], (unsigned long long)bytes, g.blocks[b].initial_distortion,
-                   RemainingDistortion(GopCode{0, 0, {g.blocks[b]}, {g.hulls[b]}}, {keep[b]}));
+                   g.blocks[b].passes.size(), chosen[0][b], (unsigned long long)bytes, g.blocks[b].initial_distortion,
+                   RemainingDistortion(GopCode{0, 0, {g.blocks[b]}, {g.hulls[b]}}, {chosen[0][b]}));
     }
-    std::fprintf(stderr, "lambda %g\n", lambda);
   }
-  rep.estimated_coding_rms = coding_rms(distortion_at(lambda));
+  rep.estimated_coding_rms = coding_rms(distortion_of(chosen));
   rep.bytes = out.size();
   rep.bytes_gops = out.size() - prefix.size() - 12;
   rep.bpvf = double(out.size()) * 8.0 / vertex_frames;

@@ -47,4 +47,20 @@ std::vector<uint8_t> EncodeLocations(const std::vector<uint32_t>& input_index, c
   return rc.Finish();
 }
 
+std::vector<uint8_t> EncodeUnweld(const std::vector<uint32_t>& input_to_vertex, const std::vector<Triangle>& input_triangles) {
+  UnweldModels m;
+  RangeEncoder rc;
+  int64_t prev = -1;
+  for (uint32_t v : input_to_vertex) {
+    EncodeExpGolomb(rc, m.map_unary, ZigZag(int64_t(v) - (prev + 1)));
+    prev = v;
+  }
+  Triangle last{0, 0, 0};
+  for (const Triangle& t : input_triangles) {
+    for (int c = 0; c < 3; ++c) EncodeExpGolomb(rc, m.corner_unary[c], ZigZag(int64_t(t[size_t(c)]) - int64_t(last[size_t(c)])));
+    last = t;
+  }
+  return rc.Finish();
+}
+
 }  // namespace meshwave

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "../common/range_coder.h"
+#include "meshwave/animation.h"
 
 namespace meshwave {
 
@@ -21,5 +22,9 @@ struct SurfaceLocation {
 // Both are predicted from the reference vertex of k (LocationReferences).
 std::vector<uint8_t> EncodeLocations(const std::vector<uint32_t>& input_index, const std::vector<SurfaceLocation>& locations,
                                      const std::vector<uint32_t>& reference);
+
+// The input's vertex list when preparation changed it: each input vertex's
+// prepared vertex, then the input's triangles (input numbering).
+std::vector<uint8_t> EncodeUnweld(const std::vector<uint32_t>& input_to_vertex, const std::vector<Triangle>& input_triangles);
 
 }  // namespace meshwave

@@ -62,7 +62,7 @@ CodedBlock EncodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& l
       const uint32_t v = lip[i];
       const int cl = ContextLevel(levels[v]);
       const int s = (mag[v] & ~(bit - 1)) != 0;
-      rc.Encode(m.significance[cl][parent_state(v)], s);
+      rc.Encode(m.significance[cl][parent_state(v)][SignificantSiblings(h, significant.data(), v)], s);
       if (s)
         become_significant(v, cl);
       else
@@ -79,13 +79,14 @@ CodedBlock EncodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& l
         lis[keep++] = v;
         continue;
       }
+      int found = 0;
       for (uint32_t k = h.child_begin[v]; k < h.child_begin[v + 1]; ++k) {
         const uint32_t child = h.child_list[k];
         const int ccl = ContextLevel(levels[child]);
         const int s = (mag[child] & ~(bit - 1)) != 0;
-        rc.Encode(m.child_significance[ccl][significant[v]], s);
+        rc.Encode(m.child_significance[ccl][significant[v]][found < 2 ? found : 2], s);
         if (s)
-          become_significant(child, ccl);
+          become_significant(child, ccl), ++found;
         else
           lip.push_back(child);
         if (h.child_begin[child + 1] > h.child_begin[child]) lis.push_back(child);

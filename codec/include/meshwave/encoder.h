@@ -21,10 +21,13 @@ struct EncoderSettings {
   // Exactly one target, or neither (every plane down to the finest step is kept).
   double rate_bpvf = 0;  // bits per input vertex per frame, everything counted
   double max_error = 0;  // RMS surface distance to the input, % of frame 0's bounding-box diagonal
-  uint32_t gop = 16;
+  // Measured on samba at 3 bpvf (KG %): GOP 32 0.146, 64 0.135; 9/7 over 5/3 0.123.
+  uint32_t gop = 64;
   uint32_t temporal_levels = 0;  // 0: log2(gop)
-  TemporalWavelet temporal_filter = TemporalWavelet::kLeGall53;
-  SpatialWavelet spatial_filter = SpatialWavelet::kButterfly;
+  TemporalWavelet temporal_filter = TemporalWavelet::kCdf97;
+  // Linear beats butterfly on MAPS remeshes (horse-gallop at 4 bpvf: KG 0.258 % vs 0.310 %):
+  // the semiregular vertices sit at parameter midpoints, which is what it predicts.
+  SpatialWavelet spatial_filter = SpatialWavelet::kLinear;
   bool spatial_high_bands = true;  // spatial transform of the temporal high bands too (global frame)
   bool local_frames = true;  // low-band details in (normal, tangent, bitangent)
   bool original_connectivity = true;  // store the ORIG chunk (input triangles and the map onto the surface)

@@ -1,0 +1,525 @@
+// Codec: range coder, lifting transforms, zerotree coder, container, and the
+// encoder/decoder round trip on procedural and real animations.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <set>
+
+#include "../codec/common/format.h"
+#include "../codec/common/hierarchy.h"
+#include "../codec/common/range_coder.h"
+#include "../codec/common/wavelet.h"
+#include "../codec/common/zerotree.h"
+#include "../codec/encoder/forward_transform.h"
+#include "../codec/encoder/zerotree_encoder.h"
+#include "meshwave/decoder.h"
+#include "meshwave/encoder.h"
+#include "meshwave/io.h"
+#include "meshwave/metrics.h"
+#include "meshwave/prepare.h"
+#include "meshwave/procedural.h"
+#include "meshwave/remesh.h"
+#include "test_support.h"
+
+namespace meshwave {
+namespace {
+
+TEST(RangeCoder, RoundTripsSegmentsWithSharedModels) {
+  std::mt19937 rng(7);
+  for (double p1 : {0.5, 0.1, 0.01, 0.9, 0.999}) {
+    std::bernoulli_distribution bit(p1);
+    std::vector<std::vector<int>> segments(5);
+    BitModel enc_models[4];
+    RangeEncoder enc;
+    std::vector<std::vector<uint8_t>> bytes;
+    for (size_t s = 0; s < segments.size(); ++s) {
+      const size_t n = s * 997 + 1;
+      for (size_t i = 0; i < n; ++i) segments[s].push_back(bit(rng));
+      for (size_t i = 0; i < n; ++i) {
+        if (i % 7 == 3)
+          enc.EncodeDirect(segments[s][i]);
+        else
+          enc.Encode(enc_models[i % 4], segments[s][i]);
+      }
+      bytes.push_back(enc.Finish());
+    }
+    BitModel dec_models[4];
+    for (size_t s = 0; s < segments.size(); ++s) {
+      RangeDecoder dec(bytes[s].data(), bytes[s].size());
+      for (size_t i = 0; i < segments[s].size(); ++i) {
+        const int b = i % 7 == 3 ? dec.DecodeDirect() : dec.Decode(dec_models[i % 4]);
+        ASSERT_EQ(b, segments[s][i]) << "p1 " << p1 << " segment " << s << " bit " << i;
+      }
+    }
+    // Skewed bits compress: far fewer bytes than bits / 8.
+    if (p1 == 0.01) {
+      size_t total = 0, nbits = 0;
+      for (size_t s = 0; s < segments.size(); ++s) total += bytes[s].size(), nbits += segments[s].size();
+      EXPECT_LT(total * 8, nbits / 3);
+    }
+  }
+}
+
+TEST(RangeCoder, EmptySegmentIsEmpty) {
+  RangeEncoder enc;
+  EXPECT_TRUE(enc.Finish().empty());
+}
+
+class TemporalLifting : public ::testing::TestWithParam<std::tuple<TemporalFilter, uint32_t>> {};
+
+TEST_P(TemporalLifting, PerfectReconstruction) {
+  const auto [filter, levels] = GetParam();
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(-1, 1);
+  for (uint32_t n : {1u, 2u, 3u, 5u, 8u, 16u, 17u, 31u, 32u, 64u, 70u}) {
+    const size_t width = 7;
+    std::vector<float> x(n * width), y;
+    for (float& v : x) v = u(rng);
+    y = x;
+    ForwardTemporal(y.data(), n, width, filter, levels);
+    InverseTemporal(y.data(), n, width, filter, levels);
+    float err = 0;
+    for (size_t i = 0; i < x.size(); ++i) err = std::max(err, std::fabs(x[i] - y[i]));
+    EXPECT_LT(err, 2e-5f) << "n " << n;
+  }
+}
+
+TEST_P(TemporalLifting, ConstantSignalHasNoHighBand) {
+  const auto [filter, levels] = GetParam();
+  const uint32_t n = 32;
+  std::vector<float> x(n, 2.5f);
+  ForwardTemporal(x.data(), n, 1, filter, levels);
+  const TemporalBands bands = MakeTemporalBands(n, levels);
+  for (uint32_t r = bands.count[0]; r < n; ++r) EXPECT_NEAR(x[r], 0.f, 1e-5f) << "row " << r;
+  // Stopping the inverse at level k gives the low band of level k: the constant again (DC gain 1).
+  for (uint32_t k = 1; k <= bands.levels; ++k) {
+    std::vector<float> y(n, 2.5f);
+    ForwardTemporal(y.data(), n, 1, filter, levels);
+    InverseTemporal(y.data(), n, 1, filter, levels, k);
+    for (uint32_t r = 0; r < (n >> k); ++r) EXPECT_NEAR(y[r], 2.5f, 1e-4f) << "level " << k << " row " << r;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(AllFilters, TemporalLifting,
+                         ::testing::Combine(::testing::Values(TemporalFilter::kHaar, TemporalFilter::kLeGall53, TemporalFilter::kCdf97),
+                                            ::testing::Values(1u, 2u, 3u, 4u, 6u)));
+
+// An octahedron subdivided L times with the new vertices pushed onto the unit sphere.
+struct SphereHierarchy {
+  Hierarchy h;
+  std::vector<float> p;
+};
+SphereHierarchy Octasphere(uint32_t levels) {
+  SphereHierarchy s;
+  const std::vector<Triangle> t = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
+  s.h = BuildHierarchy(6, t, levels);
+  s.p.resize(size_t(s.h.vertex_count()) * 3);
+  const float base[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  for (int v = 0; v < 6; ++v)
+    for (int d = 0; d < 3; ++d) s.p[size_t(v) * 3 + d] = base[v][d];
+  for (uint32_t v = 6; v < s.h.vertex_count(); ++v) {
+    const auto e = s.h.parent_edge[v - 6];
+    float q[3], n = 0;
+    for (int d = 0; d < 3; ++d) q[d] = (s.p[size_t(e[0]) * 3 + d] + s.p[size_t(e[1]) * 3 + d]) / 2, n += q[d] * q[d];
+    for (int d = 0; d < 3; ++d) s.p[size_t(v) * 3 + d] = q[d] / std::sqrt(n);
+  }
+  return s;
+}
+
+TEST(Hierarchy, CountsParentsAndZerotree) {
+  const SphereHierarchy s = Octasphere(3);
+  const Hierarchy& h = s.h;
+  // V_{j+1} = V_j + E_j, F_{j+1} = 4 F_j; closed genus 0: E = 3F/2.
+  for (uint32_t j = 0; j < h.levels; ++j) {
+    EXPECT_EQ(h.level_vertices[j + 1], h.level_vertices[j] + h.level_triangles[j].size() * 3 / 2);
+    EXPECT_EQ(h.level_triangles[j + 1].size(), 4 * h.level_triangles[j].size());
+  }
+  // Level >= 2 vertices have a parent of the previous level; on a closed mesh
+  // every vertex of levels 1 .. L-1 has 4 children.
+  for (uint32_t v = 0; v < h.vertex_count(); ++v) {
+    const uint8_t level = h.LevelOf(v);
+    if (level >= 2) {
+      ASSERT_NE(h.tree_parent[v], UINT32_MAX);
+      EXPECT_EQ(h.LevelOf(h.tree_parent[v]), level - 1);
+    } else {
+      EXPECT_EQ(h.tree_parent[v], UINT32_MAX);
+    }
+    if (level >= 1 && level < h.levels) EXPECT_EQ(h.child_begin[v + 1] - h.child_begin[v], 4u) << v;
+  }
+}
+
+TEST(Hierarchy, BoundaryEdgesHaveThreeChildren) {
+  const Animation grid = MakeGrid(2, 2, 1, 1, 0);
+  const Hierarchy h = BuildHierarchy(grid.vertex_count, grid.triangles, 2);
+  size_t three = 0, four = 0;
+  for (uint32_t v = h.level_vertices[0]; v < h.level_vertices[1]; ++v) {
+    const uint32_t n = h.child_begin[v + 1] - h.child_begin[v];
+    EXPECT_TRUE(n == 3 || n == 4);
+    (n == 3 ? three : four)++;
+  }
+  EXPECT_EQ(three, 8u);  // the boundary edges of a 2 x 2 grid
+  EXPECT_EQ(four, 8u);
+}
+
+class SpatialLifting : public ::testing::TestWithParam<std::tuple<SpatialFilter, bool>> {};
+
+TEST_P(SpatialLifting, PerfectReconstruction) {
+  const auto [filter, local] = GetParam();
+  const SphereHierarchy s = Octasphere(4);
+  const SpatialTransform t = MakeSpatialTransform(s.h, filter, local);
+  std::vector<float> x = s.p;
+  ForwardSpatial(t, x.data());
+  InverseSpatial(t, x.data(), s.h.levels);
+  for (size_t i = 0; i < x.size(); ++i) ASSERT_NEAR(x[i], s.p[i], 1e-5f) << i;
+}
+
+TEST_P(SpatialLifting, DetailsShrinkWithLevel) {
+  const auto [filter, local] = GetParam();
+  const SphereHierarchy s = Octasphere(4);
+  const SpatialTransform t = MakeSpatialTransform(s.h, filter, local);
+  std::vector<float> x = s.p;
+  ForwardSpatial(t, x.data());
+  double previous = INFINITY;
+  for (uint32_t j = 1; j <= s.h.levels; ++j) {
+    double e = 0;
+    for (uint32_t v = s.h.level_vertices[j - 1]; v < s.h.level_vertices[j]; ++v)
+      for (int d = 0; d < 3; ++d) e = std::max(e, double(std::fabs(x[size_t(v) * 3 + d])));
+    EXPECT_LT(e, previous) << "level " << j;
+    previous = e;
+  }
+}
+
+TEST(SpatialLifting, LinearDetailsOfTheSphereAreNormal) {
+  // Midpoints pushed radially: the linear detail is along the normal only.
+  const SphereHierarchy s = Octasphere(3);
+  const SpatialTransform t = MakeSpatialTransform(s.h, SpatialFilter::kLinear, true);
+  std::vector<float> x = s.p;
+  ForwardSpatial(t, x.data());
+  // The frame's normal averages the parents' vertex normals, so it is close
+  // to (not exactly) radial.
+  double normal = 0, tangential = 0;
+  for (uint32_t v = s.h.base_count(); v < s.h.vertex_count(); ++v) {
+    EXPECT_GT(x[size_t(v) * 3], 0.f) << v;  // outward
+    normal += double(x[size_t(v) * 3]) * x[size_t(v) * 3];
+    tangential += double(x[size_t(v) * 3 + 1]) * x[size_t(v) * 3 + 1] + double(x[size_t(v) * 3 + 2]) * x[size_t(v) * 3 + 2];
+  }
+  EXPECT_GT(normal, 50 * tangential);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllFilters, SpatialLifting,
+                         ::testing::Combine(::testing::Values(SpatialFilter::kLinear, SpatialFilter::kButterfly, SpatialFilter::kLoop),
+                                            ::testing::Bool()));
+
+TEST(Zerotree, EveryPrefixOfPassesDecodesToTheTruncatedValues) {
+  const SphereHierarchy s = Octasphere(3);
+  const std::vector<uint8_t> levels = VertexLevels(s.h);
+  std::mt19937 rng(11);
+  std::exponential_distribution<float> mag(1.0f);
+  std::vector<float> c(s.h.vertex_count());
+  for (uint32_t v = 0; v < c.size(); ++v)
+    c[v] = (rng() & 1 ? 1.f : -1.f) * mag(rng) * 3000.f / float(1 << (2 * levels[v])) * ((rng() % 4) ? 1.f : 0.f);
+  const CodedBlock block = EncodeZerotreeBlock(s.h, levels, c.data(), 0.5f);
+  ASSERT_GE(block.top_plane, 8);
+  ASSERT_EQ(block.passes.size(), size_t(block.top_plane) + 1);
+  double distortion = block.initial_distortion;
+  std::vector<float> out(c.size());
+  for (size_t k = 0; k <= block.passes.size(); ++k) {
+    std::vector<PassSpan> spans;
+    for (size_t i = 0; i < k; ++i) spans.push_back({block.passes[i].data(), block.passes[i].size()});
+    ASSERT_TRUE(DecodeZerotreeBlock(s.h, levels, block.top_plane, spans, 0.5f, out.data()).ok());
+    const int low = block.top_plane - int(k) + 1;  // lowest decoded plane
+    double d = 0;
+    for (uint32_t v = 0; v < c.size(); ++v) {
+      const uint32_t m = uint32_t(std::fabs(c[v]));
+      float expect = 0;
+      if (k > 0 && (m >> low) != 0) expect = float((m >> low) << low) + 0.5f * float(1u << low);
+      if (c[v] < 0) expect = -expect;
+      ASSERT_EQ(out[v], expect) << "passes " << k << " vertex " << v;
+      d += (double(c[v]) - out[v]) * (double(c[v]) - out[v]);
+    }
+    // The encoder's distortion bookkeeping matches the decoder's output.
+    if (k > 0) distortion -= block.distortion_drop[k - 1];
+    EXPECT_NEAR(d, distortion, 1e-6 * block.initial_distortion + 1e-3) << "passes " << k;
+  }
+}
+
+TEST(Zerotree, AllZeroBlockHasNoPasses) {
+  const SphereHierarchy s = Octasphere(2);
+  std::vector<float> c(s.h.vertex_count(), 0.4f);
+  const CodedBlock block = EncodeZerotreeBlock(s.h, VertexLevels(s.h), c.data(), 0.5f);
+  EXPECT_EQ(block.top_plane, -1);
+  EXPECT_TRUE(block.passes.empty());
+}
+
+// ---- Encoder and decoder ----
+
+EncoderSettings FastSettings(EncodeMode mode) {
+  EncoderSettings s;
+  s.mode = mode;
+  s.remesh.levels = 2;
+  s.gop = 8;
+  return s;
+}
+
+double MaxDifference(const Animation& a, const Animation& b) {
+  double m = 0;
+  for (size_t i = 0; i < a.positions.size(); ++i) m = std::max(m, double(std::fabs(a.positions[i] - b.positions[i])));
+  return m;
+}
+
+std::multiset<std::array<uint32_t, 3>> CanonicalTriangles(const std::vector<Triangle>& ts) {
+  std::multiset<std::array<uint32_t, 3>> out;
+  for (Triangle t : ts) {  // rotate the smallest index first, keep the orientation
+    while (t[0] != std::min({t[0], t[1], t[2]})) std::rotate(t.begin(), t.begin() + 1, t.end());
+    out.insert(t);
+  }
+  return out;
+}
+
+TEST(Codec, ModeOneAtFullPrecisionIsNearLossless) {
+  const Animation torus = MakeWavingTorus(24, 12, 20);
+  EncoderSettings s = FastSettings(EncodeMode::kTemporal);
+  s.precision_bits = 18;
+  EncodeReport rep;
+  Result<std::vector<uint8_t>> bytes = Encoder(s).Encode(torus, &rep);
+  ASSERT_TRUE(bytes.ok()) << bytes.status().ToString();
+  EXPECT_EQ(rep.bytes, bytes->size());
+  DecodeOptions o;
+  o.original_connectivity = true;
+  Result<Animation> dec = Decoder(o).Decode(*bytes);
+  ASSERT_TRUE(dec.ok()) << dec.status().ToString();
+  ASSERT_EQ(dec->vertex_count, torus.vertex_count);
+  ASSERT_EQ(dec->frame_count(), torus.frame_count());
+  EXPECT_EQ(CanonicalTriangles(dec->triangles), CanonicalTriangles(torus.triangles));
+  const double diag = FrameBoundingBox(torus, 0).diagonal();
+  EXPECT_LT(MaxDifference(torus, *dec), diag * 2e-5);
+  EXPECT_DOUBLE_EQ(dec->frame_rate, torus.frame_rate);
+}
+
+class CodecModes : public ::testing::TestWithParam<EncodeMode> {};
+
+// KG error at 6 bpvf of each mode on the torus.
+double ModeError(EncodeMode mode) {
+  const Animation torus = MakeWavingTorus(32, 12, 20);
+  EncoderSettings s = FastSettings(mode);
+  s.rate_bpvf = 6;
+  Result<std::vector<uint8_t>> a = Encoder(s).Encode(torus);
+  if (!a.ok()) return INFINITY;
+  DecodeOptions o;
+  o.original_connectivity = true;
+  Result<Animation> dec = Decoder(o).Decode(*a);
+  if (!dec.ok()) return INFINITY;
+  Result<double> kg = KarniGotsmanError(torus, *dec);
+  return kg.ok() ? *kg : INFINITY;
+}
+
+TEST(Codec, SpatioTemporalBeatsTemporalAfterRemeshing) {
+  const double ii = ModeError(EncodeMode::kRemeshedTemporal), iii = ModeError(EncodeMode::kSpatioTemporal);
+  EXPECT_LT(iii, ii);
+  EXPECT_LT(ii, 40.0);
+}
+
+TEST_P(CodecModes, RoundTripAndDeterminism) {
+  const Animation torus = MakeWavingTorus(32, 12, 20);
+  EncoderSettings s = FastSettings(GetParam());
+  s.rate_bpvf = 6;
+  Result<std::vector<uint8_t>> a = Encoder(s).Encode(torus);
+  ASSERT_TRUE(a.ok()) << a.status().ToString();
+  Result<std::vector<uint8_t>> b = Encoder(s).Encode(torus);
+  ASSERT_TRUE(b.ok());
+  EXPECT_EQ(*a, *b) << "two encodes differ";
+  const double bpvf = double(a->size()) * 8 / (double(torus.vertex_count) * double(torus.frame_count()));
+  EXPECT_LE(bpvf, 6.0);
+  EXPECT_GT(bpvf, 6.0 * 0.97);
+  DecodeOptions o;
+  o.original_connectivity = true;
+  Result<Animation> dec = Decoder(o).Decode(*a);
+  ASSERT_TRUE(dec.ok()) << dec.status().ToString();
+  ASSERT_EQ(dec->vertex_count, torus.vertex_count);
+  Result<double> kg = KarniGotsmanError(torus, *dec);
+  ASSERT_TRUE(kg.ok());
+  // Mode (ii) codes positions of a mesh with 5 times the input's vertices: far coarser at this rate.
+  EXPECT_LT(*kg, GetParam() == EncodeMode::kRemeshedTemporal ? 40.0 : 3.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Modes, CodecModes,
+                         ::testing::Values(EncodeMode::kTemporal, EncodeMode::kRemeshedTemporal, EncodeMode::kSpatioTemporal),
+                         [](const auto& info) { return "Mode" + std::to_string(int(info.param)); });
+
+TEST(Codec, ScalableDecodes) {
+  const Animation torus = MakeWavingTorus(32, 12, 21);
+  EncoderSettings s = FastSettings(EncodeMode::kSpatioTemporal);
+  s.rate_bpvf = 40;  // every band keeps passes
+  Result<std::vector<uint8_t>> bytes = Encoder(s).Encode(torus);
+  ASSERT_TRUE(bytes.ok()) << bytes.status().ToString();
+  DecodeInfo full_info;
+  Result<Animation> full = Decoder().Decode(*bytes, &full_info);
+  ASSERT_TRUE(full.ok());
+  ASSERT_EQ(full_info.levels, 2u);
+  EXPECT_EQ(full->frame_count(), 21u);
+  EXPECT_EQ(full->vertex_count, full_info.level_vertices.back());
+  // A frame range decodes to the same frames as the full decode.
+  DecodeOptions range;
+  range.first_frame = 9;
+  range.frame_count = 9;
+  DecodeInfo range_info;
+  Result<Animation> part = Decoder(range).Decode(*bytes, &range_info);
+  ASSERT_TRUE(part.ok());
+  ASSERT_EQ(part->frame_count(), 9u);
+  EXPECT_EQ(range_info.gops_decoded, 2u);  // GOPs of 8: frames 8-15 and 16-20
+  EXPECT_LT(range_info.bytes_read, full_info.bytes_read);
+  for (size_t f = 0; f < 9; ++f)
+    for (size_t i = 0; i < size_t(part->vertex_count) * 3; ++i)
+      ASSERT_EQ(part->frame(f)[i], full->frame(9 + f)[i]) << "frame " << f;
+  // Each LOD has its level's vertices and triangles.
+  for (int lod = 0; lod <= 2; ++lod) {
+    DecodeOptions o;
+    o.lod = lod;
+    Result<Animation> a = Decoder(o).Decode(*bytes);
+    ASSERT_TRUE(a.ok());
+    EXPECT_EQ(a->vertex_count, full_info.level_vertices[size_t(lod)]);
+    EXPECT_EQ(a->frame_count(), 21u);
+  }
+  // Temporal level k: every 2^k-th frame of each GOP, fewer bytes read.
+  DecodeOptions half;
+  half.temporal_level = 1;
+  DecodeInfo half_info;
+  Result<Animation> h = Decoder(half).Decode(*bytes, &half_info);
+  ASSERT_TRUE(h.ok());
+  EXPECT_EQ(h->frame_count(), 4u + 4u + 3u);
+  EXPECT_LT(half_info.bytes_read, full_info.bytes_read);
+  EXPECT_DOUBLE_EQ(h->frame_rate, torus.frame_rate / 2);
+}
+
+TEST(Codec, LongerPrefixesDecodeCloser) {
+  // One GOP, so that every prefix cuts inside it.
+  const Animation torus = MakeWavingTorus(32, 12, 16);
+  EncoderSettings s = FastSettings(EncodeMode::kSpatioTemporal);
+  s.gop = 16;
+  s.rate_bpvf = 10;
+  Result<std::vector<uint8_t>> bytes = Encoder(s).Encode(torus);
+  ASSERT_TRUE(bytes.ok());
+  double previous = INFINITY;
+  for (double share : {0.5, 0.7, 1.0}) {
+    DecodeOptions o;
+    o.original_connectivity = true;
+    o.max_bytes = uint64_t(share * double(bytes->size()));
+    Result<Animation> a = Decoder(o).Decode(*bytes);
+    ASSERT_TRUE(a.ok()) << share << ": " << a.status().ToString();
+    ASSERT_EQ(a->frame_count(), 16u);
+    const Result<double> kg = KarniGotsmanError(torus, *a);
+    ASSERT_TRUE(kg.ok());
+    EXPECT_LT(*kg, previous) << "prefix " << share;
+    previous = *kg;
+  }
+}
+
+TEST(Codec, RejectsBadSettings) {
+  const Animation torus = MakeWavingTorus(16, 8, 4);
+  EncoderSettings s;
+  s.rate_bpvf = 2;
+  s.max_error = 0.1;
+  EXPECT_EQ(Encoder(s).Encode(torus).status().code(), StatusCode::kInvalidArgument);
+  s = EncoderSettings();
+  s.rate_bpvf = 0.01;  // below the headers
+  s.remesh.levels = 1;
+  const Result<std::vector<uint8_t>> r = Encoder(s).Encode(torus);
+  EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(r.status().message().find("below"), std::string::npos);
+}
+
+TEST(Codec, CorruptionIsDetected) {
+  const Animation torus = MakeWavingTorus(16, 8, 8);
+  EncoderSettings s = FastSettings(EncodeMode::kSpatioTemporal);
+  s.rate_bpvf = 30;
+  Result<std::vector<uint8_t>> bytes = Encoder(s).Encode(torus);
+  ASSERT_TRUE(bytes.ok()) << bytes.status().ToString();
+  std::vector<uint8_t> bad = *bytes;
+  bad[bad.size() / 2] ^= 0x10;
+  Result<Animation> a = Decoder().Decode(bad);
+  ASSERT_FALSE(a.ok());
+  EXPECT_NE(a.status().message().find("CRC"), std::string::npos) << a.status().ToString();
+  bad = *bytes;
+  bad[1] = 'X';
+  EXPECT_NE(Decoder().Decode(bad).status().message().find("magic"), std::string::npos);
+  bad = *bytes;
+  bad[8] = 9;
+  EXPECT_NE(Decoder().Decode(bad).status().message().find("version"), std::string::npos);
+}
+
+// ---- Real sequences ----
+
+TEST(CodecData, SpatioTemporalTransformsReconstructRealSequences) {
+  MESHWAVE_REQUIRE_DATA();
+  Result<Animation> input = ReadAnimation(test::DataPath("horse-gallop.pc2"));
+  ASSERT_TRUE(input.ok());
+  Result<Animation> prepared = PrepareAnimation(*input);
+  ASSERT_TRUE(prepared.ok());
+  RemeshOptions ro;
+  ro.levels = 3;
+  Result<Remeshed> r = RemeshAnimation(*prepared, ro);
+  ASSERT_TRUE(r.ok());
+  const Hierarchy h = BuildHierarchy(r->mesh.level_vertices[0], r->mesh.level_triangles[0], 3);
+  // The remesher's hierarchy is the canonical subdivision.
+  ASSERT_EQ(h.level_vertices, r->mesh.level_vertices);
+  for (uint32_t j = 0; j <= 3; ++j) ASSERT_EQ(h.level_triangles[j], r->mesh.level_triangles[j]) << "level " << j;
+  ASSERT_EQ(h.parent_edge, r->mesh.parent_edge);
+  const size_t width = size_t(h.vertex_count()) * 3;
+  const double diag = FrameBoundingBox(*prepared, 0).diagonal();
+  for (SpatialFilter sf : {SpatialFilter::kLinear, SpatialFilter::kButterfly, SpatialFilter::kLoop}) {
+    // As the codec: local frames in the temporal low band, x, y, z in the high bands.
+    const SpatialTransform low = MakeSpatialTransform(h, sf, true), high = MakeSpatialTransform(h, sf, false);
+    for (TemporalFilter tf : {TemporalFilter::kHaar, TemporalFilter::kLeGall53, TemporalFilter::kCdf97})
+      for (uint32_t gop : {16u, 32u, 48u}) {
+        std::vector<float> rows(r->animation.positions.begin(), r->animation.positions.begin() + ptrdiff_t(gop * width));
+        ForwardTemporal(rows.data(), gop, width, tf, 5);
+        const uint32_t lows = MakeTemporalBands(gop, 5).count[0];
+        for (uint32_t row = 0; row < gop; ++row) ForwardSpatial(row < lows ? low : high, rows.data() + row * width);
+        for (uint32_t row = 0; row < gop; ++row) InverseSpatial(row < lows ? low : high, rows.data() + row * width, 3);
+        InverseTemporal(rows.data(), gop, width, tf, 5);
+        double err = 0;
+        for (size_t i = 0; i < rows.size(); ++i) err = std::max(err, double(std::fabs(rows[i] - r->animation.positions[i])));
+        EXPECT_LT(err, 1e-5 * diag) << "spatial " << int(sf) << " temporal " << int(tf) << " gop " << gop;
+      }
+  }
+}
+
+struct RateCase {
+  const char* file;
+  double bpvf;
+};
+
+class CodecRate : public ::testing::TestWithParam<RateCase> {};
+
+TEST_P(CodecRate, HitsTheRateAndDecodesOntoTheInput) {
+  MESHWAVE_REQUIRE_DATA();
+  Result<Animation> input = ReadAnimation(test::DataPath(GetParam().file));
+  ASSERT_TRUE(input.ok());
+  EncoderSettings s;
+  s.rate_bpvf = GetParam().bpvf;
+  EncodeReport rep;
+  Result<std::vector<uint8_t>> bytes = Encoder(s).Encode(*input, &rep);
+  ASSERT_TRUE(bytes.ok()) << bytes.status().ToString();
+  const double bpvf = double(bytes->size()) * 8 / (double(input->vertex_count) * double(input->frame_count()));
+  EXPECT_LE(bpvf, s.rate_bpvf);
+  EXPECT_GE(bpvf, 0.97 * s.rate_bpvf);
+  DecodeOptions o;
+  o.original_connectivity = true;
+  Result<Animation> dec = Decoder(o).Decode(*bytes);
+  ASSERT_TRUE(dec.ok()) << dec.status().ToString();
+  ASSERT_EQ(dec->vertex_count, input->vertex_count);
+  ASSERT_EQ(dec->frame_count(), input->frame_count());
+  EXPECT_EQ(CanonicalTriangles(dec->triangles), CanonicalTriangles(input->triangles));
+  const double kg = *KarniGotsmanError(*input, *dec);
+  // Bounds with margin above the values measured when this test was written.
+  EXPECT_LT(kg, 0.45) << GetParam().file;
+}
+
+INSTANTIATE_TEST_SUITE_P(Sequences, CodecRate,
+                         ::testing::Values(RateCase{"horse-gallop.pc2", 4}, RateCase{"samba.pc2", 2}),
+                         [](const auto& info) { return test::ParamName(info.param.file); });
+
+}  // namespace
+}  // namespace meshwave
