@@ -3,3 +3,10 @@ add_executable(meshwave_bench metrics_bench.cpp)
 target_link_libraries(meshwave_bench PRIVATE meshwave_io meshwave_metrics Eigen3::Eigen benchmark::benchmark
   meshwave_build_flags)
 target_compile_definitions(meshwave_bench PRIVATE MESHWAVE_DATA_DIR="${MESHWAVE_DATA_DIR}")
+
+# Rate-distortion and speed harness (bench/rd.sh runs it and draws the plots).
+add_executable(meshwave_rd rd.cpp)
+target_link_libraries(meshwave_rd PRIVATE meshwave_io meshwave_metrics meshwave_encoder meshwave_decoder draco::draco
+  meshwave_build_flags)
+target_compile_definitions(meshwave_rd PRIVATE MESHWAVE_DATA_DIR="${MESHWAVE_DATA_DIR}"
+  MESHWAVE_CLI_PATH="$<TARGET_FILE:meshwave>")

@@ -146,7 +146,9 @@ TEST(Hierarchy, CountsParentsAndZerotree) {
     } else {
       EXPECT_EQ(h.tree_parent[v], UINT32_MAX);
     }
-    if (level >= 1 && level < h.levels) EXPECT_EQ(h.child_begin[v + 1] - h.child_begin[v], 4u) << v;
+    if (level >= 1 && level < h.levels) {
+      EXPECT_EQ(h.child_begin[v + 1] - h.child_begin[v], 4u) << v;
+    }
   }
 }
 
@@ -346,7 +348,7 @@ TEST_P(CodecModes, RoundTripAndDeterminism) {
 
 INSTANTIATE_TEST_SUITE_P(Modes, CodecModes,
                          ::testing::Values(EncodeMode::kTemporal, EncodeMode::kRemeshedTemporal, EncodeMode::kSpatioTemporal),
-                         [](const auto& info) { return "Mode" + std::to_string(int(info.param)); });
+                         [](const auto& param_info) { return "Mode" + std::to_string(int(param_info.param)); });
 
 TEST(Codec, ScalableDecodes) {
   const Animation torus = MakeWavingTorus(32, 12, 21);
@@ -519,7 +521,7 @@ TEST_P(CodecRate, HitsTheRateAndDecodesOntoTheInput) {
 
 INSTANTIATE_TEST_SUITE_P(Sequences, CodecRate,
                          ::testing::Values(RateCase{"horse-gallop.pc2", 4}, RateCase{"samba.pc2", 2}),
-                         [](const auto& info) { return test::ParamName(info.param.file); });
+                         [](const auto& param_info) { return test::ParamName(param_info.param.file); });
 
 }  // namespace
 }  // namespace meshwave

@@ -1,5 +1,6 @@
 #include "wavelet.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -47,7 +48,7 @@ TemporalBands MakeTemporalBands(uint32_t frames, uint32_t levels) {
 
 namespace wavelet_detail {
 
-void LiftRows(float* rows, uint32_t n, size_t width, const LiftingStep& step, float sign) {
+void LiftRows(float* rows, uint32_t n, size_t stride, size_t width, const LiftingStep& step, float sign) {
   if (n < 2) return;
   auto reflect = [n](int64_t i) -> uint32_t {
     if (i < 0) return uint32_t(-i);
@@ -56,9 +57,9 @@ void LiftRows(float* rows, uint32_t n, size_t width, const LiftingStep& step, fl
   };
   const float wl = sign * step.left, wr = sign * step.right;
   for (uint32_t i = step.update ? 0 : 1; i < n; i += 2) {
-    float* x = rows + size_t(i) * width;
-    const float* l = rows + size_t(reflect(int64_t(i) - 1)) * width;
-    const float* r = rows + size_t(reflect(int64_t(i) + 1)) * width;
+    float* x = rows + size_t(i) * stride;
+    const float* l = rows + size_t(reflect(int64_t(i) - 1)) * stride;
+    const float* r = rows + size_t(reflect(int64_t(i) + 1)) * stride;
     for (size_t k = 0; k < width; ++k) x[k] += wl * l[k] + wr * r[k];
   }
 }
@@ -113,24 +114,30 @@ void LocalFrame(const float* normals, const float* p, uint32_t a, uint32_t b, fl
 void InverseTemporal(float* rows, uint32_t n, size_t width, TemporalFilter filter, uint32_t levels, uint32_t stop_level) {
   const TemporalBands bands = MakeTemporalBands(n, levels);
   const LiftingScheme& s = TemporalScheme(filter);
-  std::vector<float> tmp;
-  // Level k works on the first len rows, len = frames at that level.
+  thread_local std::vector<float> tmp;
+  // Level k works on the first lengths[k] rows.
   std::vector<uint32_t> lengths{n};
   for (uint32_t k = 0; k < bands.levels; ++k) lengths.push_back((lengths.back() + 1) / 2);
-  for (uint32_t k = bands.levels; k-- > stop_level;) {
-    const uint32_t len = lengths[k], lows = lengths[k + 1];
-    // Interleave: rows [0, lows) are even, [lows, len) odd.
-    tmp.assign(rows, rows + size_t(len) * width);
-    for (uint32_t i = 0; i < len; ++i) {
-      const uint32_t src = (i % 2 == 0) ? i / 2 : lows + i / 2;
-      std::memcpy(rows + size_t(i) * width, tmp.data() + size_t(src) * width, width * sizeof(float));
+  for (size_t c0 = 0; c0 < width; c0 += wavelet_detail::kTemporalBlock) {
+    const size_t w = std::min(wavelet_detail::kTemporalBlock, width - c0);
+    float* block = rows + c0;
+    for (uint32_t k = bands.levels; k-- > stop_level;) {
+      const uint32_t len = lengths[k], lows = lengths[k + 1];
+      // Interleave: rows [0, lows) are even, [lows, len) odd.
+      tmp.resize(size_t(len) * w);
+      for (uint32_t i = 0; i < len; ++i) std::memcpy(tmp.data() + size_t(i) * w, block + size_t(i) * width, w * sizeof(float));
+      for (uint32_t i = 0; i < len; ++i) {
+        const uint32_t src = (i % 2 == 0) ? i / 2 : lows + i / 2;
+        const float scale = 1.f / ((i % 2 == 0) ? s.even_scale : s.odd_scale);
+        float* dst = block + size_t(i) * width;
+        const float* from = tmp.data() + size_t(src) * w;
+        if (scale != 1.f)
+          for (size_t c = 0; c < w; ++c) dst[c] = from[c] * scale;
+        else
+          std::memcpy(dst, from, w * sizeof(float));
+      }
+      for (size_t st = s.steps.size(); st-- > 0;) wavelet_detail::LiftRows(block, len, width, w, s.steps[st], -1.f);
     }
-    for (uint32_t i = 0; i < len; ++i) {
-      const float scale = 1.f / ((i % 2 == 0) ? s.even_scale : s.odd_scale);
-      if (scale != 1.f)
-        for (size_t c = 0; c < width; ++c) rows[size_t(i) * width + c] *= scale;
-    }
-    for (size_t st = s.steps.size(); st-- > 0;) wavelet_detail::LiftRows(rows, len, width, s.steps[st], -1.f);
   }
 }
 

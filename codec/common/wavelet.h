@@ -59,7 +59,10 @@ void InverseSpatial(const SpatialTransform& t, float* positions, uint32_t max_le
 
 // Shared by both directions.
 namespace wavelet_detail {
-void LiftRows(float* rows, uint32_t n, size_t width, const LiftingStep& step, float sign);
+// rows: n rows of `width` floats, `stride` floats apart.
+void LiftRows(float* rows, uint32_t n, size_t stride, size_t width, const LiftingStep& step, float sign);
+// Column blocks processed one at a time, so that a block of every row stays in cache.
+constexpr size_t kTemporalBlock = 1024;
 // Area-weighted vertex normals of level `level`'s triangles for vertices < V_level.
 void VertexNormals(const Hierarchy& h, uint32_t level, const float* positions, std::vector<float>* normals);
 // Orthonormal frame (normal, tangent, bitangent) for the vertex splitting (a, b).

@@ -60,12 +60,25 @@ struct PassSpan {
   size_t size;
 };
 
+// Scratch state of the decoder, reused from block to block (sized on first
+// use; only the entries a block touches are reset after it).
+struct ZerotreeWorkspace {
+  std::vector<uint32_t> mag;
+  std::vector<uint8_t> negative, significant, refined;
+  std::vector<uint32_t> lip, lis, lsp;
+};
+
 // Decodes the first passes.size() planes of a block whose top plane is
-// top_plane, writing each coefficient in units of the quantizer step to out
-// (vertex_count values): 0, or the centre of the interval its known bits leave.
-// `reconstruction_offset` in [0, 1): where in that interval (0.5 = centre).
+// top_plane. The nonzero coefficients, in units of the quantizer step, are
+// returned as (vertex, value) in significant and values: each is the point at
+// `reconstruction_offset` in [0, 1) of the interval its known bits leave.
 // Segments are read as if followed by zeros, so any bytes decode to some
 // coefficients; integrity is the container's CRC's job.
+Status DecodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& levels, int top_plane,
+                           const std::vector<PassSpan>& passes, float reconstruction_offset, ZerotreeWorkspace* ws,
+                           std::vector<uint32_t>* significant, std::vector<float>* values);
+
+// Dense form: every coefficient (vertex_count values, zeros included) to out.
 Status DecodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& levels, int top_plane,
                            const std::vector<PassSpan>& passes, float reconstruction_offset, float* out);
 

@@ -15,16 +15,29 @@ std::vector<uint8_t> VertexLevels(const Hierarchy& h) {
 }
 
 Status DecodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& levels, int top_plane,
-                           const std::vector<PassSpan>& passes, float offset, float* out) {
+                           const std::vector<PassSpan>& passes, float offset, ZerotreeWorkspace* ws,
+                           std::vector<uint32_t>* out_vertices, std::vector<float>* out_values) {
   const uint32_t n = h.vertex_count();
-  for (uint32_t v = 0; v < n; ++v) out[v] = 0;
+  out_vertices->clear();
+  out_values->clear();
   if (passes.empty() || top_plane < 0) return Status::Ok();
   if (top_plane > kMaxPlanes || passes.size() > size_t(top_plane) + 1)
     return Status(StatusCode::kParseError, "zerotree block: more passes than planes");
   ZerotreeModels m;
-  std::vector<uint32_t> mag(n, 0);
-  std::vector<uint8_t> negative(n, 0), significant(n, 0), refined(n, 0);
-  std::vector<uint32_t> lip, lis, lsp;
+  if (ws->significant.size() != n) {
+    ws->mag.assign(n, 0);
+    ws->negative.assign(n, 0);
+    ws->significant.assign(n, 0);
+    ws->refined.assign(n, 0);
+  }
+  uint32_t* mag = ws->mag.data();
+  uint8_t* negative = ws->negative.data();
+  uint8_t* significant = ws->significant.data();
+  uint8_t* refined = ws->refined.data();
+  std::vector<uint32_t>& lip = ws->lip;
+  std::vector<uint32_t>& lis = ws->lis;
+  std::vector<uint32_t>& lsp = ws->lsp;
+  lip.clear(), lis.clear(), lsp.clear();
   for (uint32_t v = 0; v < n; ++v)
     if (h.tree_parent[v] == UINT32_MAX) {
       lip.push_back(v);
@@ -49,7 +62,7 @@ Status DecodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& level
     for (size_t i = 0; i < lip.size(); ++i) {
       const uint32_t v = lip[i];
       const int cl = ContextLevel(levels[v]);
-      if (rc.Decode(m.significance[cl][parent_state(v)][SignificantSiblings(h, significant.data(), v)]))
+      if (rc.Decode(m.significance[cl][parent_state(v)][SignificantSiblings(h, significant, v)]))
         become_significant(v, cl);
       else
         lip[keep++] = v;
@@ -83,10 +96,26 @@ Status DecodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& level
     --plane;
   }
   const float step = float(1u << (plane + 1));  // the last decoded plane's weight
+  out_vertices->reserve(lsp.size());
+  out_values->reserve(lsp.size());
   for (uint32_t v : lsp) {
     const float value = float(mag[v]) + offset * step;
-    out[v] = negative[v] ? -value : value;
+    out_vertices->push_back(v);
+    out_values->push_back(negative[v] ? -value : value);
+    significant[v] = 0;
+    refined[v] = 0;
   }
+  return Status::Ok();
+}
+
+Status DecodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& levels, int top_plane,
+                           const std::vector<PassSpan>& passes, float offset, float* out) {
+  ZerotreeWorkspace ws;
+  std::vector<uint32_t> vertices;
+  std::vector<float> values;
+  MESHWAVE_RETURN_IF_ERROR(DecodeZerotreeBlock(h, levels, top_plane, passes, offset, &ws, &vertices, &values));
+  std::fill(out, out + h.vertex_count(), 0.f);
+  for (size_t i = 0; i < vertices.size(); ++i) out[vertices[i]] = values[i];
   return Status::Ok();
 }
 

@@ -184,7 +184,17 @@ Status ParseOrig(const ChunkRef& c, const uint8_t* file, uint32_t frames, uint32
 
 }  // namespace
 
-Result<Animation> Decoder::Decode(const uint8_t* data, size_t size, DecodeInfo* info_out) const {
+Result<Animation> Decoder::Decode(const uint8_t* data, size_t size, DecodeInfo* info) const {
+  return DecodeImpl(data, size, nullptr, info);
+}
+
+Result<Animation> Decoder::DecodeFrames(const uint8_t* data, size_t size, const FrameCallback& on_frame,
+                                        DecodeInfo* info) const {
+  return DecodeImpl(data, size, &on_frame, info);
+}
+
+Result<Animation> Decoder::DecodeImpl(const uint8_t* data, size_t size, const FrameCallback* on_frame,
+                                      DecodeInfo* info_out) const {
   const auto start = std::chrono::steady_clock::now();
   DecodeInfo local;
   DecodeInfo& info = info_out ? *info_out : local;
@@ -364,7 +374,8 @@ Result<Animation> Decoder::Decode(const uint8_t* data, size_t size, DecodeInfo* 
   out.frame_rate = head.frame_rate / stride;
   out.frame_rate_known = head.frame_rate_known;
   out.start_time = head.start_time + double(first) / head.frame_rate;
-  out.positions.assign(out_frame_count * out_vertices * 3, 0.f);
+  if (!on_frame) out.positions.assign(out_frame_count * out_vertices * 3, 0.f);
+  std::atomic<bool> stopped{false};
   if (opt.original_connectivity) {
     if (orig.has_unweld) {
       out.triangles = orig.input_triangles;
@@ -380,19 +391,37 @@ Result<Animation> Decoder::Decode(const uint8_t* data, size_t size, DecodeInfo* 
   }
 
   const std::vector<uint8_t> levels = VertexLevels(h);
+  // Where each input vertex lies on the decoded level (once, not per frame).
+  struct Placed {
+    uint32_t face;
+    float b[3];
+  };
+  std::vector<Placed> placed;
+  if (opt.original_connectivity && orig.has_map) {
+    placed.resize(orig.vertex_count);
+    for (uint32_t k = 0; k < orig.vertex_count; ++k) {
+      const OrigData::Loc& l = orig.locations[k];
+      if (!l.located) continue;
+      double b[3];
+      placed[k].face = Locate(l.face, l.u, l.v, orig.location_bits, lod, b);
+      for (int d = 0; d < 3; ++d) placed[k].b[d] = float(b[d]);
+    }
+  }
   const bool spatial = head.mode == CodecMode::kSpatioTemporal;
   const SpatialTransform low_t = MakeSpatialTransform(h, head.spatial_filter, !head.global_frame_low_band);
   const SpatialTransform high_t = MakeSpatialTransform(h, head.spatial_filter, false);
   std::atomic<uint64_t> bytes_used{0};
   std::mutex error_mutex;
   Status first_error;
-  ParallelFor(jobs.size(), opt.threads, [&](size_t ji) {
+  ParallelFor(jobs.size(), on_frame ? 1 : opt.threads, [&](size_t ji) {
+    if (stopped) return;
     GopJob& j = jobs[ji];
     const uint32_t n = j.header.frame_count;
     const TemporalBands bands = MakeTemporalBands(n, head.temporal_levels);
     const uint32_t stop = std::min(tlevel, bands.levels);
     // Rows needed: bands of depth > stop (the low band always).
-    std::vector<float> rows(size_t(n) * width, 0.f);
+    thread_local std::vector<float> rows;
+    rows.assign(size_t(n) * width, 0.f);
     // Segment positions per block, in stream order, cut at the prefix.
     const ChunkRef& c = *j.chunk;
     ByteReader gr(data + c.offset, c.size, c.offset);
@@ -413,7 +442,9 @@ Result<Animation> Decoder::Decode(const uint8_t* data, size_t size, DecodeInfo* 
       pos += p.size;
     }
     bytes_used += used + 12;
-    std::vector<float> block(nv);
+    thread_local ZerotreeWorkspace ws;
+    thread_local std::vector<uint32_t> sig;
+    thread_local std::vector<float> val;
     for (uint32_t row = 0; row < n; ++row) {
       const uint32_t band = bands.band_of_row[row];
       const bool high = band > 0;
@@ -421,17 +452,15 @@ Result<Animation> Decoder::Decode(const uint8_t* data, size_t size, DecodeInfo* 
       float* dst = rows.data() + size_t(row) * width;
       for (int comp = 0; comp < 3; ++comp) {
         const uint32_t b = row * 3 + uint32_t(comp);
-        Status st = DecodeZerotreeBlock(h, levels, j.header.top_plane[b], spans[b], head.reconstruction_offset, block.data());
+        Status st = DecodeZerotreeBlock(h, levels, j.header.top_plane[b], spans[b], head.reconstruction_offset, &ws, &sig, &val);
         if (!st.ok()) {
           std::lock_guard<std::mutex> lock(error_mutex);
           if (first_error.ok()) first_error = st;
           return;
         }
-        for (uint32_t v = 0; v < nv; ++v) {
-          if (block[v] == 0) continue;
-          const float w = head.weights[head.WeightIndex(high, bands.depth[band], levels[v])];
-          dst[size_t(v) * 3 + size_t(comp)] = block[v] * head.step / w;
-        }
+        float scale[kContextLevels * 4];
+        for (uint32_t j2 = 0; j2 <= h.levels; ++j2) scale[j2] = head.step / head.weights[head.WeightIndex(high, bands.depth[band], j2)];
+        for (size_t i = 0; i < sig.size(); ++i) dst[size_t(sig[i]) * 3 + size_t(comp)] = val[i] * scale[levels[sig[i]]];
       }
       if (spatial && !high) InverseSpatial(low_t, dst, lod);
       if (spatial && high && head.spatial_high_bands) InverseSpatial(high_t, dst, lod);
@@ -444,7 +473,9 @@ Result<Animation> Decoder::Decode(const uint8_t* data, size_t size, DecodeInfo* 
     for (uint32_t i = 0; i * (1u << stop) < n; i += sub, ++k) {
       if (k >= j.out_frames.size() || j.out_frames[k] == UINT32_MAX) continue;
       const float* src = rows.data() + size_t(i) * width;
-      float* frame_out = out.positions.data() + size_t(j.out_frames[k]) * out_vertices * 3;
+      thread_local std::vector<float> frame_buffer;
+      if (on_frame) frame_buffer.resize(size_t(out_vertices) * 3);
+      float* frame_out = on_frame ? frame_buffer.data() : out.positions.data() + size_t(j.out_frames[k]) * out_vertices * 3;
       float* o = orig.has_unweld && opt.original_connectivity ? prep.data() : frame_out;
       if (!opt.original_connectivity) {
         for (size_t x = 0; x < size_t(nv_lod) * 3; ++x) o[x] = src[x] + head.center[x % 3];
@@ -463,19 +494,24 @@ Result<Animation> Decoder::Decode(const uint8_t* data, size_t size, DecodeInfo* 
             for (int d = 0; d < 3; ++d) dv[d] = rv[d] + head.center[size_t(d)];
             continue;
           }
-          double b[3];
-          const uint32_t face = Locate(l.face, l.u, l.v, orig.location_bits, lod, b);
-          const Triangle& t = faces[face];
-          for (int d = 0; d < 3; ++d)
-            dv[d] = float(b[0] * src[size_t(t[0]) * 3 + size_t(d)] + b[1] * src[size_t(t[1]) * 3 + size_t(d)] +
-                          b[2] * src[size_t(t[2]) * 3 + size_t(d)]) + head.center[size_t(d)];
+          const Placed& pl = placed[kk];
+          const Triangle& t = faces[pl.face];
+          const float* p0 = src + size_t(t[0]) * 3;
+          const float* p1 = src + size_t(t[1]) * 3;
+          const float* p2 = src + size_t(t[2]) * 3;
+          for (int d = 0; d < 3; ++d) dv[d] = pl.b[0] * p0[d] + pl.b[1] * p1[d] + pl.b[2] * p2[d] + head.center[size_t(d)];
         }
       }
       if (opt.original_connectivity && orig.has_unweld)
         for (size_t v = 0; v < orig.input_to_vertex.size(); ++v)
           std::memcpy(frame_out + v * 3, prep.data() + size_t(orig.input_to_vertex[v]) * 3, 12);
+      if (on_frame && !(*on_frame)(j.out_frames[k], frame_out)) {
+        stopped = true;
+        return;
+      }
     }
   });
+  if (stopped) return Status(StatusCode::kCancelled, "decode: stopped by the frame callback");
   if (!first_error.ok()) return first_error;
   info.gops_decoded = uint32_t(jobs.size());
   info.bytes_read = 12 + chunks[0].size + 12 + chunks[1].size + 12;  // file header, HEAD, BASE

@@ -223,12 +223,15 @@ Status BuildOrigChunk(const Animation& prepared, const SemiregularMesh& old_mesh
 
 }  // namespace
 
-Result<std::vector<uint8_t>> Encoder::Encode(const Animation& input, EncodeReport* report) const {
+Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(const Animation& input, const std::vector<double>& targets,
+                                                              std::vector<EncodeReport>* reports) const {
   const auto start = std::chrono::steady_clock::now();
-  EncodeReport local;
-  EncodeReport& rep = report ? *report : local;
-  rep = EncodeReport();
+  EncodeReport rep;
+  std::vector<std::vector<uint8_t>> outs;
+  if (reports) reports->clear();
   const EncoderSettings& s = settings_;
+  for (double t : targets)
+    if (t < 0 || !std::isfinite(t)) return Status(StatusCode::kInvalidArgument, "encode: the target must be positive");
   if (s.rate_bpvf > 0 && s.max_error > 0) return Status(StatusCode::kInvalidArgument, "encode: give --rate or --max-error, not both");
   if (s.rate_bpvf < 0 || s.max_error < 0 || !std::isfinite(s.rate_bpvf) || !std::isfinite(s.max_error))
     return Status(StatusCode::kInvalidArgument, "encode: the target must be positive");
@@ -363,7 +366,11 @@ Result<std::vector<uint8_t>> Encoder::Encode(const Animation& input, EncodeRepor
   // list when preparation welded or split vertices.
   std::vector<uint8_t> orig_payload;
   const bool orig_map = remeshed && s.original_connectivity;
-  const bool orig_unweld = s.original_connectivity && prepared.has_provenance_map();
+  // Preparation keeps a provenance map even when it changed nothing.
+  bool changed = prepared.has_provenance_map() && (prepared.input_to_vertex.size() != prepared.vertex_count ||
+                                                   prepared.input_triangles != prepared.triangles);
+  for (size_t v = 0; v < prepared.input_to_vertex.size() && !changed; ++v) changed = prepared.input_to_vertex[v] != v;
+  const bool orig_unweld = s.original_connectivity && changed;
   if (orig_map || orig_unweld) {
     ByteWriter w;
     w.U8(uint8_t((orig_map ? 1 : 0) | (orig_unweld ? 2 : 0)));
@@ -457,15 +464,21 @@ Result<std::vector<uint8_t>> Encoder::Encode(const Animation& input, EncodeRepor
   auto coding_rms = [&](double distortion) {
     return 100.0 * std::sqrt(distortion * step2 / (double(nv) * double(frames))) / diagonal;
   };
+  for (const double rate_target : targets) {
+  t0 = std::chrono::steady_clock::now();
+  EncodeReport rep_t = rep;
   Selection chosen = select_at(0);  // everything
-  if (s.rate_bpvf > 0) {
-    const uint64_t target = uint64_t(s.rate_bpvf * vertex_frames / 8.0);
+  if (rate_target > 0) {
+    const uint64_t target = uint64_t(rate_target * vertex_frames / 8.0);
     const uint64_t minimum = bytes_of(select_at(INFINITY));
-    if (minimum > target)
+    if (minimum > target && targets.size() > 1) {
+      rep_t.below_minimum = true;
+      chosen = select_at(INFINITY);
+    } else if (minimum > target)
       return Status(StatusCode::kInvalidArgument,
-                    "encode: --rate " + std::to_string(s.rate_bpvf) + " is below what the headers, base mesh and map need (" +
+                    "encode: --rate " + std::to_string(rate_target) + " is below what the headers, base mesh and map need (" +
                         std::to_string(double(minimum) * 8 / vertex_frames) + " bpvf)");
-    if (bytes_of(chosen) > target) {
+    if (!rep_t.below_minimum && bytes_of(chosen) > target) {
       double lo = -40, hi = 40;  // log2 lambda: bytes fall as lambda grows
       for (int it = 0; it < 60; ++it) {
         const double mid = (lo + hi) / 2;
@@ -533,7 +546,7 @@ Result<std::vector<uint8_t>> Encoder::Encode(const Animation& input, EncodeRepor
     std::vector<uint8_t> best;
     Result<double> e0 = measure(chosen, &best);
     if (!e0.ok()) return e0.status();
-    rep.measured_rms = *e0;
+    rep_t.measured_rms = *e0;
     if (*e0 > s.max_error)
       return Status(StatusCode::kInvalidArgument,
                     "encode: --max-error " + std::to_string(s.max_error) + " is below what this remeshing reaches (" +
@@ -555,7 +568,7 @@ Result<std::vector<uint8_t>> Encoder::Encode(const Animation& input, EncodeRepor
       if (*e <= s.max_error) {
         lo = mid;
         best = std::move(bytes);
-        rep.measured_rms = *e;
+        rep_t.measured_rms = *e;
         chosen = sel;
       } else {
         hi = mid;
@@ -565,7 +578,7 @@ Result<std::vector<uint8_t>> Encoder::Encode(const Animation& input, EncodeRepor
   } else {
     out = assemble(chosen);
   }
-  rep.seconds_allocation = SecondsSince(t0);
+  rep_t.seconds_allocation = SecondsSince(t0);
   if (std::getenv("MESHWAVE_DEBUG_ALLOCATION")) {
     const GopCode& g = gops[0];
     for (size_t b = 0; b < g.blocks.size(); ++b) {
@@ -576,16 +589,35 @@ Result<std::vector<uint8_t>> Encoder::Encode(const Animation& input, EncodeRepor
                    RemainingDistortion(GopCode{0, 0, {g.blocks[b]}, {g.hulls[b]}}, {chosen[0][b]}));
     }
   }
-  rep.estimated_coding_rms = coding_rms(distortion_of(chosen));
-  rep.bytes = out.size();
-  rep.bytes_gops = out.size() - prefix.size() - 12;
-  rep.bpvf = double(out.size()) * 8.0 / vertex_frames;
-  rep.input_vertices = input.vertex_count;
-  rep.frames = uint32_t(frames);
-  rep.semiregular_vertices = nv;
-  rep.base_vertices = base_count;
-  rep.seconds = SecondsSince(start);
-  return out;
+  rep_t.estimated_coding_rms = coding_rms(distortion_of(chosen));
+  rep_t.bytes = out.size();
+  rep_t.bytes_gops = out.size() - prefix.size() - 12;
+  rep_t.bpvf = double(out.size()) * 8.0 / vertex_frames;
+  rep_t.input_vertices = input.vertex_count;
+  rep_t.frames = uint32_t(frames);
+  rep_t.semiregular_vertices = nv;
+  rep_t.base_vertices = base_count;
+  rep_t.seconds = SecondsSince(start);
+  outs.push_back(std::move(out));
+  if (reports) reports->push_back(rep_t);
+  }
+  return outs;
+}
+
+Result<std::vector<uint8_t>> Encoder::Encode(const Animation& input, EncodeReport* report) const {
+  std::vector<EncodeReport> reports;
+  Result<std::vector<std::vector<uint8_t>>> r = EncodeImpl(input, {settings_.rate_bpvf}, &reports);
+  if (!r.ok()) return r.status();
+  if (report) *report = reports[0];
+  return std::move(r->front());
+}
+
+Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeRates(const Animation& input, const std::vector<double>& rates,
+                                                               std::vector<EncodeReport>* reports) const {
+  if (settings_.max_error > 0) return Status(StatusCode::kInvalidArgument, "encode: EncodeRates takes rates, not --max-error");
+  for (double r : rates)
+    if (!(r > 0)) return Status(StatusCode::kInvalidArgument, "encode: every rate must be positive");
+  return EncodeImpl(input, rates, reports);
 }
 
 Status Encoder::Encode(const Animation& input, std::ostream& out, EncodeReport* report) const {

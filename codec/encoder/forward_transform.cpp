@@ -1,5 +1,6 @@
 #include "forward_transform.h"
 
+#include <algorithm>
 #include <cstring>
 #include <random>
 
@@ -9,21 +10,22 @@ void ForwardTemporal(float* rows, uint32_t n, size_t width, TemporalFilter filte
   const TemporalBands bands = MakeTemporalBands(n, levels);
   const LiftingScheme& s = TemporalScheme(filter);
   std::vector<float> tmp;
-  uint32_t len = n;
-  for (uint32_t k = 0; k < bands.levels; ++k) {
-    for (const LiftingStep& step : s.steps) wavelet_detail::LiftRows(rows, len, width, step, 1.f);
-    for (uint32_t i = 0; i < len; ++i) {
-      const float scale = (i % 2 == 0) ? s.even_scale : s.odd_scale;
-      if (scale != 1.f)
-        for (size_t c = 0; c < width; ++c) rows[size_t(i) * width + c] *= scale;
+  for (size_t c0 = 0; c0 < width; c0 += wavelet_detail::kTemporalBlock) {
+    const size_t w = std::min(wavelet_detail::kTemporalBlock, width - c0);
+    float* block = rows + c0;
+    uint32_t len = n;
+    for (uint32_t k = 0; k < bands.levels; ++k) {
+      for (const LiftingStep& step : s.steps) wavelet_detail::LiftRows(block, len, width, w, step, 1.f);
+      const uint32_t lows = (len + 1) / 2;
+      tmp.resize(size_t(len) * w);
+      for (uint32_t i = 0; i < len; ++i) {
+        const float scale = (i % 2 == 0) ? s.even_scale : s.odd_scale;
+        const uint32_t dst = (i % 2 == 0) ? i / 2 : lows + i / 2;
+        for (size_t c = 0; c < w; ++c) tmp[size_t(dst) * w + c] = block[size_t(i) * width + c] * scale;
+      }
+      for (uint32_t i = 0; i < len; ++i) std::memcpy(block + size_t(i) * width, tmp.data() + size_t(i) * w, w * sizeof(float));
+      len = lows;
     }
-    const uint32_t lows = (len + 1) / 2;
-    tmp.assign(rows, rows + size_t(len) * width);
-    for (uint32_t i = 0; i < len; ++i) {
-      const uint32_t dst = (i % 2 == 0) ? i / 2 : lows + i / 2;
-      std::memcpy(rows + size_t(dst) * width, tmp.data() + size_t(i) * width, width * sizeof(float));
-    }
-    len = lows;
   }
 }
 

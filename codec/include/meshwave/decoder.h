@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -46,6 +47,10 @@ struct DecodeInfo {
   double seconds = 0;
 };
 
+// Receives each decoded frame in order: its index among the output frames and
+// vertex_count * 3 positions, valid during the call. Returning false stops the decode.
+using FrameCallback = std::function<bool(uint32_t frame, const float* positions)>;
+
 class Decoder {
  public:
   explicit Decoder(DecodeOptions options = {}) : options_(std::move(options)) {}
@@ -53,8 +58,14 @@ class Decoder {
   Result<Animation> Decode(const std::vector<uint8_t>& bytes, DecodeInfo* info = nullptr) const {
     return Decode(bytes.data(), bytes.size(), info);
   }
+  // Frame by frame, GOP after GOP on the calling thread, without holding the
+  // whole sequence: the returned animation has the connectivity, counts and
+  // timing but no positions.
+  Result<Animation> DecodeFrames(const uint8_t* data, size_t size, const FrameCallback& on_frame,
+                                 DecodeInfo* info = nullptr) const;
 
  private:
+  Result<Animation> DecodeImpl(const uint8_t* data, size_t size, const FrameCallback* on_frame, DecodeInfo* info) const;
   DecodeOptions options_;
 };
 

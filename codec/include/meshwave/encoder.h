@@ -50,6 +50,8 @@ struct EncodeReport {
   double estimated_coding_rms = 0;
   // --max-error: measured RMS surface distance of the chosen stream (sampled frames).
   double measured_rms = -1;
+  // EncodeRates: the target was below the smallest stream; this is that stream.
+  bool below_minimum = false;
   RemeshReport remesh;
 };
 
@@ -59,8 +61,13 @@ class Encoder {
   // `input`: any animation (it is validated and prepared: welded, repaired).
   Result<std::vector<uint8_t>> Encode(const Animation& input, EncodeReport* report = nullptr) const;
   Status Encode(const Animation& input, std::ostream& out, EncodeReport* report = nullptr) const;
+  // One analysis (remeshing, transforms, coding), one stream per target rate.
+  Result<std::vector<std::vector<uint8_t>>> EncodeRates(const Animation& input, const std::vector<double>& rates,
+                                                        std::vector<EncodeReport>* reports = nullptr) const;
 
  private:
+  Result<std::vector<std::vector<uint8_t>>> EncodeImpl(const Animation& input, const std::vector<double>& targets,
+                                                       std::vector<EncodeReport>* reports) const;
   EncoderSettings settings_;
 };
 

@@ -1,0 +1,447 @@
+// Rate-distortion and speed harness: Draco per frame against meshwave's modes,
+// on the shared sequences, in one run. Writes results.csv, results.md and
+// gnuplot data to an output folder (bench/rd.sh draws the plots).
+//
+//   meshwave_rd --data DIR --out DIR [--sequences a,b] [--rates r1,r2] [--draco-bits 8,10]
+#include <fcntl.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <draco/compression/decode.h>
+#include <draco/compression/encode.h>
+#include <draco/mesh/mesh.h>
+
+#include "meshwave/decoder.h"
+#include "meshwave/encoder.h"
+#include "meshwave/io.h"
+#include "meshwave/metrics.h"
+
+namespace mw = meshwave;
+
+namespace {
+
+double Now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+
+std::vector<std::string> Split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  for (std::string item; std::getline(ss, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+struct Point {
+  std::string sequence, method;
+  double setting = 0;  // target bpvf, or Draco quantization bits
+  double bpvf = 0, kg = 0, rms = 0, hausdorff = 0, sted = 0;
+  double encode_s = 0, remesh_s = 0, decode_s = 0;  // decode on one thread
+  double decode_vfps = 0;                            // output vertex-frames per second, one thread
+};
+
+// The same connectivity up to triangle order and rotation (Draco reorders faces).
+bool SameTriangles(std::vector<mw::Triangle> a, std::vector<mw::Triangle> b) {
+  auto canon = [](std::vector<mw::Triangle>& ts) {
+    for (mw::Triangle& t : ts)
+      while (t[0] != std::min({t[0], t[1], t[2]})) std::rotate(t.begin(), t.begin() + 1, t.end());
+    std::sort(ts.begin(), ts.end());
+  };
+  canon(a);
+  canon(b);
+  return a == b;
+}
+
+struct Errors {
+  double kg = 0, rms = 0, hausdorff = 0, sted = 0;
+};
+
+Errors Measure(const mw::Animation& ref, mw::Animation test, size_t frame_step) {
+  // STED needs the reference's triangle list; the decoders return the same
+  // triangles in their own order.
+  if (test.vertex_count == ref.vertex_count && SameTriangles(ref.triangles, test.triangles)) test.triangles = ref.triangles;
+  mw::AnimationErrorOptions eo;
+  eo.frame_step = frame_step;
+  Errors e;
+  mw::Result<mw::AnimationError> r = mw::CompareAnimations(ref, test, eo);
+  if (!r.ok()) {
+    std::fprintf(stderr, "measure: %s\n", r.status().ToString().c_str());
+    return {NAN, NAN, NAN, NAN};
+  }
+  e.kg = r->kg_percent.value_or(NAN);
+  e.rms = r->rms_percent_diag.value_or(NAN);
+  e.hausdorff = r->hausdorff_percent_diag.value_or(NAN);
+  e.sted = r->sted.value_or(NAN);
+  return e;
+}
+
+std::unique_ptr<draco::Mesh> DracoFrame(const mw::Animation& a, size_t f, bool index_positions) {
+  auto m = std::make_unique<draco::Mesh>();
+  m->set_num_points(a.vertex_count);
+  draco::GeometryAttribute ga;
+  ga.Init(draco::GeometryAttribute::POSITION, nullptr, 3, draco::DT_FLOAT32, false, 12, 0);
+  const int id = m->AddAttribute(ga, true, a.vertex_count);
+  for (uint32_t v = 0; v < a.vertex_count; ++v) {
+    const float idx[3] = {float(v), 0, 0};
+    m->attribute(id)->SetAttributeValue(draco::AttributeValueIndex(v), index_positions ? idx : a.vertex(f, v));
+  }
+  for (const mw::Triangle& t : a.triangles) {
+    draco::Mesh::Face face;
+    for (int k = 0; k < 3; ++k) face[k] = draco::PointIndex(t[size_t(k)]);
+    m->AddFace(face);
+  }
+  return m;
+}
+
+// Draco per frame at `bits`: every frame a full edgebreaker mesh (Draco has no
+// way to send the connectivity once). Positions are mapped back to the input's
+// order through the decoded order of an index-carrying encode (Draco's order
+// depends only on the connectivity; checked on every frame).
+bool RunDraco(const mw::Animation& a, int bits, Point* p, mw::Animation* decoded) {
+  draco::Encoder enc;
+  enc.SetEncodingMethod(draco::MESH_EDGEBREAKER_ENCODING);
+  enc.SetSpeedOptions(5, 5);
+  std::vector<uint32_t> input_of;
+  std::vector<draco::Mesh::Face> ref_faces;
+  {
+    draco::Encoder ie;
+    ie.SetEncodingMethod(draco::MESH_EDGEBREAKER_ENCODING);
+    ie.SetSpeedOptions(5, 5);
+    ie.SetAttributeQuantization(draco::GeometryAttribute::POSITION, 30);
+    draco::EncoderBuffer b;
+    if (!ie.EncodeMeshToBuffer(*DracoFrame(a, 0, true), &b).ok()) return false;
+    draco::DecoderBuffer db;
+    db.Init(b.data(), b.size());
+    auto m = draco::Decoder().DecodeMeshFromBuffer(&db);
+    if (!m.ok() || m.value()->num_points() != a.vertex_count) return false;
+    const draco::PointAttribute* att = m.value()->GetNamedAttribute(draco::GeometryAttribute::POSITION);
+    for (uint32_t v = 0; v < a.vertex_count; ++v) {
+      float x[3];
+      att->GetMappedValue(draco::PointIndex(v), x);
+      input_of.push_back(uint32_t(std::lround(x[0])));
+    }
+    for (uint32_t f = 0; f < m.value()->num_faces(); ++f) ref_faces.push_back(m.value()->face(draco::FaceIndex(f)));
+  }
+  enc.SetAttributeQuantization(draco::GeometryAttribute::POSITION, bits);
+  std::vector<draco::EncoderBuffer> frames(a.frame_count());
+  double t = Now();
+  size_t bytes = 0;
+  for (size_t f = 0; f < a.frame_count(); ++f) {
+    if (!enc.EncodeMeshToBuffer(*DracoFrame(a, f, false), &frames[f]).ok()) return false;
+    bytes += frames[f].size();
+  }
+  p->encode_s = Now() - t;
+  *decoded = a;
+  // Frame by frame, as a player would: decode (timed), then check and copy out (not timed).
+  p->decode_s = 0;
+  for (size_t f = 0; f < a.frame_count(); ++f) {
+    t = Now();
+    draco::DecoderBuffer db;
+    db.Init(frames[f].data(), frames[f].size());
+    auto decoded_mesh = draco::Decoder().DecodeMeshFromBuffer(&db);
+    p->decode_s += Now() - t;
+    if (!decoded_mesh.ok()) return false;
+    const draco::Mesh& m = *decoded_mesh.value();
+    if (m.num_points() != a.vertex_count || m.num_faces() != ref_faces.size()) return false;
+    for (uint32_t i = 0; i < m.num_faces(); ++i)
+      if (!(m.face(draco::FaceIndex(i)) == ref_faces[i])) return false;
+    const draco::PointAttribute* att = m.GetNamedAttribute(draco::GeometryAttribute::POSITION);
+    for (uint32_t v = 0; v < a.vertex_count; ++v) att->GetMappedValue(draco::PointIndex(v), decoded->frame(f) + size_t(input_of[v]) * 3);
+  }
+  p->bpvf = double(bytes) * 8 / (double(a.vertex_count) * double(a.frame_count()));
+  p->decode_vfps = double(a.vertex_count) * double(a.frame_count()) / p->decode_s;
+  return true;
+}
+
+struct Method {
+  std::string name;
+  mw::EncoderSettings settings;
+};
+
+// Peak resident memory (KB) of a fresh process running `args`, or -1.
+long ChildPeakKb(const std::vector<std::string>& args) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::vector<char*> argv;
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    const int null = open("/dev/null", O_WRONLY);
+    dup2(null, 1);
+    dup2(null, 2);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  int status = 0;
+  struct rusage ru {};
+  if (wait4(pid, &status, 0, &ru) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) return -1;
+  return ru.ru_maxrss;
+}
+
+
+// Rate at which a curve reaches quality level kg (log-log interpolation), or NAN.
+double RateAt(std::vector<std::pair<double, double>> curve, double kg) {  // (bpvf, kg)
+  std::sort(curve.begin(), curve.end());
+  for (size_t i = 1; i < curve.size(); ++i) {
+    const auto [r0, k0] = curve[i - 1];
+    const auto [r1, k1] = curve[i];
+    if ((k0 - kg) * (k1 - kg) <= 0 && k0 != k1 && k0 > 0 && k1 > 0) {
+      const double t = (std::log(kg) - std::log(k0)) / (std::log(k1) - std::log(k0));
+      return std::exp(std::log(r0) + t * (std::log(r1) - std::log(r0)));
+    }
+  }
+  return NAN;
+}
+
+// Bjontegaard delta rate (%) of `test` against `ref`, on log rate against
+// -log KG, with piecewise-linear interpolation over the overlapping range.
+double BdRate(std::vector<std::pair<double, double>> ref, std::vector<std::pair<double, double>> test) {
+  auto prep = [](std::vector<std::pair<double, double>> c) {
+    std::vector<std::pair<double, double>> q;  // (quality, log rate), quality increasing
+    for (auto [r, k] : c)
+      if (r > 0 && k > 0 && std::isfinite(k)) q.push_back({-std::log(k), std::log(r)});
+    std::sort(q.begin(), q.end());
+    return q;
+  };
+  const auto a = prep(ref), b = prep(test);
+  if (a.size() < 2 || b.size() < 2) return NAN;
+  const double lo = std::max(a.front().first, b.front().first), hi = std::min(a.back().first, b.back().first);
+  if (!(hi > lo)) return NAN;
+  auto at = [](const std::vector<std::pair<double, double>>& c, double x) {
+    for (size_t i = 1; i < c.size(); ++i)
+      if (x <= c[i].first) {
+        const double t = (x - c[i - 1].first) / std::max(c[i].first - c[i - 1].first, 1e-12);
+        return c[i - 1].second + t * (c[i].second - c[i - 1].second);
+      }
+    return c.back().second;
+  };
+  double sum = 0;
+  const int n = 200;
+  for (int i = 0; i < n; ++i) {
+    const double x = lo + (hi - lo) * (i + 0.5) / n;
+    sum += at(b, x) - at(a, x);
+  }
+  return (std::exp(sum / n) - 1) * 100;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Child mode for memory measurement: Draco per frame on one file.
+  if (argc == 4 && std::string(argv[1]) == "--draco-only") {
+    mw::Result<mw::Animation> a = mw::ReadAnimation(argv[2]);
+    Point p;
+    mw::Animation dec;
+    return a.ok() && RunDraco(*a, std::atoi(argv[3]), &p, &dec) ? 0 : 1;
+  }
+  std::string data = MESHWAVE_DATA_DIR, out_dir = "bench/results", cli = MESHWAVE_CLI_PATH;
+  std::vector<std::string> sequences = {"horse-gallop", "samba", "pcow", "chickenCrossing"};
+  std::vector<double> rates = {0.5, 1, 2, 4, 8, 16};
+  std::vector<int> draco_bits = {8, 9, 10, 11, 12, 13, 14};
+  size_t frame_step = 8;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string k = argv[i], v = argv[i + 1];
+    if (k == "--data") data = v;
+    else if (k == "--out") out_dir = v;
+    else if (k == "--sequences") sequences = Split(v);
+    else if (k == "--rates") { rates.clear(); for (auto& r : Split(v)) rates.push_back(std::stod(r)); }
+    else if (k == "--draco-bits") { draco_bits.clear(); for (auto& b : Split(v)) draco_bits.push_back(std::stoi(b)); }
+    else if (k == "--frame-step") frame_step = std::stoul(v);
+    else if (k == "--cli") cli = v;
+    else { std::fprintf(stderr, "unknown option %s\n", k.c_str()); return 2; }
+  }
+  std::filesystem::create_directories(out_dir);
+  std::vector<Method> methods;
+  {
+    mw::EncoderSettings s;
+    Method m1{"mode-i", s}, m2{"mode-ii", s}, m3{"mode-iii", s}, m4{"meshwave", s};
+    m1.settings.mode = mw::EncodeMode::kTemporal;
+    m2.settings.mode = mw::EncodeMode::kRemeshedTemporal;
+    m3.settings.mode = mw::EncodeMode::kSpatioTemporal;
+    m3.settings.spatial_high_bands = false;  // the paper's (iii): spatial transform of the low band only
+    methods = {m1, m2, m3, m4};
+  }
+  std::vector<Point> points;
+  std::ofstream csv(out_dir + "/results.csv");
+  csv << "sequence,method,setting,bpvf,kg_percent,rms_percent_diag,hausdorff_percent_diag,sted,encode_s,remesh_s,decode_s_1thread,decode_vertex_frames_per_s\n";
+  auto emit = [&](const Point& p) {
+    points.push_back(p);
+    char line[512];
+    std::snprintf(line, sizeof(line), "%s,%s,%g,%.5f,%.5f,%.6f,%.5f,%.6f,%.3f,%.3f,%.4f,%.0f\n", p.sequence.c_str(), p.method.c_str(),
+                  p.setting, p.bpvf, p.kg, p.rms, p.hausdorff, p.sted, p.encode_s, p.remesh_s, p.decode_s, p.decode_vfps);
+    csv << line;
+    csv.flush();
+    std::fprintf(stderr, "%s", line);
+  };
+  struct SpeedRow {
+    std::string sequence;
+    double encode_s = 0, remesh_s = 0, draco_encode_s = 0, draco_decode_vfps = 0;
+    std::vector<double> lod_vfps;  // meshwave default at 2 bpvf, semiregular output, one thread
+    double orig_vfps = 0;          // on the original connectivity
+    long enc_kb = 0, dec_kb = 0, draco_kb = 0;
+  };
+  std::vector<SpeedRow> speed;
+  for (const std::string& seq : sequences) {
+    mw::Result<mw::Animation> input = mw::ReadAnimation(data + "/" + seq + ".pc2");
+    if (!input.ok()) {
+      std::fprintf(stderr, "%s\n", input.status().ToString().c_str());
+      return 1;
+    }
+    SpeedRow sr;
+    sr.sequence = seq;
+    for (int bits : draco_bits) {
+      Point p{seq, "draco", double(bits)};
+      mw::Animation dec;
+      if (!RunDraco(*input, bits, &p, &dec)) {
+        std::fprintf(stderr, "%s: Draco failed at %d bits\n", seq.c_str(), bits);
+        return 1;
+      }
+      const Errors e = Measure(*input, dec, frame_step);
+      p.kg = e.kg, p.rms = e.rms, p.hausdorff = e.hausdorff, p.sted = e.sted;
+      if (bits == 12) sr.draco_encode_s = p.encode_s, sr.draco_decode_vfps = p.decode_vfps;
+      emit(p);
+    }
+    for (const Method& m : methods) {
+      std::vector<mw::EncodeReport> reports;
+      const double t = Now();
+      mw::Result<std::vector<std::vector<uint8_t>>> streams = mw::Encoder(m.settings).EncodeRates(*input, rates, &reports);
+      const double encode_s = Now() - t;
+      if (!streams.ok()) {
+        std::fprintf(stderr, "%s %s: %s\n", seq.c_str(), m.name.c_str(), streams.status().ToString().c_str());
+        continue;
+      }
+      for (size_t i = 0; i < rates.size(); ++i) {
+        if (reports[i].below_minimum) {
+          std::fprintf(stderr, "%s %s: %g bpvf is below the smallest stream (%.3f bpvf), skipped\n", seq.c_str(),
+                       m.name.c_str(), rates[i], reports[i].bpvf);
+          continue;
+        }
+        Point p{seq, m.name, rates[i]};
+        p.bpvf = reports[i].bpvf;
+        p.encode_s = reports[i].seconds;
+        p.remesh_s = reports[i].seconds_remesh;
+        mw::DecodeOptions o;
+        o.original_connectivity = true;
+        o.threads = 1;
+        mw::DecodeInfo info;
+        mw::Result<mw::Animation> dec = mw::Decoder(o).Decode((*streams)[i], &info);
+        if (!dec.ok()) {
+          std::fprintf(stderr, "%s %s: %s\n", seq.c_str(), m.name.c_str(), dec.status().ToString().c_str());
+          return 1;
+        }
+        // Speed: frames handed to a callback (no whole-sequence buffer), one thread.
+        uint64_t vertex_frames = 0;
+        mw::DecodeInfo speed_info;
+        const double ts = Now();
+        (void)mw::Decoder(o).DecodeFrames((*streams)[i].data(), (*streams)[i].size(), [&](uint32_t, const float*) {
+          vertex_frames += dec->vertex_count;
+          return true;
+        }, &speed_info);
+        p.decode_s = Now() - ts;
+        p.decode_vfps = double(vertex_frames) / p.decode_s;
+        const Errors e = Measure(*input, *dec, frame_step);
+        p.kg = e.kg, p.rms = e.rms, p.hausdorff = e.hausdorff, p.sted = e.sted;
+        emit(p);
+        if (m.name == "meshwave" && rates[i] == 2) {
+          sr.encode_s = encode_s;
+          sr.remesh_s = reports[i].seconds_remesh;
+          sr.orig_vfps = p.decode_vfps;
+          for (uint32_t lod = 0; lod <= m.settings.remesh.levels; ++lod) {
+            mw::DecodeOptions lo;
+            lo.threads = 1;
+            lo.lod = int(lod);
+            const double tl = Now();
+            mw::Result<mw::Animation> a = mw::Decoder(lo).DecodeFrames((*streams)[i].data(), (*streams)[i].size(),
+                                                                     [&](uint32_t, const float*) { return true; });
+            const double seconds = Now() - tl;
+            sr.lod_vfps.push_back(a.ok() ? double(uint64_t(a->vertex_count) * input->frame_count()) / seconds : NAN);
+          }
+          const std::string path = out_dir + "/" + seq + ".mwv";
+          std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>((*streams)[i].data()),
+                                                      std::streamsize((*streams)[i].size()));
+          sr.dec_kb = ChildPeakKb({cli, "decode", path, "--original-connectivity", "--threads", "1"});
+        }
+      }
+    }
+    // Peak memory of a full encode (child process) and of Draco encoding and decoding every frame.
+    {
+      const std::string file = data + "/" + seq + ".pc2";
+      sr.enc_kb = ChildPeakKb({cli, "encode", file, "-o", out_dir + "/" + seq + ".mwv", "--rate", "2", "--threads", "1"});
+      sr.draco_kb = ChildPeakKb({argv[0], "--draco-only", file, "12"});
+    }
+    speed.push_back(sr);
+  }
+
+  // Markdown: per sequence, rate at KG 0.15 % and 0.05 %, BD-rate against Draco.
+  std::ofstream md(out_dir + "/results.md");
+  md << "## Rate at equal KG error (bpvf, interpolated log-log; n/a: outside the measured range)\n\n";
+  md << "| sequence | method | bpvf at KG 0.15 % | bpvf at KG 0.05 % | BD-rate vs Draco (KG) |\n|---|---|---|---|---|\n";
+  std::vector<std::string> names = {"draco"};
+  for (const Method& m : methods) names.push_back(m.name);
+  for (const std::string& seq : sequences) {
+    std::map<std::string, std::vector<std::pair<double, double>>> curves;
+    for (const Point& p : points)
+      if (p.sequence == seq) curves[p.method].push_back({p.bpvf, p.kg});
+    for (const std::string& n : names) {
+      char row[256];
+      const double r15 = RateAt(curves[n], 0.15), r05 = RateAt(curves[n], 0.05);
+      const double bd = n == "draco" ? 0.0 : BdRate(curves["draco"], curves[n]);
+      auto fmt = [](double x, const char* f) {
+        if (!std::isfinite(x)) return std::string("n/a");
+        char b[32];
+        std::snprintf(b, sizeof(b), f, x);
+        return std::string(b);
+      };
+      std::snprintf(row, sizeof(row), "| %s | %s | %s | %s | %s |\n", seq.c_str(), n.c_str(), fmt(r15, "%.2f").c_str(),
+                    fmt(r05, "%.2f").c_str(), n == "draco" ? "0 %" : (fmt(bd, "%+.1f") + " %").c_str());
+      md << row;
+    }
+  }
+  md << "\n## All points\n\n| sequence | method | setting | bpvf | KG % | RMS % diag | max % diag | STED |\n|---|---|---|---|---|---|---|---|\n";
+  for (const Point& p : points) {
+    char row[256];
+    std::snprintf(row, sizeof(row), "| %s | %s | %g | %.3f | %.4f | %.5f | %.4f | %.5f |\n", p.sequence.c_str(), p.method.c_str(),
+                  p.setting, p.bpvf, p.kg, p.rms, p.hausdorff, p.sted);
+    md << row;
+  }
+  md << "\n## Speed and memory (meshwave default at 2 bpvf; Draco at 12 bits; decode on one thread)\n\n";
+  md << "| sequence | encode s (remeshing s) | Draco encode s | decode Mvf/s, original connectivity | decode Mvf/s per LOD 0..L | Draco decode Mvf/s | ratio orig / Draco | ratio finest LOD / Draco | peak MB enc / dec / Draco |\n";
+  md << "|---|---|---|---|---|---|---|---|---|\n";
+  for (const SpeedRow& s : speed) {
+    std::string lods;
+    for (double v : s.lod_vfps) {
+      char b[32];
+      std::snprintf(b, sizeof(b), "%s%.1f", lods.empty() ? "" : " / ", v / 1e6);
+      lods += b;
+    }
+    char row[512];
+    std::snprintf(row, sizeof(row), "| %s | %.1f (%.1f) | %.2f | %.2f | %s | %.2f | %.2f | %.2f | %.0f / %.0f / %.0f |\n", s.sequence.c_str(), s.encode_s,
+                  s.remesh_s, s.draco_encode_s, s.orig_vfps / 1e6, lods.c_str(), s.draco_decode_vfps / 1e6,
+                  s.orig_vfps / s.draco_decode_vfps, s.lod_vfps.empty() ? NAN : s.lod_vfps.back() / s.draco_decode_vfps, double(s.enc_kb) / 1024, double(s.dec_kb) / 1024, double(s.draco_kb) / 1024);
+    md << row;
+  }
+  // gnuplot data: one block per method.
+  for (const std::string& seq : sequences) {
+    std::ofstream dat(out_dir + "/" + seq + ".dat");
+    for (const std::string& n : names) {
+      dat << "# " << n << "\n";
+      std::vector<std::pair<double, double>> c;
+      for (const Point& p : points)
+        if (p.sequence == seq && p.method == n) c.push_back({p.bpvf, p.kg});
+      std::sort(c.begin(), c.end());
+      for (auto [r, k] : c) dat << r << " " << k << "\n";
+      dat << "\n\n";
+    }
+  }
+  std::fprintf(stderr, "wrote %s/results.csv, results.md\n", out_dir.c_str());
+  return 0;
+}
