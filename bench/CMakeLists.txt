@@ -10,3 +10,7 @@ target_link_libraries(meshwave_rd PRIVATE meshwave_io meshwave_metrics meshwave_
   meshwave_build_flags)
 target_compile_definitions(meshwave_rd PRIVATE MESHWAVE_DATA_DIR="${MESHWAVE_DATA_DIR}"
   MESHWAVE_CLI_PATH="$<TARGET_FILE:meshwave>")
+
+# Decoder kernels: range and zerotree decoding, inverse lifting, a full GOP.
+add_executable(meshwave_codec_bench codec_bench.cpp)
+target_link_libraries(meshwave_codec_bench PRIVATE meshwave_encoder meshwave_decoder benchmark::benchmark meshwave_build_flags)

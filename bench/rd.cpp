@@ -4,6 +4,7 @@
 //
 //   meshwave_rd --data DIR --out DIR [--sequences a,b] [--rates r1,r2] [--draco-bits 8,10]
 #include <fcntl.h>
+#include <spawn.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -117,7 +118,9 @@ bool RunDraco(const mw::Animation& a, int bits, Point* p, mw::Animation* decoded
     draco::Encoder ie;
     ie.SetEncodingMethod(draco::MESH_EDGEBREAKER_ENCODING);
     ie.SetSpeedOptions(5, 5);
-    ie.SetAttributeQuantization(draco::GeometryAttribute::POSITION, 30);
+    int index_bits = 1;  // indices come back exactly when the step is below 1/2
+    while (index_bits < 30 && double((1u << index_bits) - 1) < 2.0 * double(a.vertex_count)) ++index_bits;
+    ie.SetAttributeQuantization(draco::GeometryAttribute::POSITION, index_bits);
     draco::EncoderBuffer b;
     if (!ie.EncodeMeshToBuffer(*DracoFrame(a, 0, true), &b).ok()) return false;
     draco::DecoderBuffer db;
@@ -169,18 +172,19 @@ struct Method {
 };
 
 // Peak resident memory (KB) of a fresh process running `args`, or -1.
+// posix_spawn, not fork: a forked child's peak would include the parent's pages.
 long ChildPeakKb(const std::vector<std::string>& args) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    std::vector<char*> argv;
-    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    const int null = open("/dev/null", O_WRONLY);
-    dup2(null, 1);
-    dup2(null, 2);
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
+  std::vector<char*> argv;
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+  pid_t pid;
+  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) return -1;
   int status = 0;
   struct rusage ru {};
   if (wait4(pid, &status, 0, &ru) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) return -1;
@@ -263,13 +267,15 @@ int main(int argc, char** argv) {
   std::vector<Method> methods;
   {
     mw::EncoderSettings s;
-    Method m1{"mode-i", s}, m2{"mode-ii", s}, m3{"mode-iii", s}, m4{"meshwave", s};
+    Method m1{"mode-i", s}, m2{"mode-ii", s}, m3{"mode-iii", s}, m4{"meshwave-3d", s}, m5{"meshwave", s};
+    m5.settings.auto_mode = true;  // the default of meshwave encode
     m1.settings.mode = mw::EncodeMode::kTemporal;
     m2.settings.mode = mw::EncodeMode::kRemeshedTemporal;
     m3.settings.mode = mw::EncodeMode::kSpatioTemporal;
     m3.settings.spatial_high_bands = false;  // the paper's (iii): spatial transform of the low band only
-    methods = {m1, m2, m3, m4};
+    methods = {m1, m2, m3, m4, m5};
   }
+  const double run_start = Now();
   std::vector<Point> points;
   std::ofstream csv(out_dir + "/results.csv");
   csv << "sequence,method,setting,bpvf,kg_percent,rms_percent_diag,hausdorff_percent_diag,sted,encode_s,remesh_s,decode_s_1thread,decode_vertex_frames_per_s\n";
@@ -280,7 +286,7 @@ int main(int argc, char** argv) {
                   p.setting, p.bpvf, p.kg, p.rms, p.hausdorff, p.sted, p.encode_s, p.remesh_s, p.decode_s, p.decode_vfps);
     csv << line;
     csv.flush();
-    std::fprintf(stderr, "%s", line);
+    std::fprintf(stderr, "[%.1f s] %s", Now() - run_start, line);
   };
   struct SpeedRow {
     std::string sequence;
@@ -351,7 +357,7 @@ int main(int argc, char** argv) {
         const Errors e = Measure(*input, *dec, frame_step);
         p.kg = e.kg, p.rms = e.rms, p.hausdorff = e.hausdorff, p.sted = e.sted;
         emit(p);
-        if (m.name == "meshwave" && rates[i] == 2) {
+        if (m.name == "meshwave-3d" && rates[i] == 2) {
           sr.encode_s = encode_s;
           sr.remesh_s = reports[i].seconds_remesh;
           sr.orig_vfps = p.decode_vfps;
@@ -365,7 +371,7 @@ int main(int argc, char** argv) {
             const double seconds = Now() - tl;
             sr.lod_vfps.push_back(a.ok() ? double(uint64_t(a->vertex_count) * input->frame_count()) / seconds : NAN);
           }
-          const std::string path = out_dir + "/" + seq + ".mwv";
+          const std::string path = (std::filesystem::temp_directory_path() / ("meshwave-rd-" + seq + ".mwv")).string();
           std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>((*streams)[i].data()),
                                                       std::streamsize((*streams)[i].size()));
           sr.dec_kb = ChildPeakKb({cli, "decode", path, "--original-connectivity", "--threads", "1"});
@@ -375,7 +381,9 @@ int main(int argc, char** argv) {
     // Peak memory of a full encode (child process) and of Draco encoding and decoding every frame.
     {
       const std::string file = data + "/" + seq + ".pc2";
-      sr.enc_kb = ChildPeakKb({cli, "encode", file, "-o", out_dir + "/" + seq + ".mwv", "--rate", "2", "--threads", "1"});
+      const std::string tmp = (std::filesystem::temp_directory_path() / ("meshwave-rd-" + seq + ".mwv")).string();
+      sr.enc_kb = ChildPeakKb({cli, "encode", file, "-o", tmp, "--rate", "2", "--threads", "1"});
+      std::filesystem::remove(tmp);
       sr.draco_kb = ChildPeakKb({argv[0], "--draco-only", file, "12"});
     }
     speed.push_back(sr);
@@ -413,7 +421,7 @@ int main(int argc, char** argv) {
                   p.setting, p.bpvf, p.kg, p.rms, p.hausdorff, p.sted);
     md << row;
   }
-  md << "\n## Speed and memory (meshwave default at 2 bpvf; Draco at 12 bits; decode on one thread)\n\n";
+  md << "\n## Speed and memory (meshwave-3d at 2 bpvf; Draco at 12 bits; decode on one thread)\n\n";
   md << "| sequence | encode s (remeshing s) | Draco encode s | decode Mvf/s, original connectivity | decode Mvf/s per LOD 0..L | Draco decode Mvf/s | ratio orig / Draco | ratio finest LOD / Draco | peak MB enc / dec / Draco |\n";
   md << "|---|---|---|---|---|---|---|---|---|\n";
   for (const SpeedRow& s : speed) {

@@ -7,3 +7,12 @@ foreach(format Obj Off Ply)
   target_compile_options(fuzz_${lower} PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_options(fuzz_${lower} PRIVATE -fsanitize=fuzzer,address,undefined)
 endforeach()
+
+# The decoder, on raw streams and with the chunk CRCs repaired.
+foreach(variant decoder decoder_nocrc)
+  add_executable(fuzz_${variant} fuzz_decoder.cpp)
+  target_link_libraries(fuzz_${variant} PRIVATE meshwave_decoder meshwave_build_flags)
+  target_compile_options(fuzz_${variant} PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(fuzz_${variant} PRIVATE -fsanitize=fuzzer,address,undefined)
+endforeach()
+target_compile_definitions(fuzz_decoder_nocrc PRIVATE MESHWAVE_FUZZ_REPAIR_CRC)

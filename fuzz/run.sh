@@ -1,16 +1,35 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer harnesses with clang and runs each for SECONDS (default 60).
+# Decoder seeds are made by encoding the procedural sample (never shared data).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-60}"
 cmake -S . -B build-fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DMESHWAVE_BUILD_FUZZ=ON -DMESHWAVE_BUILD_TESTS=OFF -DMESHWAVE_BUILD_BENCH=OFF -DMESHWAVE_BUILD_CLI=OFF \
+  -DMESHWAVE_BUILD_FUZZ=ON -DMESHWAVE_BUILD_TESTS=OFF -DMESHWAVE_BUILD_BENCH=OFF -DMESHWAVE_BUILD_CLI=ON \
   -DMESHWAVE_SANITIZE=ON >/dev/null
-cmake --build build-fuzz --target fuzz_obj fuzz_off fuzz_ply
+cmake --build build-fuzz --target fuzz_obj fuzz_off fuzz_ply fuzz_decoder fuzz_decoder_nocrc meshwave
 for name in obj off ply; do
   corpus="build-fuzz/corpus-$name"
   mkdir -p "$corpus"
   cp fuzz/seeds/*."$name" "$corpus"/ 2>/dev/null || true
   echo "== fuzz_$name for ${seconds}s"
   build-fuzz/fuzz/fuzz_"$name" -max_total_time="$seconds" -max_len=65536 "$corpus" 2>&1 | tail -n 3
+done
+# Seeds: small real encodes (every mode), prefixed with the option byte.
+seeds="build-fuzz/seeds-decoder"
+mkdir -p "$seeds"
+mw=build-fuzz/codec/meshwave
+"$mw" generate "$seeds/torus.pc2" --frames 12 --major 24 --minor 8 > /dev/null
+for mode in i ii iii; do
+  "$mw" encode "$seeds/torus.pc2" -o "$seeds/$mode.mwv" --mode "$mode" --rate 4 --levels 1 --gop 4 > /dev/null
+  for opt in 00 01 03 41; do
+    { printf "\\x$opt"; cat "$seeds/$mode.mwv"; } > "$seeds/$mode-$opt.seed"
+  done
+done
+for name in decoder decoder_nocrc; do
+  corpus="build-fuzz/corpus-$name"
+  mkdir -p "$corpus"
+  cp "$seeds"/*.seed "$corpus"/
+  echo "== fuzz_$name for ${seconds}s"
+  build-fuzz/fuzz/fuzz_"$name" -max_total_time="$seconds" -max_len=262144 -rss_limit_mb=2048 "$corpus" 2>&1 | tail -n 3
 done

@@ -14,7 +14,7 @@ namespace meshwave::cli {
 namespace {
 
 struct EncodeArgs {
-  std::string input, output, mode = "iii", temporal = "97", spatial = "linear", tracking = "surface";
+  std::string input, output, mode = "auto", temporal = "97", spatial = "linear", tracking = "surface";
   ReadOptions read;
   EncoderSettings settings;
   bool json = false, no_original = false;
@@ -25,6 +25,7 @@ int RunEncode(EncodeArgs& a) {
   if (!input.ok()) return ReportError(input.status());
   EncoderSettings& s = a.settings;
   s.mode = a.mode == "i" ? EncodeMode::kTemporal : a.mode == "ii" ? EncodeMode::kRemeshedTemporal : EncodeMode::kSpatioTemporal;
+  s.auto_mode = a.mode == "auto";
   s.temporal_filter = a.temporal == "haar" ? TemporalWavelet::kHaar : a.temporal == "97" ? TemporalWavelet::kCdf97 : TemporalWavelet::kLeGall53;
   s.spatial_filter = a.spatial == "loop" ? SpatialWavelet::kLoop : a.spatial == "linear" ? SpatialWavelet::kLinear : SpatialWavelet::kButterfly;
   s.remesh.tracking = a.tracking == "affine" ? Tracking::kAffine : Tracking::kSurface;
@@ -42,6 +43,8 @@ int RunEncode(EncodeArgs& a) {
   j["input"] = a.input;
   j["output"] = a.output;
   j["mode"] = a.mode;
+  j["mode_used"] = rep.mode == 1 ? "i" : rep.mode == 2 ? "ii" : "iii";
+  if (rep.kg_percent >= 0) j["kg_percent"] = rep.kg_percent;
   j["bytes"] = rep.bytes;
   j["bpvf"] = rep.bpvf;
   j["seconds"] = rep.seconds;
@@ -125,8 +128,10 @@ void RegisterCodec(CLI::App& app, int* exit_code) {
   enc->add_option("-o,--output", ea->output, "Output .mwv file")->required();
   enc->add_option("--rate", ea->settings.rate_bpvf, "Target rate in bits per input vertex per frame");
   enc->add_option("--max-error", ea->settings.max_error, "Target RMS surface distance, % of the bounding-box diagonal");
-  enc->add_option("--mode", ea->mode, "i: temporal wavelet, ii: temporal after remeshing, iii: spatio-temporal after remeshing")
-      ->check(CLI::IsMember({"i", "ii", "iii"}))
+  enc->add_option("--mode", ea->mode,
+                  "i: temporal wavelet, ii: temporal after remeshing, iii: spatio-temporal after remeshing, "
+                  "auto: iii and i, keeping the lower KG error")
+      ->check(CLI::IsMember({"i", "ii", "iii", "auto"}))
       ->capture_default_str();
   enc->add_option("--gop", ea->settings.gop, "Frames per independently decodable group")->check(CLI::Range(1u, 1024u))->capture_default_str();
   enc->add_option("--temporal-levels", ea->settings.temporal_levels, "Temporal levels (0: log2 of the GOP)")->capture_default_str();

@@ -227,7 +227,7 @@ Result<Animation> Decoder::DecodeImpl(const uint8_t* data, size_t size, const Fr
       for (int i = 0; i < 4; ++i) t[i] = uint8_t(type >> (8 * i));
       const uint32_t crc = Crc32c(r.cursor(), length, Crc32c(t, 4));
       r.Skip(length);
-      uint32_t stored;
+      uint32_t stored = 0;
       r.U32(&stored);
       if (crc != stored) {
         ByteReader at_reader(data, avail, 0);
@@ -240,6 +240,8 @@ Result<Animation> Decoder::DecodeImpl(const uint8_t* data, size_t size, const Fr
     if (type == kChunkEnd) ended = true;
     chunks.push_back(c);
   }
+  if (ended && r.remaining() > 0) return r.Error("stream", std::to_string(r.remaining()) + " bytes after END_");
+  info.complete = ended;
   if (chunks.empty() || chunks[0].type != kChunkHead || !chunks[0].complete)
     return Status(StatusCode::kParseError, "stream: the first chunk must be a complete HEAD (needs more data?)");
   SequenceHeader head;

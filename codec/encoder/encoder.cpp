@@ -593,6 +593,7 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(const Animation& i
   rep_t.bytes = out.size();
   rep_t.bytes_gops = out.size() - prefix.size() - 12;
   rep_t.bpvf = double(out.size()) * 8.0 / vertex_frames;
+  rep_t.mode = int(s.mode);
   rep_t.input_vertices = input.vertex_count;
   rep_t.frames = uint32_t(frames);
   rep_t.semiregular_vertices = nv;
@@ -606,7 +607,8 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(const Animation& i
 
 Result<std::vector<uint8_t>> Encoder::Encode(const Animation& input, EncodeReport* report) const {
   std::vector<EncodeReport> reports;
-  Result<std::vector<std::vector<uint8_t>>> r = EncodeImpl(input, {settings_.rate_bpvf}, &reports);
+  Result<std::vector<std::vector<uint8_t>>> r = settings_.auto_mode ? EncodeAuto(input, {settings_.rate_bpvf}, &reports)
+                                                                     : EncodeImpl(input, {settings_.rate_bpvf}, &reports);
   if (!r.ok()) return r.status();
   if (report) *report = reports[0];
   return std::move(r->front());
@@ -617,7 +619,51 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeRates(const Animation& 
   if (settings_.max_error > 0) return Status(StatusCode::kInvalidArgument, "encode: EncodeRates takes rates, not --max-error");
   for (double r : rates)
     if (!(r > 0)) return Status(StatusCode::kInvalidArgument, "encode: every rate must be positive");
-  return EncodeImpl(input, rates, reports);
+  return settings_.auto_mode ? EncodeAuto(input, rates, reports) : EncodeImpl(input, rates, reports);
+}
+
+Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeAuto(const Animation& input, const std::vector<double>& targets,
+                                                              std::vector<EncodeReport>* reports) const {
+  const auto start = std::chrono::steady_clock::now();
+  if (!settings_.original_connectivity || settings_.max_error > 0 || settings_.mode == EncodeMode::kTemporal)
+    return EncodeImpl(input, targets, reports);
+  EncoderSettings other = settings_;
+  other.auto_mode = false;
+  other.mode = EncodeMode::kTemporal;
+  std::vector<EncodeReport> ra, rb;
+  Result<std::vector<std::vector<uint8_t>>> a = Encoder(EncoderSettings(settings_)).EncodeImpl(input, targets, &ra);
+  Result<std::vector<std::vector<uint8_t>>> b = Encoder(other).EncodeImpl(input, targets, &rb);
+  if (!a.ok() && !b.ok()) return a.status();
+  if (!a.ok() || !b.ok()) {  // e.g. a rate only one of them reaches
+    if (reports) *reports = a.ok() ? ra : rb;
+    return a.ok() ? a : b;
+  }
+  DecodeOptions o;
+  o.original_connectivity = true;
+  o.threads = settings_.threads;
+  std::vector<std::vector<uint8_t>> out;
+  if (reports) reports->clear();
+  for (size_t i = 0; i < targets.size(); ++i) {
+    double kg[2] = {INFINITY, INFINITY};
+    const std::vector<uint8_t>* streams[2] = {&(*a)[i], &(*b)[i]};
+    const EncodeReport* reps[2] = {&ra[i], &rb[i]};
+    for (int k = 0; k < 2; ++k) {
+      if (reps[k]->below_minimum) continue;
+      Result<Animation> dec = Decoder(o).Decode(*streams[k]);
+      if (!dec.ok()) return dec.status();
+      Result<double> e = KarniGotsmanError(input, *dec);
+      if (e.ok()) kg[k] = *e;
+    }
+    const int pick = kg[1] < kg[0] ? 1 : 0;
+    out.push_back(*streams[pick]);
+    if (reports) {
+      EncodeReport r = *reps[pick];
+      r.kg_percent = kg[pick];
+      r.seconds = SecondsSince(start);
+      reports->push_back(r);
+    }
+  }
+  return out;
 }
 
 Status Encoder::Encode(const Animation& input, std::ostream& out, EncodeReport* report) const {

@@ -44,6 +44,7 @@ struct DecodeInfo {
   bool has_original_connectivity = false;
   uint64_t bytes_read = 0;      // bytes of the stream the decode depended on
   uint32_t gops_decoded = 0;
+  bool complete = false;        // the stream ended with END_ (false: a prefix, more data would follow)
   double seconds = 0;
 };
 

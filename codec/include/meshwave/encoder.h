@@ -18,6 +18,11 @@ namespace meshwave {
 
 struct EncoderSettings {
   EncodeMode mode = EncodeMode::kSpatioTemporal;
+  // Encode with `mode` and with mode (i), keep the stream with the lower KG
+  // error on the input's connectivity at each target (needs original_connectivity).
+  // Measured: remeshing wins at low rates, mode (i) once the rate buys errors
+  // below the remeshing's own (bench/RESULTS.md).
+  bool auto_mode = false;
   // Exactly one target, or neither (every plane down to the finest step is kept).
   double rate_bpvf = 0;  // bits per input vertex per frame, everything counted
   double max_error = 0;  // RMS surface distance to the input, % of frame 0's bounding-box diagonal
@@ -52,6 +57,8 @@ struct EncodeReport {
   double measured_rms = -1;
   // EncodeRates: the target was below the smallest stream; this is that stream.
   bool below_minimum = false;
+  int mode = 0;            // mode of the stream kept
+  double kg_percent = -1;  // auto mode: measured KG error of the stream kept
   RemeshReport remesh;
 };
 
@@ -67,6 +74,8 @@ class Encoder {
 
  private:
   Result<std::vector<std::vector<uint8_t>>> EncodeImpl(const Animation& input, const std::vector<double>& targets,
+                                                       std::vector<EncodeReport>* reports) const;
+  Result<std::vector<std::vector<uint8_t>>> EncodeAuto(const Animation& input, const std::vector<double>& targets,
                                                        std::vector<EncodeReport>* reports) const;
   EncoderSettings settings_;
 };

@@ -1,0 +1,154 @@
+// Microbenchmarks for the decoder's hot kernels: range decoding, zerotree
+// decoding, inverse temporal and spatial lifting, and a full GOP decode.
+// Run: build/bench/meshwave_codec_bench
+#include <benchmark/benchmark.h>
+
+#include <random>
+
+#include "../codec/common/hierarchy.h"
+#include "../codec/common/range_coder.h"
+#include "../codec/common/wavelet.h"
+#include "../codec/common/zerotree.h"
+#include "../codec/encoder/forward_transform.h"
+#include "../codec/encoder/zerotree_encoder.h"
+#include "meshwave/decoder.h"
+#include "meshwave/encoder.h"
+#include "meshwave/procedural.h"
+
+namespace meshwave {
+namespace {
+
+// An octahedron subdivided `levels` times, on the unit sphere with some noise.
+struct Sphere {
+  Hierarchy h;
+  std::vector<float> p;
+};
+Sphere MakeOctasphere(uint32_t levels) {
+  Sphere s;
+  const std::vector<Triangle> t = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
+  s.h = BuildHierarchy(6, t, levels);
+  s.p.resize(size_t(s.h.vertex_count()) * 3);
+  const float base[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  for (int v = 0; v < 6; ++v)
+    for (int d = 0; d < 3; ++d) s.p[size_t(v) * 3 + size_t(d)] = base[v][d];
+  std::mt19937 rng(5);
+  std::normal_distribution<float> noise(0.f, 1e-3f);
+  for (uint32_t v = 6; v < s.h.vertex_count(); ++v) {
+    const auto e = s.h.parent_edge[v - 6];
+    float q[3], n = 0;
+    for (int d = 0; d < 3; ++d) q[d] = (s.p[size_t(e[0]) * 3 + size_t(d)] + s.p[size_t(e[1]) * 3 + size_t(d)]) / 2, n += q[d] * q[d];
+    for (int d = 0; d < 3; ++d) s.p[size_t(v) * 3 + size_t(d)] = q[d] / std::sqrt(n) + noise(rng);
+  }
+  return s;
+}
+
+void BM_RangeDecode(benchmark::State& state) {
+  std::mt19937 rng(1);
+  std::bernoulli_distribution bit(0.1);
+  std::vector<int> bits(1 << 20);
+  for (int& b : bits) b = bit(rng);
+  RangeEncoder enc;
+  BitModel m;
+  for (int b : bits) enc.Encode(m, b);
+  const std::vector<uint8_t> bytes = enc.Finish();
+  for (auto _ : state) {
+    RangeDecoder dec(bytes.data(), bytes.size());
+    BitModel dm;
+    int sum = 0;
+    for (size_t i = 0; i < bits.size(); ++i) sum += dec.Decode(dm);
+    benchmark::DoNotOptimize(sum);
+  }
+  state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(bits.size()));
+  state.SetBytesProcessed(int64_t(state.iterations()) * int64_t(bytes.size()));
+}
+BENCHMARK(BM_RangeDecode)->Unit(benchmark::kMillisecond);
+
+void BM_ZerotreeDecode(benchmark::State& state) {
+  const Sphere s = MakeOctasphere(6);
+  const std::vector<uint8_t> levels = VertexLevels(s.h);
+  std::vector<float> x = s.p;
+  ForwardSpatial(MakeSpatialTransform(s.h, SpatialFilter::kLinear, true), x.data());
+  std::vector<float> c(s.h.vertex_count());
+  for (uint32_t v = 0; v < c.size(); ++v) c[v] = x[size_t(v) * 3] / 1e-5f;  // normal component, step 1e-5
+  const CodedBlock block = EncodeZerotreeBlock(s.h, levels, c.data(), 0.5f);
+  const size_t keep = size_t(state.range(0));
+  std::vector<PassSpan> spans;
+  size_t bytes = 0;
+  for (size_t i = 0; i < std::min(keep, block.passes.size()); ++i) {
+    spans.push_back({block.passes[i].data(), block.passes[i].size()});
+    bytes += block.passes[i].size();
+  }
+  ZerotreeWorkspace ws;
+  std::vector<uint32_t> vertices;
+  std::vector<float> values;
+  for (auto _ : state) {
+    (void)DecodeZerotreeBlock(s.h, levels, block.top_plane, spans, 0.5f, &ws, &vertices, &values);
+    benchmark::DoNotOptimize(values.data());
+  }
+  state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(c.size()));
+  state.SetBytesProcessed(int64_t(state.iterations()) * int64_t(bytes));
+  state.counters["significant"] = double(vertices.size());
+}
+BENCHMARK(BM_ZerotreeDecode)->Arg(4)->Arg(8)->Arg(12)->Unit(benchmark::kMillisecond);
+
+void BM_InverseTemporal(benchmark::State& state) {
+  const uint32_t frames = 64;
+  const size_t width = 80000 * 3;
+  std::vector<float> rows(frames * width, 0.25f);
+  for (auto _ : state) {
+    InverseTemporal(rows.data(), frames, width, TemporalFilter(state.range(0)), 6);
+    benchmark::DoNotOptimize(rows.data());
+  }
+  state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(frames) * int64_t(width / 3));
+  state.SetLabel(state.range(0) == 0 ? "haar" : state.range(0) == 1 ? "5/3" : "9/7");
+}
+BENCHMARK(BM_InverseTemporal)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+
+void BM_InverseSpatial(benchmark::State& state) {
+  const Sphere s = MakeOctasphere(6);
+  const SpatialTransform t = MakeSpatialTransform(s.h, SpatialFilter(state.range(0)), state.range(1) != 0);
+  std::vector<float> x = s.p;
+  ForwardSpatial(t, x.data());
+  std::vector<float> y;
+  for (auto _ : state) {
+    y = x;
+    InverseSpatial(t, y.data(), s.h.levels);
+    benchmark::DoNotOptimize(y.data());
+  }
+  state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(s.h.vertex_count()));
+  state.SetLabel(std::string(state.range(0) == 0 ? "linear" : state.range(0) == 1 ? "butterfly" : "loop") +
+                 (state.range(1) ? ", local frames" : ", x y z"));
+}
+BENCHMARK(BM_InverseSpatial)->Args({0, 1})->Args({0, 0})->Args({1, 1})->Args({2, 1})->Unit(benchmark::kMillisecond);
+
+// A whole stream of one 32-frame GOP of a remeshed torus at 4 bpvf, decoded
+// through the frame callback on one thread (items: output vertex-frames).
+void BM_GopDecode(benchmark::State& state) {
+  const Animation torus = MakeWavingTorus(96, 32, 32);
+  EncoderSettings s;
+  s.gop = 32;
+  s.rate_bpvf = 4;
+  s.original_connectivity = state.range(0) != 0;
+  Result<std::vector<uint8_t>> bytes = Encoder(s).Encode(torus);
+  if (!bytes.ok()) {
+    state.SkipWithError(bytes.status().ToString().c_str());
+    return;
+  }
+  DecodeOptions o;
+  o.threads = 1;
+  o.original_connectivity = state.range(0) != 0;
+  uint64_t vertex_frames = 0;
+  for (auto _ : state) {
+    Result<Animation> shape = Decoder(o).DecodeFrames(bytes->data(), bytes->size(), [](uint32_t, const float*) { return true; });
+    vertex_frames += uint64_t(shape->vertex_count) * 32;
+  }
+  state.SetItemsProcessed(int64_t(vertex_frames));
+  state.SetBytesProcessed(int64_t(state.iterations()) * int64_t(bytes->size()));
+  state.SetLabel(state.range(0) ? "original connectivity" : "finest semiregular level");
+}
+BENCHMARK(BM_GopDecode)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace meshwave
+
+BENCHMARK_MAIN();

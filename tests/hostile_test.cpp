@@ -1,0 +1,157 @@
+// Hostile input to the decoder: every prefix, bit flips with and without a
+// repaired CRC, trailing bytes, forged counts, version and magic changes.
+// Each must give an error or a valid (partial) decode, never a crash or hang.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <random>
+
+#include "../codec/common/byte_io.h"
+#include "../codec/common/format.h"
+#include "meshwave/decoder.h"
+#include "meshwave/encoder.h"
+#include "meshwave/procedural.h"
+
+namespace meshwave {
+namespace {
+
+std::vector<uint8_t> SmallStream(EncodeMode mode) {
+  EncoderSettings s;
+  s.mode = mode;
+  s.remesh.levels = 1;
+  s.gop = 4;
+  s.rate_bpvf = 24;
+  Result<std::vector<uint8_t>> bytes = Encoder(s).Encode(MakeWavingTorus(16, 8, 9));
+  EXPECT_TRUE(bytes.ok()) << bytes.status().ToString();
+  return bytes.ok() ? *bytes : std::vector<uint8_t>();
+}
+
+struct ChunkAt {
+  size_t offset, length;  // of the chunk header, and its payload length
+};
+std::vector<ChunkAt> Chunks(const std::vector<uint8_t>& b) {
+  std::vector<ChunkAt> out;
+  size_t pos = 12;
+  while (pos + 8 <= b.size()) {
+    uint32_t length;
+    std::memcpy(&length, b.data() + pos + 4, 4);
+    if (pos + 12 + size_t(length) > b.size()) break;
+    out.push_back({pos, length});
+    pos += 12 + length;
+  }
+  return out;
+}
+
+// Recomputes the CRC of every chunk, so that corruption reaches the parsers.
+void RepairCrcs(std::vector<uint8_t>* b) {
+  for (const ChunkAt& c : Chunks(*b)) {
+    const uint32_t crc = Crc32c(b->data() + c.offset + 8, c.length, Crc32c(b->data() + c.offset, 4));
+    std::memcpy(b->data() + c.offset + 8 + c.length, &crc, 4);
+  }
+}
+
+DecodeOptions Tight(bool original) {
+  DecodeOptions o;
+  o.original_connectivity = original;
+  o.limits.max_vertices = 1 << 16;
+  o.limits.max_frames = 1 << 10;
+  o.limits.max_memory_bytes = 256 << 20;
+  o.threads = 1;
+  return o;
+}
+
+// Decodes and checks the invariants of any successful result.
+void DecodeAnything(const std::vector<uint8_t>& bytes, bool original) {
+  Result<Animation> a = Decoder(Tight(original)).Decode(bytes);
+  if (!a.ok()) {
+    EXPECT_FALSE(a.status().message().empty());
+    return;
+  }
+  EXPECT_EQ(a->positions.size(), a->frame_count() * size_t(a->vertex_count) * 3);
+  for (const Triangle& t : a->triangles)
+    for (uint32_t v : t) ASSERT_LT(v, a->vertex_count);
+}
+
+class Hostile : public ::testing::TestWithParam<EncodeMode> {};
+
+TEST_P(Hostile, EveryPrefix) {
+  const std::vector<uint8_t> full = SmallStream(GetParam());
+  ASSERT_FALSE(full.empty());
+  const size_t full_frames = Decoder(Tight(false)).Decode(full)->frame_count();
+  for (size_t n = 0; n < full.size(); ++n) {
+    const std::vector<uint8_t> prefix(full.begin(), full.begin() + ptrdiff_t(n));
+    Result<Animation> a = Decoder(Tight(true)).Decode(prefix);
+    if (a.ok()) {
+      EXPECT_LE(a->frame_count(), full_frames);
+    }
+    DecodeAnything(prefix, false);
+  }
+}
+
+TEST_P(Hostile, BitFlipsAreCaughtByTheCrc) {
+  const std::vector<uint8_t> full = SmallStream(GetParam());
+  std::mt19937 rng(17);
+  for (int i = 0; i < 300; ++i) {
+    std::vector<uint8_t> b = full;
+    const size_t at = 12 + rng() % (b.size() - 12);
+    b[at] ^= uint8_t(1u << (rng() % 8));
+    // An error, or (a flipped chunk length reaching past the end) a prefix reported as incomplete.
+    DecodeInfo info;
+    const bool ok = Decoder(Tight(true)).Decode(b, &info).ok();
+    EXPECT_TRUE(!ok || !info.complete) << "flip at " << at;
+  }
+}
+
+TEST_P(Hostile, BitFlipsBehindARepairedCrc) {
+  const std::vector<uint8_t> full = SmallStream(GetParam());
+  std::mt19937 rng(23);
+  for (int i = 0; i < 1500; ++i) {
+    std::vector<uint8_t> b = full;
+    const int flips = 1 + int(rng() % 3);
+    for (int k = 0; k < flips; ++k) b[12 + rng() % (b.size() - 12)] ^= uint8_t(1u << (rng() % 8));
+    RepairCrcs(&b);
+    DecodeAnything(b, true);
+    DecodeAnything(b, false);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Modes, Hostile, ::testing::Values(EncodeMode::kTemporal, EncodeMode::kSpatioTemporal),
+                         [](const auto& param_info) { return "Mode" + std::to_string(int(param_info.param)); });
+
+TEST(HostileStream, TrailingBytesAfterTheEndAreRejected) {
+  std::vector<uint8_t> b = SmallStream(EncodeMode::kSpatioTemporal);
+  b.push_back(0x42);
+  Result<Animation> a = Decoder().Decode(b);
+  ASSERT_FALSE(a.ok());
+  EXPECT_NE(a.status().message().find("after END_"), std::string::npos) << a.status().ToString();
+}
+
+TEST(HostileStream, ForgedCountsAreRejected) {
+  const std::vector<uint8_t> full = SmallStream(EncodeMode::kSpatioTemporal);
+  const std::vector<ChunkAt> chunks = Chunks(full);
+  ASSERT_GE(chunks.size(), 4u);
+  auto forge = [&](size_t chunk, size_t field_offset, uint32_t value) {
+    std::vector<uint8_t> b = full;
+    std::memcpy(b.data() + chunks[chunk].offset + 8 + field_offset, &value, 4);
+    RepairCrcs(&b);
+    return Decoder(Tight(true)).Decode(b);
+  };
+  // HEAD.frame_count (offset 8), BASE.vertex_count (0) and triangle_count (4).
+  Result<Animation> a = forge(0, 8, 1u << 30);
+  ASSERT_FALSE(a.ok());
+  EXPECT_EQ(a.status().code(), StatusCode::kLimitExceeded) << a.status().ToString();
+  a = forge(1, 0, 0xFFFFFFF0u);
+  ASSERT_FALSE(a.ok());
+  EXPECT_NE(a.status().message().find("BASE.vertex_count"), std::string::npos) << a.status().ToString();
+  a = forge(1, 4, 0x7FFFFFFFu);
+  ASSERT_FALSE(a.ok());
+  EXPECT_NE(a.status().message().find("BASE.triangle_count"), std::string::npos) << a.status().ToString();
+  // A chunk length pointing past the end is a cut stream, not a crash.
+  std::vector<uint8_t> b = full;
+  const uint32_t huge = 0xFFFFFFF0u;
+  std::memcpy(b.data() + chunks[3].offset + 4, &huge, 4);
+  DecodeAnything(b, true);
+}
+
+}  // namespace
+}  // namespace meshwave
