@@ -8,8 +8,7 @@ target_compile_definitions(meshwave_bench PRIVATE MESHWAVE_DATA_DIR="${MESHWAVE_
 add_executable(meshwave_rd rd.cpp)
 target_link_libraries(meshwave_rd PRIVATE meshwave_io meshwave_metrics meshwave_encoder meshwave_decoder draco::draco
   meshwave_build_flags)
-target_compile_definitions(meshwave_rd PRIVATE MESHWAVE_DATA_DIR="${MESHWAVE_DATA_DIR}"
-  MESHWAVE_CLI_PATH="$<TARGET_FILE:meshwave>")
+target_compile_definitions(meshwave_rd PRIVATE MESHWAVE_DATA_DIR="${MESHWAVE_DATA_DIR}")
 
 # Decoder kernels: range and zerotree decoding, inverse lifting, a full GOP.
 add_executable(meshwave_codec_bench codec_bench.cpp)

@@ -126,6 +126,7 @@ BENCHMARK(BM_InverseSpatial)->Args({0, 1})->Args({0, 0})->Args({1, 1})->Args({2,
 void BM_GopDecode(benchmark::State& state) {
   const Animation torus = MakeWavingTorus(96, 32, 32);
   EncoderSettings s;
+  s.auto_mode = false;
   s.gop = 32;
   s.rate_bpvf = 4;
   s.original_connectivity = state.range(0) != 0;

@@ -4,9 +4,7 @@
 //
 //   meshwave_rd --data DIR --out DIR [--sequences a,b] [--rates r1,r2] [--draco-bits 8,10]
 #include <fcntl.h>
-#include <spawn.h>
 #include <sys/resource.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -171,27 +169,6 @@ struct Method {
   mw::EncoderSettings settings;
 };
 
-// Peak resident memory (KB) of a fresh process running `args`, or -1.
-// posix_spawn, not fork: a forked child's peak would include the parent's pages.
-long ChildPeakKb(const std::vector<std::string>& args) {
-  std::vector<char*> argv;
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
-  pid_t pid;
-  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) return -1;
-  int status = 0;
-  struct rusage ru {};
-  if (wait4(pid, &status, 0, &ru) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) return -1;
-  return ru.ru_maxrss;
-}
-
-
 // Rate at which a curve reaches quality level kg (log-log interpolation), or NAN.
 double RateAt(std::vector<std::pair<double, double>> curve, double kg) {  // (bpvf, kg)
   std::sort(curve.begin(), curve.end());
@@ -247,7 +224,7 @@ int main(int argc, char** argv) {
     mw::Animation dec;
     return a.ok() && RunDraco(*a, std::atoi(argv[3]), &p, &dec) ? 0 : 1;
   }
-  std::string data = MESHWAVE_DATA_DIR, out_dir = "bench/results", cli = MESHWAVE_CLI_PATH;
+  std::string data = MESHWAVE_DATA_DIR, out_dir = "bench/results";
   std::vector<std::string> sequences = {"horse-gallop", "samba", "pcow", "chickenCrossing"};
   std::vector<double> rates = {0.5, 1, 2, 4, 8, 16};
   std::vector<int> draco_bits = {8, 9, 10, 11, 12, 13, 14};
@@ -260,13 +237,13 @@ int main(int argc, char** argv) {
     else if (k == "--rates") { rates.clear(); for (auto& r : Split(v)) rates.push_back(std::stod(r)); }
     else if (k == "--draco-bits") { draco_bits.clear(); for (auto& b : Split(v)) draco_bits.push_back(std::stoi(b)); }
     else if (k == "--frame-step") frame_step = std::stoul(v);
-    else if (k == "--cli") cli = v;
     else { std::fprintf(stderr, "unknown option %s\n", k.c_str()); return 2; }
   }
   std::filesystem::create_directories(out_dir);
   std::vector<Method> methods;
   {
     mw::EncoderSettings s;
+    s.auto_mode = false;
     Method m1{"mode-i", s}, m2{"mode-ii", s}, m3{"mode-iii", s}, m4{"meshwave-3d", s}, m5{"meshwave", s};
     m5.settings.auto_mode = true;  // the default of meshwave encode
     m1.settings.mode = mw::EncodeMode::kTemporal;
@@ -293,7 +270,6 @@ int main(int argc, char** argv) {
     double encode_s = 0, remesh_s = 0, draco_encode_s = 0, draco_decode_vfps = 0;
     std::vector<double> lod_vfps;  // meshwave default at 2 bpvf, semiregular output, one thread
     double orig_vfps = 0;          // on the original connectivity
-    long enc_kb = 0, dec_kb = 0, draco_kb = 0;
   };
   std::vector<SpeedRow> speed;
   for (const std::string& seq : sequences) {
@@ -371,20 +347,8 @@ int main(int argc, char** argv) {
             const double seconds = Now() - tl;
             sr.lod_vfps.push_back(a.ok() ? double(uint64_t(a->vertex_count) * input->frame_count()) / seconds : NAN);
           }
-          const std::string path = (std::filesystem::temp_directory_path() / ("meshwave-rd-" + seq + ".mwv")).string();
-          std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>((*streams)[i].data()),
-                                                      std::streamsize((*streams)[i].size()));
-          sr.dec_kb = ChildPeakKb({cli, "decode", path, "--original-connectivity", "--threads", "1"});
         }
       }
-    }
-    // Peak memory of a full encode (child process) and of Draco encoding and decoding every frame.
-    {
-      const std::string file = data + "/" + seq + ".pc2";
-      const std::string tmp = (std::filesystem::temp_directory_path() / ("meshwave-rd-" + seq + ".mwv")).string();
-      sr.enc_kb = ChildPeakKb({cli, "encode", file, "-o", tmp, "--rate", "2", "--threads", "1"});
-      std::filesystem::remove(tmp);
-      sr.draco_kb = ChildPeakKb({argv[0], "--draco-only", file, "12"});
     }
     speed.push_back(sr);
   }
@@ -422,8 +386,8 @@ int main(int argc, char** argv) {
     md << row;
   }
   md << "\n## Speed and memory (meshwave-3d at 2 bpvf; Draco at 12 bits; decode on one thread)\n\n";
-  md << "| sequence | encode s (remeshing s) | Draco encode s | decode Mvf/s, original connectivity | decode Mvf/s per LOD 0..L | Draco decode Mvf/s | ratio orig / Draco | ratio finest LOD / Draco | peak MB enc / dec / Draco |\n";
-  md << "|---|---|---|---|---|---|---|---|---|\n";
+  md << "| sequence | encode s (remeshing s) | Draco encode s | decode Mvf/s, original connectivity | decode Mvf/s per LOD 0..L | Draco decode Mvf/s | ratio orig / Draco | ratio finest LOD / Draco |\n";
+  md << "|---|---|---|---|---|---|---|---|\n";
   for (const SpeedRow& s : speed) {
     std::string lods;
     for (double v : s.lod_vfps) {
@@ -432,9 +396,9 @@ int main(int argc, char** argv) {
       lods += b;
     }
     char row[512];
-    std::snprintf(row, sizeof(row), "| %s | %.1f (%.1f) | %.2f | %.2f | %s | %.2f | %.2f | %.2f | %.0f / %.0f / %.0f |\n", s.sequence.c_str(), s.encode_s,
+    std::snprintf(row, sizeof(row), "| %s | %.1f (%.1f) | %.2f | %.2f | %s | %.2f | %.2f | %.2f |\n", s.sequence.c_str(), s.encode_s,
                   s.remesh_s, s.draco_encode_s, s.orig_vfps / 1e6, lods.c_str(), s.draco_decode_vfps / 1e6,
-                  s.orig_vfps / s.draco_decode_vfps, s.lod_vfps.empty() ? NAN : s.lod_vfps.back() / s.draco_decode_vfps, double(s.enc_kb) / 1024, double(s.dec_kb) / 1024, double(s.draco_kb) / 1024);
+                  s.orig_vfps / s.draco_decode_vfps, s.lod_vfps.empty() ? NAN : s.lod_vfps.back() / s.draco_decode_vfps);
     md << row;
   }
   // gnuplot data: one block per method.

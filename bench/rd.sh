@@ -15,6 +15,26 @@ bash scripts/build.sh build-bench -DMESHWAVE_BUILD_BENCH=ON -DMESHWAVE_BUILD_TES
 mkdir -p "$out"
 start=$(date +%s)
 build-bench/bench/meshwave_rd --data "$data" --out "$out" "$@"
+# Peak memory (GNU time, separate processes): meshwave encode and decode at 2 bpvf,
+# Draco encoding and decoding every frame at 12 bits.
+tmp="$(mktemp -d)"
+trap 'rm -rf "$tmp"' EXIT
+peak() { /usr/bin/time -f %M "$@" 2>&1 >/dev/null | tail -n 1; }
+{
+  echo
+  echo "## Peak memory (MB, one thread; meshwave at 2 bpvf, Draco every frame at 12 bits)"
+  echo
+  echo "| sequence | meshwave encode | meshwave decode (original connectivity) | meshwave decode (finest level) | Draco encode + decode |"
+  echo "|---|---|---|---|---|"
+  for seq in horse-gallop samba pcow chickenCrossing; do
+    f="$data/$seq.pc2"
+    e=$(peak build-bench/codec/meshwave encode "$f" -o "$tmp/$seq.mwv" --rate 2 --threads 1)
+    d=$(peak build-bench/codec/meshwave decode "$tmp/$seq.mwv" --original-connectivity --threads 1)
+    s=$(peak build-bench/codec/meshwave decode "$tmp/$seq.mwv" --threads 1)
+    r=$(peak build-bench/bench/meshwave_rd --draco-only "$f" 12)
+    echo "| $seq | $((e / 1024)) | $((d / 1024)) | $((s / 1024)) | $((r / 1024)) |"
+  done
+} >> "$out/results.md"
 for dat in "$out"/*.dat; do
   seq=$(basename "$dat" .dat)
   gnuplot <<GP

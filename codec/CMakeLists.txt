@@ -46,7 +46,8 @@ target_link_libraries(meshwave_metrics PUBLIC meshwave_common
 # meshwave::decoder: the .mwv decoder; common + Draco + the standard library only.
 add_library(meshwave_decoder STATIC
   decoder/decoder.cpp
-  decoder/draco_connectivity.cpp)
+  decoder/draco_connectivity.cpp
+  decoder/c_api.cpp)
 add_library(meshwave::decoder ALIAS meshwave_decoder)
 set_target_properties(meshwave_decoder PROPERTIES EXPORT_NAME decoder POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(meshwave_decoder PUBLIC meshwave_common

@@ -260,6 +260,7 @@ TEST(Zerotree, AllZeroBlockHasNoPasses) {
 EncoderSettings FastSettings(EncodeMode mode) {
   EncoderSettings s;
   s.mode = mode;
+  s.auto_mode = false;
   s.remesh.levels = 2;
   s.gop = 8;
   return s;
@@ -517,6 +518,9 @@ TEST_P(CodecRate, HitsTheRateAndDecodesOntoTheInput) {
   const double kg = *KarniGotsmanError(*input, *dec);
   // Bounds with margin above the values measured when this test was written.
   EXPECT_LT(kg, 0.45) << GetParam().file;
+  // The default (auto) mode measured the stream it kept.
+  EXPECT_TRUE(rep.mode == 1 || rep.mode == 3);
+  EXPECT_NEAR(rep.kg_percent, kg, 1e-9);
 }
 
 INSTANTIATE_TEST_SUITE_P(Sequences, CodecRate,

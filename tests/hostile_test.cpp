@@ -18,6 +18,7 @@ namespace {
 std::vector<uint8_t> SmallStream(EncodeMode mode) {
   EncoderSettings s;
   s.mode = mode;
+  s.auto_mode = false;
   s.remesh.levels = 1;
   s.gop = 4;
   s.rate_bpvf = 24;

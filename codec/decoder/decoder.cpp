@@ -185,16 +185,16 @@ Status ParseOrig(const ChunkRef& c, const uint8_t* file, uint32_t frames, uint32
 }  // namespace
 
 Result<Animation> Decoder::Decode(const uint8_t* data, size_t size, DecodeInfo* info) const {
-  return DecodeImpl(data, size, nullptr, info);
+  return DecodeImpl(data, size, nullptr, info, false);
 }
 
 Result<Animation> Decoder::DecodeFrames(const uint8_t* data, size_t size, const FrameCallback& on_frame,
                                         DecodeInfo* info) const {
-  return DecodeImpl(data, size, &on_frame, info);
+  return DecodeImpl(data, size, &on_frame, info, false);
 }
 
 Result<Animation> Decoder::DecodeImpl(const uint8_t* data, size_t size, const FrameCallback* on_frame,
-                                      DecodeInfo* info_out) const {
+                                      DecodeInfo* info_out, bool single_gop) const {
   const auto start = std::chrono::steady_clock::now();
   DecodeInfo local;
   DecodeInfo& info = info_out ? *info_out : local;
@@ -336,7 +336,15 @@ Result<Animation> Decoder::DecodeImpl(const uint8_t* data, size_t size, const Fr
     std::vector<uint32_t> out_frames;  // output frame index of each kept row
   };
   std::vector<GopJob> jobs;
+  // A streaming decode hands one GOP at a time: the tiling starts at its first frame.
   uint64_t expected_first = 0;
+  if (single_gop && !gop_chunks.empty()) {
+    ByteReader gr(data + gop_chunks[0]->offset, gop_chunks[0]->size, gop_chunks[0]->offset);
+    uint64_t f;
+    if (gr.Varint(&f)) expected_first = f;
+    if (expected_first % head.gop_size != 0)
+      return gr.Error("GOP_.first_frame", "not a multiple of HEAD.gop_size");
+  }
   for (const ChunkRef* c : gop_chunks) {
     ByteReader gr(data + c->offset, c->size, c->offset);
     GopJob job{c, {}, {}};
@@ -522,6 +530,117 @@ Result<Animation> Decoder::DecodeImpl(const uint8_t* data, size_t size, const Fr
   info.bytes_read += bytes_used;
   info.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
+}
+
+// ---- Streaming ----
+
+StreamDecoder::StreamDecoder(DecodeOptions options) : options_(std::move(options)) {}
+
+Status StreamDecoder::Fail(Status s) {
+  error_ = s;
+  return s;
+}
+
+Status StreamDecoder::Push(const uint8_t* data, size_t size, const FrameCallback& on_frame) {
+  if (!error_.ok()) return error_;
+  if (ended_) {
+    if (size > 0) return Fail(Status(StatusCode::kParseError, "stream: bytes after END_ at byte " + std::to_string(consumed_)));
+    return Status::Ok();
+  }
+  buffer_.insert(buffer_.end(), data, data + size);
+  if (!header_done_) {
+    if (buffer_.size() < 12) return Status::Ok();
+    if (std::memcmp(buffer_.data(), kMagic.data(), kMagic.size()) != 0)
+      return Fail(Status(StatusCode::kParseError, "stream: not a .mwv file (bad magic)"));
+    ByteReader r(buffer_.data(), 12);
+    r.Skip(8);
+    uint16_t version, flags;
+    r.U16(&version);
+    r.U16(&flags);
+    if (version != kFormatVersion) return Fail(r.Error("file header.version", "version " + std::to_string(version) + " is not supported"));
+    if (flags != 0) return Fail(r.Error("file header.flags", "reserved bits set"));
+    prefix_.assign(buffer_.begin(), buffer_.begin() + 12);
+    buffer_.erase(buffer_.begin(), buffer_.begin() + 12);
+    consumed_ = 12;
+    header_done_ = true;
+  }
+  for (;;) {
+    if (buffer_.size() < 8) return Status::Ok();
+    uint32_t type, length;
+    std::memcpy(&type, buffer_.data(), 4);
+    std::memcpy(&length, buffer_.data() + 4, 4);
+    // A chunk is held whole before it is decoded: bound what a length may ask for.
+    if (uint64_t(length) + 12 > options_.limits.max_memory_bytes)
+      return Fail(Status(StatusCode::kLimitExceeded, "chunk " + FourCCName(type) + " at byte " + std::to_string(consumed_) +
+                                                         ": length above the memory limit"));
+    if (buffer_.size() < size_t(length) + 12) return Status::Ok();  // needs more input
+    const uint32_t crc = Crc32c(buffer_.data() + 8, length, Crc32c(buffer_.data(), 4));
+    uint32_t stored;
+    std::memcpy(&stored, buffer_.data() + 8 + length, 4);
+    if (crc != stored)
+      return Fail(Status(StatusCode::kParseError, "chunk " + FourCCName(type) + ".crc at byte " + std::to_string(consumed_) +
+                                                      ": CRC-32C mismatch (corrupt data)"));
+    const size_t total = size_t(length) + 12;
+    const bool first_chunks = chunks_seen_ < 2;
+    if (first_chunks && type != (chunks_seen_ == 0 ? kChunkHead : kChunkBase))
+      return Fail(Status(StatusCode::kParseError, std::string("stream: ") + (chunks_seen_ == 0 ? "HEAD" : "BASE") +
+                                                      " expected at byte " + std::to_string(consumed_)));
+    if (type == kChunkHead || type == kChunkBase || type == kChunkOrig) {
+      if (type == kChunkOrig && gops_ > 0)
+        return Fail(Status(StatusCode::kParseError, "stream: ORIG after a GOP at byte " + std::to_string(consumed_)));
+      if (!first_chunks && type != kChunkOrig)
+        return Fail(Status(StatusCode::kParseError, "stream: a second " + FourCCName(type) + " at byte " + std::to_string(consumed_)));
+      prefix_.insert(prefix_.end(), buffer_.begin(), buffer_.begin() + ptrdiff_t(total));
+    } else if (type == kChunkGop) {
+      // Decode this GOP alone: the prefix chunks, the GOP, an END_.
+      std::vector<uint8_t> one(prefix_);
+      one.insert(one.end(), buffer_.begin(), buffer_.begin() + ptrdiff_t(total));
+      ByteWriter end;
+      WriteChunk(kChunkEnd, {}, &end);
+      one.insert(one.end(), end.bytes().begin(), end.bytes().end());
+      DecodeOptions o = options_;
+      o.first_frame = 0;
+      o.frame_count = 0;
+      o.max_bytes = 0;
+      o.threads = 1;
+      DecodeInfo gi;
+      bool stop = false;
+      uint32_t frames = 0;
+      const FrameCallback forward = [&](uint32_t k, const float* p) {
+        ++frames;
+        if (!on_frame(next_frame_ + k, p)) {
+          stop = true;
+          return false;
+        }
+        return true;
+      };
+      Result<Animation> shape = Decoder(o).DecodeImpl(one.data(), one.size(), &forward, &gi, true);
+      if (stop) return Fail(Status(StatusCode::kCancelled, "decode: stopped by the frame callback"));
+      if (!shape.ok()) return Fail(shape.status());
+      if (!have_shape_) {
+        shape_ = std::move(*shape);
+        have_shape_ = true;
+      }
+      next_frame_ += frames;
+      info_ = gi;
+      ++gops_;
+    } else if (type == kChunkEnd) {
+      ended_ = true;
+    }
+    ++chunks_seen_;
+    consumed_ += total;
+    buffer_.erase(buffer_.begin(), buffer_.begin() + ptrdiff_t(total));
+    if (ended_) {
+      if (!buffer_.empty()) return Fail(Status(StatusCode::kParseError, "stream: bytes after END_ at byte " + std::to_string(consumed_)));
+      return Status::Ok();
+    }
+  }
+}
+
+Status StreamDecoder::Finish() const {
+  if (!error_.ok()) return error_;
+  if (!ended_) return Status(StatusCode::kParseError, "stream: ended before END_ (needs more data)");
+  return Status::Ok();
 }
 
 }  // namespace meshwave

@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
-# Installs the build tree BUILD_DIR into a temporary prefix, then configures, builds and runs the consumer.
+# Installs the build tree BUILD_DIR into a temporary prefix, then configures,
+# builds and runs the consumers: the full package, and the decoder alone
+# through the C API on a stream made by the installed meshwave command.
 set -euo pipefail
 build_dir="$1"
 here="$(cd "$(dirname "$0")" && pwd)"
@@ -9,3 +11,8 @@ cmake --install "$build_dir" --prefix "$work/prefix" >/dev/null
 cmake -S "$here" -B "$work/build" -G Ninja -DCMAKE_PREFIX_PATH="$work/prefix" >/dev/null
 cmake --build "$work/build" >/dev/null
 "$work/build/consumer" "$work"
+cmake -S "$here/../find-package-decoder" -B "$work/build-decoder" -G Ninja -DCMAKE_PREFIX_PATH="$work/prefix" >/dev/null
+cmake --build "$work/build-decoder" >/dev/null
+"$work/prefix/bin/meshwave" generate "$work/torus.pc2" --frames 20 --major 24 --minor 8 >/dev/null
+"$work/prefix/bin/meshwave" encode "$work/torus.pc2" -o "$work/torus.mwv" --rate 8 --levels 1 --gop 8 >/dev/null
+"$work/build-decoder/decoder_consumer" "$work/torus.mwv" 20

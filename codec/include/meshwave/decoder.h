@@ -66,8 +66,42 @@ class Decoder {
                                  DecodeInfo* info = nullptr) const;
 
  private:
-  Result<Animation> DecodeImpl(const uint8_t* data, size_t size, const FrameCallback* on_frame, DecodeInfo* info) const;
+  friend class StreamDecoder;
+  Result<Animation> DecodeImpl(const uint8_t* data, size_t size, const FrameCallback* on_frame, DecodeInfo* info,
+                               bool single_gop) const;
   DecodeOptions options_;
+};
+
+// Push-style decoding: the caller hands bytes as they arrive, in pieces of any
+// size; every frame that becomes decodable is passed to the callback at once,
+// in order. State is bounded by one chunk (one GOP) plus the header chunks.
+// Push returns OK when it needs more input, an error when the bytes are corrupt
+// (sticky: later calls return it again). Options: lod, temporal_level,
+// original_connectivity and limits apply; frame ranges and byte budgets do not.
+class StreamDecoder {
+ public:
+  explicit StreamDecoder(DecodeOptions options = {});
+  Status Push(const uint8_t* data, size_t size, const FrameCallback& on_frame);
+  // OK once END_ has been read; "needs more data" before.
+  Status Finish() const;
+  bool ended() const { return ended_; }
+  uint32_t frames_delivered() const { return next_frame_; }
+  uint32_t gops_decoded() const { return gops_; }
+  // Connectivity and counts of the output (no positions), after the first GOP.
+  const Animation* shape() const { return have_shape_ ? &shape_ : nullptr; }
+  size_t buffered_bytes() const { return buffer_.size() + prefix_.size(); }
+
+ private:
+  Status Fail(Status s);
+  DecodeOptions options_;
+  std::vector<uint8_t> buffer_;  // bytes of the chunk being received
+  std::vector<uint8_t> prefix_;  // file header, HEAD, BASE, ORIG
+  bool header_done_ = false, ended_ = false, have_shape_ = false;
+  uint32_t chunks_seen_ = 0, gops_ = 0, next_frame_ = 0;
+  uint64_t consumed_ = 0;
+  Status error_;
+  Animation shape_;
+  DecodeInfo info_;
 };
 
 }  // namespace meshwave

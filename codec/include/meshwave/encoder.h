@@ -22,7 +22,7 @@ struct EncoderSettings {
   // error on the input's connectivity at each target (needs original_connectivity).
   // Measured: remeshing wins at low rates, mode (i) once the rate buys errors
   // below the remeshing's own (bench/RESULTS.md).
-  bool auto_mode = false;
+  bool auto_mode = true;
   // Exactly one target, or neither (every plane down to the finest step is kept).
   double rate_bpvf = 0;  // bits per input vertex per frame, everything counted
   double max_error = 0;  // RMS surface distance to the input, % of frame 0's bounding-box diagonal

@@ -1,0 +1,97 @@
+#include <cstring>
+#include <new>
+#include <string>
+
+#include "meshwave/decoder.h"
+#include "meshwave/meshwave_c.h"
+
+struct mw_decoder {
+  meshwave::StreamDecoder stream;
+  meshwave::Status status;
+  std::string message;
+  explicit mw_decoder(const meshwave::DecodeOptions& o) : stream(o) {}
+};
+
+namespace {
+
+int Code(const meshwave::Status& s) { return s.ok() ? MW_OK : int(s.code()); }
+
+}  // namespace
+
+extern "C" {
+
+void mw_decoder_options_init(mw_decoder_options* o) {
+  if (!o) return;
+  const meshwave::DecodeLimits d;
+  o->max_vertices = d.max_vertices;
+  o->max_frames = d.max_frames;
+  o->max_memory_bytes = d.max_memory_bytes;
+  o->lod = -1;
+  o->temporal_level = 0;
+  o->original_connectivity = 0;
+}
+
+mw_decoder* mw_decoder_create(const mw_decoder_options* options) {
+  mw_decoder_options o;
+  mw_decoder_options_init(&o);
+  if (options) o = *options;
+  meshwave::DecodeOptions d;
+  d.limits.max_vertices = o.max_vertices;
+  d.limits.max_frames = o.max_frames;
+  d.limits.max_memory_bytes = o.max_memory_bytes;
+  d.lod = o.lod;
+  d.temporal_level = o.temporal_level;
+  d.original_connectivity = o.original_connectivity != 0;
+  d.threads = 1;
+  return new (std::nothrow) mw_decoder(d);
+}
+
+void mw_decoder_destroy(mw_decoder* decoder) { delete decoder; }
+
+int mw_decoder_push(mw_decoder* decoder, const uint8_t* data, size_t size, mw_frame_callback on_frame, void* user) {
+  if (!decoder || (!data && size > 0) || !on_frame) return MW_ERROR_INVALID_ARGUMENT;
+  try {
+    const meshwave::StreamDecoder& s = decoder->stream;
+    decoder->status = decoder->stream.Push(data, size, [&](uint32_t frame, const float* p) {
+      return on_frame(user, frame, p, s.shape() ? s.shape()->vertex_count : 0) != 0;
+    });
+  } catch (const std::bad_alloc&) {
+    decoder->status = meshwave::Status(meshwave::StatusCode::kLimitExceeded, "out of memory");
+  }
+  return Code(decoder->status);
+}
+
+int mw_decoder_finish(const mw_decoder* decoder) {
+  if (!decoder) return MW_ERROR_INVALID_ARGUMENT;
+  if (!decoder->status.ok()) return Code(decoder->status);
+  return decoder->stream.ended() ? MW_OK : MW_NEEDS_MORE_DATA;
+}
+
+const char* mw_decoder_error_message(const mw_decoder* decoder) {
+  if (!decoder) return "no decoder";
+  mw_decoder* d = const_cast<mw_decoder*>(decoder);
+  d->message = decoder->status.ok() ? std::string() : decoder->status.ToString();
+  return d->message.c_str();
+}
+
+uint32_t mw_decoder_vertex_count(const mw_decoder* decoder) {
+  return decoder && decoder->stream.shape() ? decoder->stream.shape()->vertex_count : 0;
+}
+
+uint32_t mw_decoder_triangle_count(const mw_decoder* decoder) {
+  return decoder && decoder->stream.shape() ? uint32_t(decoder->stream.shape()->triangles.size()) : 0;
+}
+
+int mw_decoder_triangles(const mw_decoder* decoder, uint32_t* indices) {
+  if (!decoder || !indices) return MW_ERROR_INVALID_ARGUMENT;
+  const meshwave::Animation* shape = decoder->stream.shape();
+  if (!shape) return MW_NEEDS_MORE_DATA;
+  std::memcpy(indices, shape->triangles.data(), shape->triangles.size() * sizeof(meshwave::Triangle));
+  return MW_OK;
+}
+
+double mw_decoder_frame_rate(const mw_decoder* decoder) {
+  return decoder && decoder->stream.shape() ? decoder->stream.shape()->frame_rate : 0.0;
+}
+
+}  // extern "C"

@@ -1,0 +1,66 @@
+/* C API of the meshwave decoder: an opaque handle, caller-set limits, bytes
+ * pushed as they arrive, frames delivered through a callback, numbered error
+ * codes with a message naming the syntax element and byte offset.
+ * Link: meshwave::decoder (the standard library and Draco only). */
+#ifndef MESHWAVE_C_H_
+#define MESHWAVE_C_H_
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Stable numbers: never renumbered. */
+enum mw_status {
+  MW_OK = 0,
+  MW_ERROR_INVALID_ARGUMENT = 1,
+  MW_ERROR_IO = 2,
+  MW_ERROR_PARSE = 3,     /* the bytes break the format (corrupt or not .mwv) */
+  MW_ERROR_INVALID_DATA = 4,
+  MW_ERROR_LIMIT = 5,     /* a count or size is above a caller-set limit */
+  MW_ERROR_UNSUPPORTED = 6,
+  MW_ERROR_CANCELLED = 7, /* the frame callback asked to stop */
+  MW_NEEDS_MORE_DATA = 100 /* not an error: the stream has not ended yet */
+};
+
+typedef struct mw_decoder_options {
+  uint64_t max_vertices;     /* per frame, at the level decoded */
+  uint64_t max_frames;
+  uint64_t max_memory_bytes; /* buffered chunk and working memory */
+  int32_t lod;               /* semiregular level, -1 = finest */
+  uint32_t temporal_level;   /* every 2^k-th frame */
+  int32_t original_connectivity; /* nonzero: output on the input's vertices */
+} mw_decoder_options;
+
+typedef struct mw_decoder mw_decoder;
+
+/* Called for every decoded frame, in order; positions holds vertex_count * 3
+ * floats, valid during the call. Return nonzero to go on, 0 to stop. */
+typedef int (*mw_frame_callback)(void* user, uint32_t frame, const float* positions, uint32_t vertex_count);
+
+void mw_decoder_options_init(mw_decoder_options* options);
+/* NULL options: the defaults. Returns NULL only when out of memory. */
+mw_decoder* mw_decoder_create(const mw_decoder_options* options);
+void mw_decoder_destroy(mw_decoder* decoder);
+
+/* Pushes size bytes (any split of the stream). MW_OK, or an error (sticky). */
+int mw_decoder_push(mw_decoder* decoder, const uint8_t* data, size_t size, mw_frame_callback on_frame, void* user);
+/* MW_OK when the stream has ended, MW_NEEDS_MORE_DATA before, or the error. */
+int mw_decoder_finish(const mw_decoder* decoder);
+/* The message of the last error ("" when none); valid until the next call. */
+const char* mw_decoder_error_message(const mw_decoder* decoder);
+
+/* Output shape, known once the first GOP is decoded (0 before). */
+uint32_t mw_decoder_vertex_count(const mw_decoder* decoder);
+uint32_t mw_decoder_triangle_count(const mw_decoder* decoder);
+/* Copies triangle_count * 3 indices. */
+int mw_decoder_triangles(const mw_decoder* decoder, uint32_t* indices);
+double mw_decoder_frame_rate(const mw_decoder* decoder);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* MESHWAVE_C_H_ */

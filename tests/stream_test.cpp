@@ -1,0 +1,104 @@
+// The push-style streaming decoder against the one-shot decoder.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <random>
+
+#include "meshwave/decoder.h"
+#include "meshwave/encoder.h"
+#include "meshwave/procedural.h"
+
+namespace meshwave {
+namespace {
+
+std::vector<uint8_t> Stream(bool original) {
+  EncoderSettings s;
+  s.auto_mode = false;
+  s.remesh.levels = 2;
+  s.gop = 8;
+  s.rate_bpvf = 8;
+  s.original_connectivity = original;
+  Result<std::vector<uint8_t>> b = Encoder(s).Encode(MakeWavingTorus(32, 12, 30));
+  EXPECT_TRUE(b.ok()) << b.status().ToString();
+  return b.ok() ? *b : std::vector<uint8_t>();
+}
+
+TEST(StreamDecoder, AnyChunkingGivesTheOneShotFrames) {
+  for (bool original : {false, true}) {
+    const std::vector<uint8_t> bytes = Stream(original);
+    DecodeOptions o;
+    o.original_connectivity = original;
+    Result<Animation> whole = Decoder(o).Decode(bytes);
+    ASSERT_TRUE(whole.ok());
+    for (size_t max_piece : {size_t(1), size_t(7), size_t(500), bytes.size()}) {
+      StreamDecoder dec(o);
+      size_t max_buffered = 0;
+      // The first frames arrive before the shape is known to the test: collect sizes afterwards.
+      std::vector<std::vector<float>> frames;
+      std::mt19937 rng(uint32_t(max_piece));
+      size_t pos = 0;
+      uint32_t expected = 0;
+      while (pos < bytes.size()) {
+        const size_t n = std::min(bytes.size() - pos, 1 + size_t(rng() % max_piece));
+        const Status s = dec.Push(bytes.data() + pos, n, [&](uint32_t f, const float* p) {
+          EXPECT_EQ(f, expected++);
+          frames.emplace_back(p, p + size_t(whole->vertex_count) * 3);
+          return true;
+        });
+        ASSERT_TRUE(s.ok()) << s.ToString();
+        max_buffered = std::max(max_buffered, dec.buffered_bytes());
+        pos += n;
+      }
+      ASSERT_TRUE(dec.Finish().ok());
+      ASSERT_EQ(frames.size(), whole->frame_count()) << "piece " << max_piece;
+      for (size_t f = 0; f < frames.size(); ++f)
+        for (size_t i = 0; i < frames[f].size(); ++i) ASSERT_EQ(frames[f][i], whole->frame(f)[i]) << "frame " << f;
+      ASSERT_NE(dec.shape(), nullptr);
+      EXPECT_EQ(dec.shape()->triangles, whole->triangles);
+      EXPECT_LT(max_buffered, bytes.size());  // never the whole file (4 GOPs)
+    }
+  }
+}
+
+TEST(StreamDecoder, FramesArriveBeforeTheEnd) {
+  const std::vector<uint8_t> bytes = Stream(false);
+  StreamDecoder dec;
+  uint32_t frames = 0;
+  const size_t half = bytes.size() / 2;
+  ASSERT_TRUE(dec.Push(bytes.data(), half, [&](uint32_t, const float*) { return ++frames, true; }).ok());
+  EXPECT_GT(frames, 0u);
+  EXPECT_LT(frames, 30u);
+  EXPECT_FALSE(dec.ended());
+  const Status unfinished = dec.Finish();
+  EXPECT_FALSE(unfinished.ok());
+  EXPECT_NE(unfinished.message().find("needs more data"), std::string::npos);
+  ASSERT_TRUE(dec.Push(bytes.data() + half, bytes.size() - half, [&](uint32_t, const float*) { return ++frames, true; }).ok());
+  EXPECT_EQ(frames, 30u);
+  EXPECT_TRUE(dec.Finish().ok());
+}
+
+TEST(StreamDecoder, CorruptionIsAStickyError) {
+  std::vector<uint8_t> bytes = Stream(false);
+  bytes[bytes.size() * 2 / 3] ^= 0x01;
+  StreamDecoder dec;
+  const Status s = dec.Push(bytes.data(), bytes.size(), [](uint32_t, const float*) { return true; });
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("CRC"), std::string::npos) << s.ToString();
+  const uint8_t more = 0;
+  EXPECT_EQ(dec.Push(&more, 1, [](uint32_t, const float*) { return true; }).message(), s.message());
+  EXPECT_FALSE(dec.Finish().ok());
+}
+
+TEST(StreamDecoder, ForgedChunkLengthHitsTheMemoryLimit) {
+  std::vector<uint8_t> bytes = Stream(false);
+  const uint32_t huge = 0xFFFFFFF0u;
+  std::memcpy(bytes.data() + 12 + 4, &huge, 4);  // HEAD's length
+  DecodeOptions o;
+  o.limits.max_memory_bytes = 64 << 20;
+  StreamDecoder dec(o);
+  const Status s = dec.Push(bytes.data(), bytes.size(), [](uint32_t, const float*) { return true; });
+  EXPECT_EQ(s.code(), StatusCode::kLimitExceeded) << s.ToString();
+}
+
+}  // namespace
+}  // namespace meshwave
