@@ -35,7 +35,7 @@ TEST(StreamDecoder, AnyChunkingGivesTheOneShotFrames) {
       size_t max_buffered = 0;
       // The first frames arrive before the shape is known to the test: collect sizes afterwards.
       std::vector<std::vector<float>> frames;
-      std::mt19937 rng(uint32_t(max_piece));
+      std::mt19937 rng{uint32_t(max_piece)};
       size_t pos = 0;
       uint32_t expected = 0;
       while (pos < bytes.size()) {
