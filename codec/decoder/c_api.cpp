@@ -53,7 +53,7 @@ int mw_decoder_push(mw_decoder* decoder, const uint8_t* data, size_t size, mw_fr
   try {
     const meshwave::StreamDecoder& s = decoder->stream;
     decoder->status = decoder->stream.Push(data, size, [&](uint32_t frame, const float* p) {
-      return on_frame(user, frame, p, s.shape() ? s.shape()->vertex_count : 0) != 0;
+      return on_frame(user, frame, p, s.vertex_count()) != 0;
     });
   } catch (const std::bad_alloc&) {
     decoder->status = meshwave::Status(meshwave::StatusCode::kLimitExceeded, "out of memory");

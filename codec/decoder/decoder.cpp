@@ -329,6 +329,7 @@ Result<Animation> Decoder::DecodeImpl(const uint8_t* data, size_t size, const Fr
   const uint32_t nv = h.vertex_count();
   const size_t width = size_t(nv) * 3;
   const uint32_t out_vertices = opt.original_connectivity ? head.input_vertex_count : nv_lod;
+  info.output_vertices = out_vertices;
   // Output frames: every stride-th frame of [first, last) measured from each GOP's start.
   struct GopJob {
     const ChunkRef* chunk;
@@ -608,6 +609,7 @@ Status StreamDecoder::Push(const uint8_t* data, size_t size, const FrameCallback
       uint32_t frames = 0;
       const FrameCallback forward = [&](uint32_t k, const float* p) {
         ++frames;
+        vertex_count_ = gi.output_vertices;
         if (!on_frame(next_frame_ + k, p)) {
           stop = true;
           return false;

@@ -44,7 +44,8 @@ struct DecodeInfo {
   bool has_original_connectivity = false;
   uint64_t bytes_read = 0;      // bytes of the stream the decode depended on
   uint32_t gops_decoded = 0;
-  bool complete = false;        // the stream ended with END_ (false: a prefix, more data would follow)
+  bool complete = false;
+  uint32_t output_vertices = 0;  // per output frame (set before the first frame is delivered)        // the stream ended with END_ (false: a prefix, more data would follow)
   double seconds = 0;
 };
 
@@ -86,6 +87,8 @@ class StreamDecoder {
   Status Finish() const;
   bool ended() const { return ended_; }
   uint32_t frames_delivered() const { return next_frame_; }
+  // Vertices per delivered frame (0 before the first frame).
+  uint32_t vertex_count() const { return vertex_count_; }
   uint32_t gops_decoded() const { return gops_; }
   // Connectivity and counts of the output (no positions), after the first GOP.
   const Animation* shape() const { return have_shape_ ? &shape_ : nullptr; }
@@ -97,7 +100,7 @@ class StreamDecoder {
   std::vector<uint8_t> buffer_;  // bytes of the chunk being received
   std::vector<uint8_t> prefix_;  // file header, HEAD, BASE, ORIG
   bool header_done_ = false, ended_ = false, have_shape_ = false;
-  uint32_t chunks_seen_ = 0, gops_ = 0, next_frame_ = 0;
+  uint32_t chunks_seen_ = 0, gops_ = 0, next_frame_ = 0, vertex_count_ = 0;
   uint64_t consumed_ = 0;
   Status error_;
   Animation shape_;
