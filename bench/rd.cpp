@@ -385,7 +385,7 @@ int main(int argc, char** argv) {
                   p.setting, p.bpvf, p.kg, p.rms, p.hausdorff, p.sted);
     md << row;
   }
-  md << "\n## Speed and memory (meshwave-3d at 2 bpvf; Draco at 12 bits; decode on one thread)\n\n";
+  md << "\n## Decode speed (meshwave-3d at 2 bpvf; Draco at 12 bits; one thread; Mvf/s = million output vertex-frames per second)\n\n";
   md << "| sequence | encode s (remeshing s) | Draco encode s | decode Mvf/s, original connectivity | decode Mvf/s per LOD 0..L | Draco decode Mvf/s | ratio orig / Draco | ratio finest LOD / Draco |\n";
   md << "|---|---|---|---|---|---|---|---|\n";
   for (const SpeedRow& s : speed) {
