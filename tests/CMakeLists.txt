@@ -22,3 +22,22 @@ if(NOT MESHWAVE_SANITIZE)
   add_test(NAME FindPackage.Consumer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/find-package/run.sh ${PROJECT_BINARY_DIR})
   set_tests_properties(FindPackage.Consumer PROPERTIES TIMEOUT 300)
 endif()
+
+# Fuzz smoke: the libFuzzer harnesses driven by fuzz/smoke_main.cpp (no clang
+# needed), on seeds from fuzz/seeds and from encodes of the procedural sample.
+foreach(format Obj Off Ply)
+  string(TOLOWER ${format} lower)
+  add_executable(smoke_${lower} ${PROJECT_SOURCE_DIR}/fuzz/fuzz_mesh_parser.cpp ${PROJECT_SOURCE_DIR}/fuzz/smoke_main.cpp)
+  target_compile_definitions(smoke_${lower} PRIVATE MESHWAVE_FUZZ_PARSER=Parse${format})
+  target_link_libraries(smoke_${lower} PRIVATE meshwave_io meshwave_build_flags)
+  file(GLOB seeds ${PROJECT_SOURCE_DIR}/fuzz/seeds/*.${lower})
+  add_test(NAME FuzzSmoke.${lower} COMMAND smoke_${lower} 20000 ${seeds})
+endforeach()
+foreach(variant decoder decoder_nocrc)
+  add_executable(smoke_${variant} ${PROJECT_SOURCE_DIR}/fuzz/fuzz_decoder.cpp ${PROJECT_SOURCE_DIR}/fuzz/smoke_main.cpp)
+  target_link_libraries(smoke_${variant} PRIVATE meshwave_decoder meshwave_build_flags)
+endforeach()
+target_compile_definitions(smoke_decoder_nocrc PRIVATE MESHWAVE_FUZZ_REPAIR_CRC)
+add_test(NAME FuzzSmoke.decoder COMMAND bash ${PROJECT_SOURCE_DIR}/fuzz/smoke_decoder.sh $<TARGET_FILE:meshwave>
+  $<TARGET_FILE:smoke_decoder> $<TARGET_FILE:smoke_decoder_nocrc>)
+set_tests_properties(FuzzSmoke.decoder PROPERTIES TIMEOUT 600)
