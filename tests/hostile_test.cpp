@@ -92,7 +92,7 @@ TEST_P(Hostile, EveryPrefix) {
 TEST_P(Hostile, BitFlipsAreCaughtByTheCrc) {
   const std::vector<uint8_t> full = SmallStream(GetParam());
   std::mt19937 rng(17);
-  for (int i = 0; i < 300; ++i) {
+  for (size_t i = 0; i < 2 * full.size(); ++i) {  // every byte, twice on average
     std::vector<uint8_t> b = full;
     const size_t at = 12 + rng() % (b.size() - 12);
     b[at] ^= uint8_t(1u << (rng() % 8));

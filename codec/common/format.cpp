@@ -80,6 +80,22 @@ void WriteChunk(uint32_t type, const std::vector<uint8_t>& payload, ByteWriter* 
   out->U32(Crc32c(payload.data(), payload.size(), Crc32c(t, 4)));
 }
 
+void WriteToc(const std::vector<uint64_t>& sizes, ByteWriter* w) {
+  w->Varint(sizes.size());
+  for (uint64_t s : sizes) w->Varint(s);
+}
+
+Status ReadToc(ByteReader* r, uint32_t expected_gops, std::vector<uint64_t>* sizes) {
+  uint64_t n;
+  if (!r->Varint(&n)) return r->Error("TOC_.gop_count", "truncated");
+  if (n != expected_gops) return r->Error("TOC_.gop_count", std::to_string(n) + " GOPs, HEAD implies " + std::to_string(expected_gops));
+  sizes->resize(n);
+  for (uint64_t& s : *sizes)
+    if (!r->Varint(&s) || s < 12 || s > (uint64_t(1) << 40)) return r->Error("TOC_.gop_size", "missing or out of range");
+  if (r->remaining() != 0) return r->Error("TOC_", "unexpected bytes at the end");
+  return Status::Ok();
+}
+
 void WriteGopHeader(const GopHeader& g, ByteWriter* w) {
   w->Varint(g.first_frame);
   w->Varint(g.frame_count);

@@ -5,8 +5,8 @@
 //   chunk  = type (4 ASCII bytes) length (u32) payload (length bytes) crc (u32)
 //   crc    = CRC-32C of type and payload
 //
-// Chunks, in this order: HEAD, BASE, ORIG (optional), GOP_ (one per GOP, in
-// frame order), END_. Unknown chunk types are skipped.
+// Chunks, in this order: HEAD, BASE, ORIG (optional), TOC_ (optional), GOP_
+// (one per GOP, in frame order), END_. Unknown chunk types are skipped.
 #pragma once
 
 #include <array>
@@ -31,6 +31,7 @@ constexpr uint32_t FourCC(const char (&s)[5]) {
 constexpr uint32_t kChunkHead = FourCC("HEAD");
 constexpr uint32_t kChunkBase = FourCC("BASE");
 constexpr uint32_t kChunkOrig = FourCC("ORIG");
+constexpr uint32_t kChunkToc = FourCC("TOC_");
 constexpr uint32_t kChunkGop = FourCC("GOP_");
 constexpr uint32_t kChunkEnd = FourCC("END_");
 std::string FourCCName(uint32_t type);
@@ -85,6 +86,11 @@ struct GopHeader {
   std::vector<GopPass> passes;    // stream order
 };
 void WriteGopHeader(const GopHeader& g, ByteWriter* w);
+
+// TOC_: the size of every GOP_ chunk (framing included), in order; the first
+// starts right after TOC_. Lets a reader fetch the GOPs of a frame range alone.
+void WriteToc(const std::vector<uint64_t>& gop_chunk_sizes, ByteWriter* w);
+Status ReadToc(ByteReader* r, uint32_t expected_gops, std::vector<uint64_t>* gop_chunk_sizes);
 // `max_frames`: the GOP size from HEAD; block counts are checked against it.
 Status ReadGopHeader(ByteReader* r, uint32_t max_frames, GopHeader* g);
 

@@ -237,7 +237,10 @@ Result<Animation> Decoder::DecodeImpl(const uint8_t* data, size_t size, const Fr
     } else {
       r.Skip(r.remaining());
     }
-    if (type == kChunkEnd) ended = true;
+    if (type == kChunkEnd && complete) {
+      if (length != 0) return r.Error("chunk END_.length", "must be 0");
+      ended = true;
+    }
     chunks.push_back(c);
   }
   if (ended && r.remaining() > 0) return r.Error("stream", std::to_string(r.remaining()) + " bytes after END_");
@@ -287,19 +290,35 @@ Result<Animation> Decoder::DecodeImpl(const uint8_t* data, size_t size, const Fr
 
   // ORIG and the GOPs.
   OrigData orig;
-  bool has_orig = false;
+  bool has_orig = false, has_toc = false;
+  std::vector<uint64_t> toc;
   std::vector<const ChunkRef*> gop_chunks;
   for (size_t i = 2; i < chunks.size(); ++i) {
     const ChunkRef& c = chunks[i];
-    if (c.type == kChunkOrig && c.complete && !has_orig && gop_chunks.empty()) {
+    if (c.type == kChunkOrig && c.complete && !has_orig && !has_toc && gop_chunks.empty()) {
       if (opt.original_connectivity) {
         MESHWAVE_RETURN_IF_ERROR(ParseOrig(c, data, head.frame_count, h.levels, h.base_count(),
                                            uint32_t(h.level_triangles[0].size()), head.mode == CodecMode::kTemporal,
                                            opt.limits.max_vertices, &orig));
       }
       has_orig = true;
+    } else if (c.type == kChunkToc && c.complete && gop_chunks.empty() && !has_toc) {
+      ByteReader tr(data + c.offset, c.size, c.offset);
+      const uint32_t expected = uint32_t((uint64_t(head.frame_count) + head.gop_size - 1) / head.gop_size);
+      MESHWAVE_RETURN_IF_ERROR(ReadToc(&tr, expected, &toc));
+      has_toc = true;
     } else if (c.type == kChunkGop) {
+      // With a TOC, every GOP must sit where it says.
+      if (has_toc) {
+        const size_t k = gop_chunks.size();
+        if (k >= toc.size() || (c.complete && toc[k] != c.size + 12))
+          return Status(StatusCode::kParseError, "TOC_ at GOP " + std::to_string(k) + ": size does not match the GOP_ chunk at byte " +
+                                                     std::to_string(c.offset - 8));
+      }
       gop_chunks.push_back(&c);
+    } else if (c.complete && (c.type == kChunkToc || c.type == kChunkOrig || c.type == kChunkHead || c.type == kChunkBase)) {
+      return Status(StatusCode::kParseError, "chunk " + FourCCName(c.type) + " at byte " + std::to_string(c.offset - 8) +
+                                                 ": out of place or repeated");
     }
   }
   info.has_original_connectivity = head.mode == CodecMode::kTemporal ? !base_input_index.empty() : has_orig;
@@ -627,6 +646,7 @@ Status StreamDecoder::Push(const uint8_t* data, size_t size, const FrameCallback
       info_ = gi;
       ++gops_;
     } else if (type == kChunkEnd) {
+      if (length != 0) return Fail(Status(StatusCode::kParseError, "chunk END_.length at byte " + std::to_string(consumed_) + ": must be 0"));
       ended_ = true;
     }
     ++chunks_seen_;

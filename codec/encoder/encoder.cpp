@@ -442,7 +442,7 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(const Animation& i
 
   // Rate allocation: one slope threshold for every block of every GOP.
   t0 = std::chrono::steady_clock::now();
-  const uint64_t fixed = prefix.size() + 12;  // + END_
+  const uint64_t fixed = prefix.size() + 12 + 12 + 2 + uint64_t(gop_count) * 4;  // + END_, TOC_ (sizes below 2^28)
   using Selection = std::vector<std::vector<uint32_t>>;  // passes kept, per GOP and block
   auto select_at = [&](double lambda) {
     Selection sel;
@@ -520,9 +520,18 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(const Animation& i
     }
   }
   auto assemble = [&](const Selection& sel) {
+    std::vector<ByteWriter> chunks(gops.size());
+    std::vector<uint64_t> sizes;
+    for (size_t i = 0; i < gops.size(); ++i) {
+      WriteChunk(kChunkGop, AssembleGop(gops[i], sel[i]), &chunks[i]);
+      sizes.push_back(chunks[i].size());
+    }
+    ByteWriter toc;
+    WriteToc(sizes, &toc);
     ByteWriter file;
     file.Bytes(prefix.bytes());
-    for (size_t i = 0; i < gops.size(); ++i) WriteChunk(kChunkGop, AssembleGop(gops[i], sel[i]), &file);
+    WriteChunk(kChunkToc, toc.bytes(), &file);
+    for (ByteWriter& c : chunks) file.Bytes(c.bytes());
     WriteChunk(kChunkEnd, {}, &file);
     return std::move(file.bytes());
   };
