@@ -41,3 +41,6 @@ target_compile_definitions(smoke_decoder_nocrc PRIVATE MESHWAVE_FUZZ_REPAIR_CRC)
 add_test(NAME FuzzSmoke.decoder COMMAND bash ${PROJECT_SOURCE_DIR}/fuzz/smoke_decoder.sh $<TARGET_FILE:meshwave>
   $<TARGET_FILE:smoke_decoder> $<TARGET_FILE:smoke_decoder_nocrc>)
 set_tests_properties(FuzzSmoke.decoder PROPERTIES TIMEOUT 600)
+
+# Conformance vectors (format-spec/conformance): decoded hashes and must-fail errors.
+add_test(NAME Conformance.Vectors COMMAND bash ${PROJECT_SOURCE_DIR}/format-spec/conformance/check.sh $<TARGET_FILE:meshwave>)

@@ -110,6 +110,19 @@ int RunDecode(DecodeArgs& a) {
   j["bytes_read"] = info.bytes_read;
   j["gops"] = info.gops_decoded;
   j["seconds"] = info.seconds;
+  j["complete"] = info.complete;
+  // FNV-1a 64 of the output's float32 positions and uint32 triangle indices
+  // (little-endian bytes): what the conformance vectors record.
+  auto fnv = [](const void* p, size_t n) {
+    uint64_t h = 0xcbf29ce484222325ull;
+    const uint8_t* b = static_cast<const uint8_t*>(p);
+    for (size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 0x100000001b3ull;
+    char hex[17];
+    std::snprintf(hex, sizeof(hex), "%016llx", static_cast<unsigned long long>(h));
+    return std::string(hex);
+  };
+  j["positions_fnv1a64"] = fnv(anim->positions.data(), anim->positions.size() * sizeof(float));
+  j["triangles_fnv1a64"] = fnv(anim->triangles.data(), anim->triangles.size() * sizeof(Triangle));
   j["vertex_frames_per_second"] = info.seconds > 0 ? double(anim->vertex_count) * double(anim->frame_count()) / info.seconds : 0.0;
   if (a.json)
     std::printf("%s\n", j.dump(2).c_str());

@@ -1,0 +1,82 @@
+#!/usr/bin/env bash
+# Regenerates the conformance vectors with the reference encoder and decoder.
+# Usage: format-spec/conformance/make.sh MESHWAVE   (run it only when the format changes)
+set -euo pipefail
+mw="$1"
+here="$(cd "$(dirname "$0")" && pwd)"
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+rm -f "$here"/valid/*.mwv "$here"/invalid/*.mwv
+mkdir -p "$here/valid" "$here/invalid"
+"$mw" generate "$work/torus.pc2" --frames 12 --major 24 --minor 8 > /dev/null
+enc() { "$mw" encode "$work/torus.pc2" -o "$here/valid/$1.mwv" "${@:2}" > /dev/null; }
+enc mode1 --mode i --rate 6 --gop 4
+enc mode2 --mode ii --rate 6 --gop 4 --levels 1
+enc mode3 --mode iii --rate 6 --gop 8 --levels 2 --temporal-filter 53 --spatial-filter butterfly
+enc mode3-haar-loop-lowband --mode iii --rate 6 --gop 4 --levels 1 --temporal-filter haar --spatial-filter loop --no-spatial-high-bands
+enc mode3-no-orig --mode iii --rate 4 --gop 12 --levels 2 --no-original-connectivity
+# name, stream, decode options (space-separated, "-" for none)
+{
+  echo -e "mode1-original\tmode1\t--original-connectivity"
+  echo -e "mode1\tmode1\t-"
+  echo -e "mode2-original\tmode2\t--original-connectivity"
+  echo -e "mode3\tmode3\t-"
+  echo -e "mode3-original\tmode3\t--original-connectivity"
+  echo -e "mode3-lod1\tmode3\t--lod 1"
+  echo -e "mode3-temporal1\tmode3\t--temporal-level 1"
+  echo -e "mode3-frames\tmode3\t--frames 8:12"
+  echo -e "mode3-prefix\tmode3\t--bytes 2000"
+  echo -e "mode3-haar-loop-lowband\tmode3-haar-loop-lowband\t-"
+  echo -e "mode3-no-orig\tmode3-no-orig\t-"
+} > "$work/cases.tsv"
+{
+  echo -e "# name\tstream\toptions\tframes\tvertices\ttriangles\tpositions_fnv1a64\ttriangles_fnv1a64"
+  while IFS=$'\t' read -r name stream opts; do
+    o=(); [ "$opts" != "-" ] && read -r -a o <<< "$opts"
+    j=$("$mw" decode "$here/valid/$stream.mwv" "${o[@]}" --json)
+    /usr/bin/python3 -c 'import json,sys; j=json.loads(sys.argv[1]); print("\t".join([sys.argv[2], sys.argv[3], sys.argv[4], str(j["frames"]), str(j["vertices"]), str(j["triangles"]), j["positions_fnv1a64"], j["triangles_fnv1a64"]]))' "$j" "$name" "$stream" "$opts"
+  done < "$work/cases.tsv"
+} > "$here/valid.tsv"
+# Must-fail streams, made from mode3.mwv, with the error text a decoder reports.
+/usr/bin/python3 - "$here" <<'PY'
+import struct, sys, zlib
+here = sys.argv[1]
+src = open(f"{here}/valid/mode3.mwv", "rb").read()
+def crc32c(data, crc=0):
+    crc ^= 0xFFFFFFFF
+    for b in data:
+        crc ^= b
+        for _ in range(8):
+            crc = (crc >> 1) ^ 0x82F63B78 if crc & 1 else crc >> 1
+    return crc ^ 0xFFFFFFFF
+def chunks(b):
+    out, pos = [], 12
+    while pos + 12 <= len(b):
+        n = struct.unpack_from("<I", b, pos + 4)[0]
+        out.append((pos, b[pos:pos + 4], n))
+        pos += 12 + n
+    return out
+def repair(b):
+    b = bytearray(b)
+    for pos, t, n in chunks(b):
+        struct.pack_into("<I", b, pos + 8 + n, crc32c(bytes(b[pos:pos + 4]) + bytes(b[pos + 8:pos + 8 + n])))
+    return bytes(b)
+cs = chunks(src)
+cases = []
+b = bytearray(src); b[1] = ord("X"); cases.append(("bad-magic", b, "bad magic"))
+b = bytearray(src); b[8] = 2; cases.append(("bad-version", b, "version"))
+b = bytearray(src); b[10] = 1; cases.append(("reserved-flags", b, "reserved bits"))
+b = bytearray(src); b[cs[2][0] + 20] ^= 1; cases.append(("bad-crc", b, "CRC-32C mismatch"))
+cases.append(("trailing-byte", src + b"\0", "after END_"))
+b = bytearray(src); b[cs[0][0] + 8] = 7; cases.append(("bad-mode", repair(b), "HEAD.mode"))
+b = bytearray(src); struct.pack_into("<I", b, cs[1][0] + 8, 0xFFFFFFF0); cases.append(("forged-base-count", repair(b), "BASE.vertex_count"))
+toc = [c for c in cs if c[1] == b"TOC_"][0]
+b = bytearray(src); b[toc[0] + 9] ^= 1; cases.append(("toc-mismatch", repair(b), "TOC_"))
+cases.append(("head-only", src[:cs[1][0]], "BASE"))
+with open(f"{here}/invalid.tsv", "w") as f:
+    f.write("# name\texpected error text\n")
+    for name, data, text in cases:
+        open(f"{here}/invalid/{name}.mwv", "wb").write(bytes(data))
+        f.write(f"{name}\t{text}\n")
+PY
+echo "vectors written to $here"
