@@ -7,7 +7,8 @@ seconds="${1:-60}"
 cmake -S . -B build-fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DMESHWAVE_BUILD_FUZZ=ON -DMESHWAVE_BUILD_TESTS=OFF -DMESHWAVE_BUILD_BENCH=OFF -DMESHWAVE_BUILD_CLI=ON \
   -DMESHWAVE_SANITIZE=ON >/dev/null
-cmake --build build-fuzz --target fuzz_obj fuzz_off fuzz_ply fuzz_decoder fuzz_decoder_nocrc meshwave
+cmake --build build-fuzz --target fuzz_obj fuzz_off fuzz_ply fuzz_decoder fuzz_decoder_nocrc fuzz_stream fuzz_headers \
+  fuzz_pc2 fuzz_mdd fuzz_glb meshwave
 for name in obj off ply; do
   corpus="build-fuzz/corpus-$name"
   mkdir -p "$corpus"
@@ -26,10 +27,15 @@ for mode in i ii iii; do
     { printf "\\x$opt"; cat "$seeds/$mode.mwv"; } > "$seeds/$mode-$opt.seed"
   done
 done
-for name in decoder decoder_nocrc; do
+for f in "$seeds"/*.seed; do { printf '\x03\x10\x40\xff\x00\x07\x80\x20'; tail -c +2 "$f"; } > "${f%.seed}.stream"; done
+/usr/bin/python3 fuzz/make_cache_seeds.py "$seeds"
+data="${MESHWAVE_DATA_DIR:-$(pwd)/../shared/data}"
+declare -A seedglob=([decoder]="$seeds/*.seed" [decoder_nocrc]="$seeds/*.seed" [stream]="$seeds/*.stream"
+  [headers]="$seeds/*.seed" [pc2]="$seeds/seed.pc2" [mdd]="$seeds/seed.mdd" [glb]="$data/gltf/Fox.glb")
+for name in decoder decoder_nocrc stream headers pc2 mdd glb; do
   corpus="build-fuzz/corpus-$name"
   mkdir -p "$corpus"
-  cp "$seeds"/*.seed "$corpus"/
+  cp ${seedglob[$name]} "$corpus"/ 2>/dev/null || true
   echo "== fuzz_$name for ${seconds}s"
   build-fuzz/fuzz/fuzz_"$name" -max_total_time="$seconds" -max_len=262144 -rss_limit_mb=2048 "$corpus" 2>&1 | tail -n 3
 done

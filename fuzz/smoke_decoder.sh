@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # CI smoke of the decoder harnesses: seeds are small encodes of the procedural
 # sample in every mode (prefixed with the harness's option byte), then mutations.
-# Usage: smoke_decoder.sh MESHWAVE SMOKE_DECODER SMOKE_DECODER_NOCRC
+# Then the streaming, header and path-based reader harnesses.
+# Usage: smoke_decoder.sh MESHWAVE DECODER DECODER_NOCRC STREAM HEADERS PC2 MDD GLB DATA_DIR
 set -euo pipefail
 mw="$1"
 work="$(mktemp -d)"
@@ -15,3 +16,10 @@ for mode in i ii iii auto; do
 done
 "$2" 20000 "$work"/*.seed
 "$3" 20000 "$work"/*.seed
+for f in "$work"/*.seed; do { printf '\x03\x10\x40\xff\x00\x07\x80\x20'; tail -c +2 "$f"; } > "${f%.seed}.stream"; done
+"$4" 5000 "$work"/*.stream
+"$5" 20000 "$work"/*.seed
+/usr/bin/python3 "$(dirname "$0")/make_cache_seeds.py" "$work"
+"$6" 3000 "$work/seed.pc2"
+"$7" 3000 "$work/seed.mdd"
+if [ -f "$9/gltf/Fox.glb" ]; then "$8" 300 "$9/gltf/Fox.glb"; fi

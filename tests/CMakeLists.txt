@@ -38,8 +38,18 @@ foreach(variant decoder decoder_nocrc)
   target_link_libraries(smoke_${variant} PRIVATE meshwave_decoder meshwave_build_flags)
 endforeach()
 target_compile_definitions(smoke_decoder_nocrc PRIVATE MESHWAVE_FUZZ_REPAIR_CRC)
+add_executable(smoke_stream ${PROJECT_SOURCE_DIR}/fuzz/fuzz_stream.cpp ${PROJECT_SOURCE_DIR}/fuzz/smoke_main.cpp)
+target_link_libraries(smoke_stream PRIVATE meshwave_decoder meshwave_build_flags)
+add_executable(smoke_headers ${PROJECT_SOURCE_DIR}/fuzz/fuzz_headers.cpp ${PROJECT_SOURCE_DIR}/fuzz/smoke_main.cpp)
+target_link_libraries(smoke_headers PRIVATE meshwave_common meshwave_build_flags)
+foreach(ext pc2 mdd glb)
+  add_executable(smoke_${ext} ${PROJECT_SOURCE_DIR}/fuzz/fuzz_file.cpp ${PROJECT_SOURCE_DIR}/fuzz/smoke_main.cpp)
+  target_compile_definitions(smoke_${ext} PRIVATE MESHWAVE_FUZZ_EXT=.${ext})
+  target_link_libraries(smoke_${ext} PRIVATE meshwave_io meshwave_build_flags)
+endforeach()
 add_test(NAME FuzzSmoke.decoder COMMAND bash ${PROJECT_SOURCE_DIR}/fuzz/smoke_decoder.sh $<TARGET_FILE:meshwave>
-  $<TARGET_FILE:smoke_decoder> $<TARGET_FILE:smoke_decoder_nocrc>)
+  $<TARGET_FILE:smoke_decoder> $<TARGET_FILE:smoke_decoder_nocrc> $<TARGET_FILE:smoke_stream> $<TARGET_FILE:smoke_headers>
+  $<TARGET_FILE:smoke_pc2> $<TARGET_FILE:smoke_mdd> $<TARGET_FILE:smoke_glb> ${MESHWAVE_DATA_DIR})
 set_tests_properties(FuzzSmoke.decoder PROPERTIES TIMEOUT 600)
 
 # Conformance vectors (format-spec/conformance): decoded hashes and must-fail errors.

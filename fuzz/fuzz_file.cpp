@@ -1,0 +1,43 @@
+// libFuzzer harness for the file readers that work on paths: the bytes are
+// written to a temporary file of the format chosen at compile time
+// (MESHWAVE_FUZZ_EXT: ".pc2", ".mdd" or ".glb"); point caches get a fixed
+// 4-vertex mesh beside them.
+#include <unistd.h>
+
+#include <cstdint>
+#include <cstdio>
+#include <string>
+
+#include "meshwave/io.h"
+
+#define MESHWAVE_STR2(x) #x
+#define MESHWAVE_STR(x) MESHWAVE_STR2(x)
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  static const std::string dir = [] {
+    char tmpl[] = "/tmp/meshwave-fuzz-XXXXXX";
+    const char* d = mkdtemp(tmpl);
+    const std::string s = d ? d : "/tmp";
+    if (FILE* f = std::fopen((s + "/in.obj").c_str(), "w")) {
+      std::fputs("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 3 4\nf 1 4 2\nf 2 4 3\n", f);
+      std::fclose(f);
+    }
+    return s;
+  }();
+  const std::string ext = MESHWAVE_STR(MESHWAVE_FUZZ_EXT);
+  const std::string path = dir + "/in" + ext;
+  if (FILE* f = std::fopen(path.c_str(), "wb")) {
+    std::fwrite(data, 1, size, f);
+    std::fclose(f);
+  }
+  meshwave::ReadOptions o;
+  o.limits.max_vertices = 1 << 16;
+  o.limits.max_triangles = 1 << 16;
+  o.limits.max_frames = 1 << 10;
+  meshwave::Result<meshwave::Animation> a = meshwave::ReadAnimation(path, o);
+  if (a.ok())
+    for (const auto& t : a->triangles)
+      for (uint32_t v : t)
+        if (v >= a->vertex_count) __builtin_trap();
+  return 0;
+}
