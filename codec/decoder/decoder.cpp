@@ -459,6 +459,8 @@ Result<Animation> Decoder::DecodeImpl(const uint8_t* data, size_t size, const Fr
     (void)ReadGopHeader(&gr, head.gop_size, &tmp);  // positions the reader after the header
     std::vector<std::vector<PassSpan>> spans(j.header.top_plane.size());
     size_t pos = gr.position();
+    // Bytes this decode needs: the GOP header and the segments of the bands it
+    // uses (with random access; a reader of a plain prefix fetches up to the last one).
     uint64_t used = pos;
     for (const GopPass& p : j.header.passes) {
       if (pos + p.size > c.size) break;  // the prefix ends inside this segment
@@ -467,7 +469,7 @@ Result<Animation> Decoder::DecodeImpl(const uint8_t* data, size_t size, const Fr
       const bool needed = band == 0 || bands.depth[band] > stop;
       if (needed) {
         spans[p.block].push_back({data + c.offset + pos, p.size});
-        used = pos + p.size;
+        used += p.size;
       }
       pos += p.size;
     }

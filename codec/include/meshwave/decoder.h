@@ -42,7 +42,9 @@ struct DecodeInfo {
   uint32_t levels = 0;
   std::vector<uint32_t> level_vertices;
   bool has_original_connectivity = false;
-  uint64_t bytes_read = 0;      // bytes of the stream the decode depended on
+  // Bytes of the stream the decode depended on: headers, the GOP headers and the
+  // segments of the bands and frames decoded (with random access to segments).
+  uint64_t bytes_read = 0;
   uint32_t gops_decoded = 0;
   bool complete = false;
   uint32_t output_vertices = 0;  // per output frame (set before the first frame is delivered)        // the stream ended with END_ (false: a prefix, more data would follow)
