@@ -40,6 +40,8 @@ struct OrigData {
   std::vector<Loc> locations;             // by Draco vertex
   std::vector<float> raw;                 // trajectories of unlocated vertices, in Draco order
   bool has_map = false;
+  std::vector<float> corrections;             // per prepared vertex, (normal, tangent, bitangent) components
+  std::vector<uint32_t> correction_neighbor;
   // Unweld table: the input's vertices (each a prepared vertex) and triangles.
   bool has_unweld = false;
   std::vector<uint32_t> input_to_vertex;
@@ -128,6 +130,24 @@ Status ParseMap(ByteReader& r, uint32_t frames, uint32_t levels, uint32_t base_f
   o->raw.resize(raw);
   for (float& x : o->raw)
     if (!r.F32(&x) || !std::isfinite(x)) return r.Error("ORIG.raw", "not a finite number");
+  float cstep;
+  if (!r.F32(&cstep)) return r.Error("ORIG.correction_step", "truncated");
+  if (!(cstep >= 0) || !std::isfinite(cstep)) return r.Error("ORIG.correction_step", "must be 0 or positive");
+  if (cstep > 0) {
+    uint32_t size;
+    if (!r.U32(&size) || size > r.remaining()) return r.Error("ORIG.corrections", "size beyond the chunk");
+    RangeDecoder cr(r.cursor(), size);
+    r.Skip(size);
+    CorrectionModels cm;
+    o->corrections.assign(size_t(o->vertex_count) * 3, 0.f);
+    for (uint32_t k = 0; k < o->vertex_count; ++k)
+      for (int j = 0; j < 3; ++j) {
+        uint64_t z;
+        if (!DecodeExpGolomb(cr, cm.unary[j], &z)) return r.Error("ORIG.corrections", "bad value");
+        o->corrections[size_t(o->input_index[k]) * 3 + size_t(j)] = float(double(UnZigZag(z)) * cstep);
+      }
+    o->correction_neighbor = CorrectionNeighbors(o->vertex_count, o->triangles);
+  }
   return Status::Ok();
 }
 
@@ -532,6 +552,15 @@ Result<Animation> Decoder::DecodeImpl(const uint8_t* data, size_t size, const Fr
           const float* p1 = src + size_t(t[1]) * 3;
           const float* p2 = src + size_t(t[2]) * 3;
           for (int d = 0; d < 3; ++d) dv[d] = pl.b[0] * p0[d] + pl.b[1] * p1[d] + pl.b[2] * p2[d] + head.center[size_t(d)];
+        }
+      }
+      if (opt.original_connectivity && orig.has_map && !orig.corrections.empty()) {
+        thread_local std::vector<float> fr;
+        CorrectionFrames(orig.vertex_count, orig.triangles, orig.correction_neighbor, o, &fr);
+        for (uint32_t v = 0; v < orig.vertex_count; ++v) {
+          const float* cv = orig.corrections.data() + size_t(v) * 3;
+          const float* f = fr.data() + size_t(v) * 9;
+          for (int d = 0; d < 3; ++d) o[size_t(v) * 3 + size_t(d)] += cv[0] * f[d] + cv[1] * f[3 + d] + cv[2] * f[6 + d];
         }
       }
       if (opt.original_connectivity && orig.has_unweld)

@@ -159,7 +159,8 @@ void ToBaseBary(uint32_t levels, uint32_t face, const std::array<float, 3>& bary
 
 Status BuildOrigChunk(const Animation& prepared, const SemiregularMesh& old_mesh, const Hierarchy& old_h,
                       const std::vector<uint32_t>& new_of_old, const Hierarchy& new_h, uint32_t location_bits,
-                      const std::vector<float>& centred_input, ByteWriter* out) {
+                      const std::vector<float>& centred_input, const std::vector<float>& positions, float correction_step,
+                      ByteWriter* out) {
   Result<EncodedConnectivity> conn = EncodeConnectivity(prepared.vertex_count, prepared.triangles, false);
   if (!conn.ok()) return conn.status();
   const uint32_t levels = new_h.levels;
@@ -218,6 +219,58 @@ Status BuildOrigChunk(const Animation& prepared, const SemiregularMesh& old_mesh
   for (uint32_t i : unlocated)
     for (size_t f = 0; f < frames; ++f)
       for (int c = 0; c < 3; ++c) w.F32(centred_input[(f * prepared.vertex_count + i) * 3 + size_t(c)]);
+  // Static corrections: the mean offset of every input vertex from the
+  // resampled surface, in the frame the decoder computes from its own output
+  // (here from the unquantized resampling), quantized to correction_step.
+  w.F32(correction_step);
+  if (correction_step > 0) {
+    const uint32_t n = prepared.vertex_count;
+    std::vector<Triangle> tris = conn->decoded.triangles;  // the decoder's list, in prepared numbering
+    for (Triangle& t : tris)
+      for (uint32_t& x : t) x = conn->input_vertex[x];
+    const std::vector<uint32_t> nb = CorrectionNeighbors(n, tris);
+    const uint32_t nsr = old_mesh.vertex_count();
+    const std::vector<Triangle>& finest = old_mesh.finest();
+    std::vector<double> sum(size_t(n) * 3, 0.0);
+    std::vector<float> res(size_t(n) * 3), fr;
+    for (size_t f = 0; f < frames; ++f) {
+      for (uint32_t i = 0; i < n; ++i) {
+        const uint32_t face = old_mesh.original_face[i];
+        for (int d = 0; d < 3; ++d) {
+          double x = centred_input[(f * n + i) * 3 + size_t(d)];
+          if (face != UINT32_MAX) {
+            x = 0;
+            for (int c = 0; c < 3; ++c)
+              x += double(old_mesh.original_bary[i][size_t(c)]) *
+                   positions[(f * nsr + new_of_old[finest[face][size_t(c)]]) * 3 + size_t(d)];
+          }
+          res[size_t(i) * 3 + size_t(d)] = float(x);
+        }
+      }
+      CorrectionFrames(n, tris, nb, res.data(), &fr);
+      for (uint32_t i = 0; i < n; ++i) {
+        if (old_mesh.original_face[i] == UINT32_MAX) continue;
+        float e[3];
+        for (int d = 0; d < 3; ++d) e[d] = centred_input[(f * n + i) * 3 + size_t(d)] - res[size_t(i) * 3 + size_t(d)];
+        for (int j = 0; j < 3; ++j)
+          sum[size_t(i) * 3 + size_t(j)] += e[0] * fr[size_t(i) * 9 + size_t(j) * 3] + e[1] * fr[size_t(i) * 9 + size_t(j) * 3 + 1] +
+                                            e[2] * fr[size_t(i) * 9 + size_t(j) * 3 + 2];
+      }
+    }
+    CorrectionModels m;
+    RangeEncoder rc;
+    for (uint32_t k = 0; k < n; ++k) {  // in Draco order, like the locations
+      const uint32_t i = conn->input_vertex[k];
+      for (int j = 0; j < 3; ++j) {
+        const double c = sum[size_t(i) * 3 + size_t(j)] / double(frames) / correction_step;
+        const int64_t q = std::isfinite(c) ? std::llround(std::clamp(c, -1e9, 1e9)) : 0;
+        EncodeExpGolomb(rc, m.unary[j], ZigZag(q));
+      }
+    }
+    const std::vector<uint8_t> bytes = rc.Finish();
+    w.U32(uint32_t(bytes.size()));
+    w.Bytes(bytes);
+  }
   return Status::Ok();
 }
 
@@ -377,7 +430,8 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(const Animation& i
     if (orig_map) {
       std::vector<float> centred(prepared.positions);
       for (size_t i = 0; i < centred.size(); ++i) centred[i] -= center[i % 3];
-      MESHWAVE_RETURN_IF_ERROR(BuildOrigChunk(prepared, old_mesh, old_h, new_of_old, h, s.location_bits, centred, &w));
+      MESHWAVE_RETURN_IF_ERROR(BuildOrigChunk(prepared, old_mesh, old_h, new_of_old, h, s.location_bits, centred, positions,
+                                              s.map_corrections ? float(head.step * 4) : 0.f, &w));
     }
     if (orig_unweld) {
       const std::vector<uint8_t> table = EncodeUnweld(prepared.input_to_vertex, prepared.input_triangles);

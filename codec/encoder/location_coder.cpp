@@ -2,9 +2,6 @@
 
 #include "../common/location_model.h"
 
-#include <cmath>
-#include <cstdio>
-#include <cstdlib>
 
 namespace meshwave {
 
@@ -26,23 +23,6 @@ std::vector<uint8_t> EncodeLocations(const std::vector<uint32_t>& input_index, c
     const uint32_t ref_u = same ? prev.u : 0, ref_v = same ? prev.v : 0;
     EncodeExpGolomb(rc, m.coord_unary[same][0], ZigZag(int64_t(l.u) - int64_t(ref_u)));
     EncodeExpGolomb(rc, m.coord_unary[same][1], ZigZag(int64_t(l.v) - int64_t(ref_v)));
-  }
-  if (std::getenv("MESHWAVE_DEBUG_LOCATIONS")) {
-    size_t same = 0, small_index = 0;
-    double index_bits = 0, uv_bits = 0;
-    for (size_t k = 1; k < locations.size(); ++k) {
-      const uint32_t r = reference[k];
-      const SurfaceLocation& l = locations[k];
-      const SurfaceLocation& p = locations[r];
-      same += l.base_face == p.base_face;
-      const int64_t d = int64_t(input_index[k]) - int64_t(input_index[r]) - 1;
-      small_index += std::llabs(d) < 16;
-      index_bits += 2 * std::log2(double(ZigZag(d) + 1)) + 1;
-      if (l.base_face == p.base_face)
-        uv_bits += 2 * std::log2(double(ZigZag(int64_t(l.u) - int64_t(p.u)) + 1)) + 2 * std::log2(double(ZigZag(int64_t(l.v) - int64_t(p.v)) + 1)) + 2;
-    }
-    std::fprintf(stderr, "locations: %zu, same face %zu, |index delta| < 16: %zu, EG index bits/vertex %.1f, EG uv bits/same-face vertex %.1f\n",
-                 locations.size(), same, small_index, index_bits / locations.size(), uv_bits / std::max<size_t>(same, 1));
   }
   return rc.Finish();
 }

@@ -38,6 +38,9 @@ struct EncoderSettings {
   bool original_connectivity = true;  // store the ORIG chunk (input triangles and the map onto the surface)
   uint32_t precision_bits = 16;  // finest quantizer step = diagonal * 2^-precision_bits
   uint32_t location_bits = 5;    // map precision inside a finest face (ORIG chunk)
+  // ORIG: each input vertex's mean offset from the resampled surface, in its
+  // local frame (3 values per vertex, once): lowers the remeshing's KG floor.
+  bool map_corrections = true;
   float reconstruction_offset = 0.5f;
   RemeshOptions remesh;  // modes (ii) and (iii); remesh.levels is the spatial level count
   int threads = 0;
