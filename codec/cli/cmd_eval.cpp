@@ -1,4 +1,5 @@
 // meshwave eval REF TEST: distortion of TEST against REF.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -41,6 +42,18 @@ int RunEval(EvalArgs& args) {
     return ReportError(Status(StatusCode::kInvalidData, args.test + " has " + std::to_string(test->frame_count()) +
                                                             " frames, the reference " + args.ref + " has " +
                                                             std::to_string(ref->frame_count())));
+  // Codecs (Draco, meshwave's decoder) return the same triangles in their own
+  // order and rotation: STED then uses the reference's list.
+  if (test->vertex_count == ref->vertex_count && test->triangles != ref->triangles &&
+      test->triangles.size() == ref->triangles.size()) {
+    auto canonical = [](std::vector<Triangle> ts) {
+      for (Triangle& t : ts)
+        while (t[0] != std::min({t[0], t[1], t[2]})) std::rotate(t.begin(), t.begin() + 1, t.end());
+      std::sort(ts.begin(), ts.end());
+      return ts;
+    };
+    if (canonical(test->triangles) == canonical(ref->triangles)) test->triangles = ref->triangles;
+  }
   const auto start = std::chrono::steady_clock::now();
   ProgressBar bar("evaluating");
   args.metrics.progress = bar.callback();
