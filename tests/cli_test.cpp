@@ -34,6 +34,33 @@ class Cli : public ::testing::Test {
   test::TempDir dir_;
 };
 
+TEST_F(Cli, EncodeAndDecodeReportAsDocumented) {
+  const std::string in = dir_.path("torus.pc2"), mwv = dir_.path("torus.mwv"), out = dir_.path("decoded.pc2");
+  CliRun e = Meshwave("encode " + in + " -o " + mwv + " --rate 6 --gop 4 --levels 2 --json");
+  ASSERT_EQ(e.exit_code, 0) << e.out;
+  nlohmann::json j = nlohmann::json::parse(e.out);
+  EXPECT_GT(j["bytes"].get<double>(), 0);
+  EXPECT_LE(j["bpvf"].get<double>(), 6.0);
+  EXPECT_GE(j["bpvf"].get<double>(), 6.0 * 0.97);
+  EXPECT_GT(j["seconds"].get<double>(), 0);
+  CliRun d = Meshwave("decode " + mwv + " -o " + out + " --original-connectivity --json");
+  ASSERT_EQ(d.exit_code, 0) << d.out;
+  nlohmann::json k = nlohmann::json::parse(d.out);
+  EXPECT_EQ(k["frames"], 8);
+  EXPECT_EQ(k["vertices"], 64 * 24);
+  EXPECT_EQ(k["complete"], true);
+  // The decoded file reads back and has STED against the input (same triangles, another order).
+  CliRun v = Meshwave("eval --json " + in + " " + out);
+  ASSERT_EQ(v.exit_code, 0);
+  nlohmann::json ev = nlohmann::json::parse(v.out);
+  EXPECT_FALSE(ev["sted"].is_null());
+  EXPECT_LT(ev["kg_percent"].get<double>(), 5.0);
+  // Bad usage and bad input.
+  EXPECT_EQ(Meshwave("encode " + in + " -o " + mwv + " --rate 2 --max-error 0.1").exit_code, 2);
+  EXPECT_EQ(Meshwave("decode " + in).exit_code, 1);  // not a .mwv
+  EXPECT_EQ(Meshwave("decode " + mwv + " --frames 5:2").exit_code, 2);
+}
+
 TEST_F(Cli, ExitCodes) {
   EXPECT_EQ(Meshwave("--help").exit_code, 0);
   for (const char* sub : {"info", "convert", "eval", "generate"}) EXPECT_EQ(Meshwave(std::string(sub) + " --help").exit_code, 0);
