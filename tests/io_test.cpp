@@ -163,6 +163,24 @@ TEST(PlyReader, RejectsTruncatedBodyAndForgedCounts) {
   EXPECT_FALSE(io::ParsePly(forged + "abc", "f.ply", ReadLimits{}).ok());
 }
 
+// Found by fuzz_ply: an index or list length beyond uint32 (or NaN) was cast
+// before it was range-checked (undefined behaviour).
+TEST(PlyReader, RejectsIndicesAndCountsOutOfRange) {
+  const std::string head = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                           "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                           "0 0 0\n1 0 0\n0 1 0\n";
+  for (const char* face : {"3 0 1 1e22\n", "3 0 1 -1e22\n", "3 0 1 nan\n", "3 0 1 4294967296\n"}) {
+    Result<io::MeshFile> m = io::ParsePly(head + face, "r.ply", ReadLimits{});
+    ASSERT_FALSE(m.ok()) << face;
+    EXPECT_NE(m.status().message().find("face 0"), std::string::npos) << m.status().ToString();
+  }
+  const std::string list_head = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                                "property float z\nelement face 1\nproperty list float int vertex_indices\nend_header\n"
+                                "0 0 0\n1 0 0\n0 1 0\n";
+  for (const char* face : {"nan 0 1 2\n", "1e30 0 1 2\n", "2.5 0 1 2\n"})
+    EXPECT_FALSE(io::ParsePly(list_head + face, "r.ply", ReadLimits{}).ok()) << face;
+}
+
 class PointCacheTest : public ::testing::Test {
  protected:
   void SetUp() override {

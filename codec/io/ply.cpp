@@ -1,6 +1,7 @@
 // PLY reader (ascii, binary little and big endian). Vertex x, y, z and the face
 // list vertex_indices / vertex_index are read; every other property and element
 // is parsed and skipped.
+#include <cmath>
 #include <charconv>
 #include <cstring>
 
@@ -220,7 +221,8 @@ Result<MeshFile> ParsePly(std::string_view bytes, const std::string& name, const
         }
         double count_value = 0;
         if (!body.Read(prop.count_type, &count_value)) return Status(StatusCode::kParseError, body.error());
-        if (count_value < 0 || count_value > 1024 || count_value != double(uint32_t(count_value)))
+        // Range before the cast: converting an out-of-range or NaN double is undefined.
+        if (!(count_value >= 0 && count_value <= 1024) || count_value != std::floor(count_value))
           return Status(StatusCode::kParseError, name + ": " + e.name + " " + std::to_string(r) + ": bad list length " +
                                                      std::to_string(count_value));
         uint32_t count = uint32_t(count_value);
@@ -229,7 +231,7 @@ Result<MeshFile> ParsePly(std::string_view bytes, const std::string& name, const
         for (uint32_t k = 0; k < count; ++k) {
           if (!body.Read(prop.value_type, &value)) return Status(StatusCode::kParseError, body.error());
           if (!indices) continue;
-          if (value < 0 || value != double(uint32_t(value)))
+          if (!(value >= 0 && value < 4294967296.0) || value != std::floor(value))
             return Status(StatusCode::kInvalidData, name + ": face " + std::to_string(r) + ": bad vertex index " +
                                                         std::to_string(value));
           corners[k] = uint32_t(value);
