@@ -215,6 +215,14 @@ TEST_F(PointCacheTest, RejectsForgedCountsWithoutAllocating) {
   EXPECT_EQ(ReadModified(forged).code(), StatusCode::kParseError);
 }
 
+// Found by fuzz_pc2: a cache with no frames reached memcpy with null pointers.
+TEST_F(PointCacheTest, ZeroFramesIsAnErrorNotUndefinedBehaviour) {
+  std::string b = bytes_.substr(0, 32);
+  const int32_t zero = 0;
+  std::memcpy(&b[28], &zero, 4);  // samples
+  EXPECT_FALSE(ReadModified(b).ok());
+}
+
 TEST_F(PointCacheTest, RejectsPointCountThatDiffersFromMesh) {
   std::string forged = bytes_;
   const int32_t points = 31, frames = 3;  // 31 * 3 * 12 bytes: pad so the size matches

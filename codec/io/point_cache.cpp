@@ -44,6 +44,9 @@ Status CheckCacheCounts(int64_t points, int64_t frames, uint64_t data_offset, ui
   if (points < 0 || frames < 0)
     return Status(StatusCode::kParseError, name + ": negative count in header (points " + std::to_string(points) +
                                                ", frames " + std::to_string(frames) + ")");
+  if (frames == 0 || points == 0)
+    return Status(StatusCode::kInvalidData, name + ": the header announces " + std::to_string(frames) + " frames of " +
+                                                std::to_string(points) + " points: nothing to read");
   if (uint64_t(points) > limits.max_vertices || uint64_t(frames) > limits.max_frames ||
       uint64_t(points) * uint64_t(frames) * 3 > limits.max_position_values)
     return Status(StatusCode::kLimitExceeded, name + ": " + std::to_string(frames) + " frames of " +
@@ -58,6 +61,7 @@ Status CheckCacheCounts(int64_t points, int64_t frames, uint64_t data_offset, ui
 
 void LoadPositions(const char* data, size_t count, bool little_endian, std::vector<float>* out) {
   out->resize(count);
+  if (count == 0) return;  // memcpy from or to an empty vector's null data is undefined
   if (little_endian == HostIsLittleEndian()) {
     std::memcpy(out->data(), data, count * 4);
     return;
