@@ -26,6 +26,7 @@
 #include "meshwave/encoder.h"
 #include "meshwave/io.h"
 #include "meshwave/metrics.h"
+#include "meshwave/topology.h"
 
 namespace mw = meshwave;
 
@@ -49,18 +50,6 @@ struct Point {
   double decode_vfps = 0;                            // output vertex-frames per second, one thread
 };
 
-// The same connectivity up to triangle order and rotation (Draco reorders faces).
-bool SameTriangles(std::vector<mw::Triangle> a, std::vector<mw::Triangle> b) {
-  auto canon = [](std::vector<mw::Triangle>& ts) {
-    for (mw::Triangle& t : ts)
-      while (t[0] != std::min({t[0], t[1], t[2]})) std::rotate(t.begin(), t.begin() + 1, t.end());
-    std::sort(ts.begin(), ts.end());
-  };
-  canon(a);
-  canon(b);
-  return a == b;
-}
-
 struct Errors {
   double kg = 0, rms = 0, hausdorff = 0, sted = 0;
 };
@@ -68,7 +57,7 @@ struct Errors {
 Errors Measure(const mw::Animation& ref, mw::Animation test, size_t frame_step) {
   // STED needs the reference's triangle list; the decoders return the same
   // triangles in their own order.
-  if (test.vertex_count == ref.vertex_count && SameTriangles(ref.triangles, test.triangles)) test.triangles = ref.triangles;
+  if (test.vertex_count == ref.vertex_count && mw::SameTriangleSet(ref.triangles, test.triangles)) test.triangles = ref.triangles;
   mw::AnimationErrorOptions eo;
   eo.frame_step = frame_step;
   Errors e;

@@ -6,7 +6,7 @@
 #include <cstring>
 #include <vector>
 
-#include "../codec/common/byte_io.h"
+#include "repair_crc.h"
 #include "meshwave/decoder.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
@@ -14,14 +14,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const uint8_t selector = data[0];
   std::vector<uint8_t> b(data + 1, data + size);
 #ifdef MESHWAVE_FUZZ_REPAIR_CRC
-  for (size_t pos = 12; pos + 12 <= b.size();) {
-    uint32_t length;
-    std::memcpy(&length, b.data() + pos + 4, 4);
-    if (length > b.size() - pos - 12) break;
-    const uint32_t crc = meshwave::Crc32c(b.data() + pos + 8, length, meshwave::Crc32c(b.data() + pos, 4));
-    std::memcpy(b.data() + pos + 8 + length, &crc, 4);
-    pos += 12 + size_t(length);
-  }
+  meshwave::RepairChunkCrcs(&b);
 #endif
   meshwave::DecodeOptions o;
   o.original_connectivity = selector & 1;

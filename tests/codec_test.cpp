@@ -21,6 +21,7 @@
 #include "meshwave/prepare.h"
 #include "meshwave/procedural.h"
 #include "meshwave/remesh.h"
+#include "meshwave/topology.h"
 #include "test_support.h"
 
 namespace meshwave {
@@ -272,15 +273,6 @@ double MaxDifference(const Animation& a, const Animation& b) {
   return m;
 }
 
-std::multiset<std::array<uint32_t, 3>> CanonicalTriangles(const std::vector<Triangle>& ts) {
-  std::multiset<std::array<uint32_t, 3>> out;
-  for (Triangle t : ts) {  // rotate the smallest index first, keep the orientation
-    while (t[0] != std::min({t[0], t[1], t[2]})) std::rotate(t.begin(), t.begin() + 1, t.end());
-    out.insert(t);
-  }
-  return out;
-}
-
 TEST(Codec, ModeOneAtFullPrecisionIsNearLossless) {
   const Animation torus = MakeWavingTorus(24, 12, 20);
   EncoderSettings s = FastSettings(EncodeMode::kTemporal);
@@ -295,7 +287,7 @@ TEST(Codec, ModeOneAtFullPrecisionIsNearLossless) {
   ASSERT_TRUE(dec.ok()) << dec.status().ToString();
   ASSERT_EQ(dec->vertex_count, torus.vertex_count);
   ASSERT_EQ(dec->frame_count(), torus.frame_count());
-  EXPECT_EQ(CanonicalTriangles(dec->triangles), CanonicalTriangles(torus.triangles));
+  EXPECT_TRUE(SameTriangleSet(dec->triangles, torus.triangles));
   const double diag = FrameBoundingBox(torus, 0).diagonal();
   EXPECT_LT(MaxDifference(torus, *dec), diag * 2e-5);
   EXPECT_DOUBLE_EQ(dec->frame_rate, torus.frame_rate);
@@ -514,7 +506,7 @@ TEST_P(CodecRate, HitsTheRateAndDecodesOntoTheInput) {
   ASSERT_TRUE(dec.ok()) << dec.status().ToString();
   ASSERT_EQ(dec->vertex_count, input->vertex_count);
   ASSERT_EQ(dec->frame_count(), input->frame_count());
-  EXPECT_EQ(CanonicalTriangles(dec->triangles), CanonicalTriangles(input->triangles));
+  EXPECT_TRUE(SameTriangleSet(dec->triangles, input->triangles));
   const double kg = *KarniGotsmanError(*input, *dec);
   // Bounds with margin above the values measured when this test was written.
   EXPECT_LT(kg, 0.45) << GetParam().file;

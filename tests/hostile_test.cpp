@@ -8,6 +8,7 @@
 
 #include "../codec/common/byte_io.h"
 #include "../codec/common/format.h"
+#include "../fuzz/repair_crc.h"
 #include "meshwave/decoder.h"
 #include "meshwave/encoder.h"
 #include "meshwave/procedural.h"
@@ -41,14 +42,6 @@ std::vector<ChunkAt> Chunks(const std::vector<uint8_t>& b) {
     pos += 12 + length;
   }
   return out;
-}
-
-// Recomputes the CRC of every chunk, so that corruption reaches the parsers.
-void RepairCrcs(std::vector<uint8_t>* b) {
-  for (const ChunkAt& c : Chunks(*b)) {
-    const uint32_t crc = Crc32c(b->data() + c.offset + 8, c.length, Crc32c(b->data() + c.offset, 4));
-    std::memcpy(b->data() + c.offset + 8 + c.length, &crc, 4);
-  }
 }
 
 DecodeOptions Tight(bool original) {
@@ -110,7 +103,7 @@ TEST_P(Hostile, BitFlipsBehindARepairedCrc) {
     std::vector<uint8_t> b = full;
     const int flips = 1 + int(rng() % 3);
     for (int k = 0; k < flips; ++k) b[12 + rng() % (b.size() - 12)] ^= uint8_t(1u << (rng() % 8));
-    RepairCrcs(&b);
+    RepairChunkCrcs(&b);
     DecodeAnything(b, true);
     DecodeAnything(b, false);
   }
@@ -134,7 +127,7 @@ TEST(HostileStream, ForgedCountsAreRejected) {
   auto forge = [&](size_t chunk, size_t field_offset, uint32_t value) {
     std::vector<uint8_t> b = full;
     std::memcpy(b.data() + chunks[chunk].offset + 8 + field_offset, &value, 4);
-    RepairCrcs(&b);
+    RepairChunkCrcs(&b);
     return Decoder(Tight(true)).Decode(b);
   };
   // HEAD.frame_count (offset 8), BASE.vertex_count (0) and triangle_count (4).

@@ -59,5 +59,13 @@ TEST(Topology, CountsIsolatedVertices) {
   EXPECT_EQ(t.vertices, g.vertex_count);
 }
 
+TEST(SameTriangleSet, IgnoresOrderAndRotationNotOrientation) {
+  const std::vector<Triangle> a = {{0, 1, 2}, {2, 1, 3}};
+  EXPECT_TRUE(SameTriangleSet(a, {{1, 3, 2}, {2, 0, 1}}));
+  EXPECT_FALSE(SameTriangleSet(a, {{0, 2, 1}, {2, 1, 3}}));  // one triangle flipped
+  EXPECT_FALSE(SameTriangleSet(a, {{0, 1, 2}}));
+  EXPECT_FALSE(SameTriangleSet(a, {{0, 1, 2}, {0, 1, 2}}));
+}
+
 }  // namespace
 }  // namespace meshwave

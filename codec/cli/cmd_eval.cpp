@@ -6,6 +6,7 @@
 
 #include "commands.h"
 #include "meshwave/metrics.h"
+#include "meshwave/topology.h"
 #include "progress_bar.h"
 
 namespace meshwave::cli {
@@ -44,16 +45,8 @@ int RunEval(EvalArgs& args) {
                                                             std::to_string(ref->frame_count())));
   // Codecs (Draco, meshwave's decoder) return the same triangles in their own
   // order and rotation: STED then uses the reference's list.
-  if (test->vertex_count == ref->vertex_count && test->triangles != ref->triangles &&
-      test->triangles.size() == ref->triangles.size()) {
-    auto canonical = [](std::vector<Triangle> ts) {
-      for (Triangle& t : ts)
-        while (t[0] != std::min({t[0], t[1], t[2]})) std::rotate(t.begin(), t.begin() + 1, t.end());
-      std::sort(ts.begin(), ts.end());
-      return ts;
-    };
-    if (canonical(test->triangles) == canonical(ref->triangles)) test->triangles = ref->triangles;
-  }
+  if (test->vertex_count == ref->vertex_count && SameTriangleSet(test->triangles, ref->triangles))
+    test->triangles = ref->triangles;
   const auto start = std::chrono::steady_clock::now();
   ProgressBar bar("evaluating");
   args.metrics.progress = bar.callback();

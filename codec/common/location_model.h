@@ -9,6 +9,7 @@
 #include "meshwave/animation.h"
 
 #include "range_coder.h"
+#include "wavelet.h"
 
 namespace meshwave {
 
@@ -100,40 +101,17 @@ inline std::vector<uint32_t> CorrectionNeighbors(uint32_t n, const std::vector<T
 }
 
 // Frames (9 floats each: normal, tangent, bitangent) of every vertex of a mesh
-// with positions p (vertex_count * 3); identity where undefined.
+// with positions p (vertex_count * 3), built like the spatial wavelet's local frames.
 inline void CorrectionFrames(uint32_t n, const std::vector<Triangle>& tris, const std::vector<uint32_t>& nb, const float* p,
                              std::vector<float>* frames) {
-  std::vector<float> normals(size_t(n) * 3, 0.f);
-  for (const Triangle& t : tris) {
-    const float* a = p + size_t(t[0]) * 3;
-    const float* b = p + size_t(t[1]) * 3;
-    const float* c = p + size_t(t[2]) * 3;
-    const float u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-    const float cr[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
-    for (uint32_t k : t)
-      for (int d = 0; d < 3; ++d) normals[size_t(k) * 3 + size_t(d)] += cr[d];
-  }
-  frames->assign(size_t(n) * 9, 0.f);
+  std::vector<float> normals;
+  wavelet_detail::VertexNormals(n, tris, p, &normals);
+  frames->resize(size_t(n) * 9);
   for (uint32_t k = 0; k < n; ++k) {
-    float* f = frames->data() + size_t(k) * 9;
-    const float* nk = normals.data() + size_t(k) * 3;
-    const float nl = std::sqrt(nk[0] * nk[0] + nk[1] * nk[1] + nk[2] * nk[2]);
     float e[3] = {0, 0, 0};
     if (nb[k] != UINT32_MAX)
       for (int d = 0; d < 3; ++d) e[d] = p[size_t(nb[k]) * 3 + size_t(d)] - p[size_t(k) * 3 + size_t(d)];
-    float nn[3] = {0, 0, 0};
-    if (nl > 1e-30f && std::isfinite(nl))
-      for (int d = 0; d < 3; ++d) nn[d] = nk[d] / nl;
-    const float en = e[0] * nn[0] + e[1] * nn[1] + e[2] * nn[2];
-    float t[3] = {e[0] - en * nn[0], e[1] - en * nn[1], e[2] - en * nn[2]};
-    const float tl = std::sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
-    if (!(nl > 1e-30f) || !(tl > 1e-30f) || !std::isfinite(tl)) {
-      f[0] = f[4] = f[8] = 1.f;
-      continue;
-    }
-    for (float& x : t) x /= tl;
-    const float b[3] = {nn[1] * t[2] - nn[2] * t[1], nn[2] * t[0] - nn[0] * t[2], nn[0] * t[1] - nn[1] * t[0]};
-    for (int d = 0; d < 3; ++d) f[d] = nn[d], f[3 + d] = t[d], f[6 + d] = b[d];
+    wavelet_detail::OrthonormalFrame(normals.data() + size_t(k) * 3, e, frames->data() + size_t(k) * 9);
   }
 }
 

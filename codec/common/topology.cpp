@@ -1,5 +1,7 @@
 #include "meshwave/topology.h"
 
+#include <algorithm>
+
 #include <map>
 
 #include "edge_map.h"
@@ -82,6 +84,17 @@ TopologyStats ComputeTopology(uint32_t vertex_count, const std::vector<Triangle>
     s.genus += (2 - chi[c] - loops_per_component[c]) / 2;
   }
   return s;
+}
+
+bool SameTriangleSet(const std::vector<Triangle>& a, const std::vector<Triangle>& b) {
+  if (a.size() != b.size()) return false;
+  auto canonical = [](std::vector<Triangle> ts) {
+    for (Triangle& t : ts)
+      while (t[0] != std::min({t[0], t[1], t[2]})) std::rotate(t.begin(), t.begin() + 1, t.end());
+    std::sort(ts.begin(), ts.end());
+    return ts;
+  };
+  return canonical(a) == canonical(b);
 }
 
 }  // namespace meshwave

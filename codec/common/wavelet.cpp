@@ -64,10 +64,10 @@ void LiftRows(float* rows, uint32_t n, size_t stride, size_t width, const Liftin
   }
 }
 
-void VertexNormals(const Hierarchy& h, uint32_t level, const float* p, std::vector<float>* normals) {
-  normals->assign(size_t(h.level_vertices[level]) * 3, 0.f);
+void VertexNormals(uint32_t vertex_count, const std::vector<Triangle>& triangles, const float* p, std::vector<float>* normals) {
+  normals->assign(size_t(vertex_count) * 3, 0.f);
   float* n = normals->data();
-  for (const Triangle& t : h.level_triangles[level]) {
+  for (const Triangle& t : triangles) {
     const float* a = p + size_t(t[0]) * 3;
     const float* b = p + size_t(t[1]) * 3;
     const float* c = p + size_t(t[2]) * 3;
@@ -85,6 +85,11 @@ void LocalFrame(const float* normals, const float* p, uint32_t a, uint32_t b, fl
     n[d] = normals[size_t(a) * 3 + d] + normals[size_t(b) * 3 + d];
     e[d] = p[size_t(b) * 3 + d] - p[size_t(a) * 3 + d];
   }
+  OrthonormalFrame(n, e, f);
+}
+
+void OrthonormalFrame(const float normal[3], const float e[3], float f[9]) {
+  float n[3] = {normal[0], normal[1], normal[2]};
   const float nl = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
   const float el = std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
   if (!(nl > 1e-30f) || !(el > 1e-30f) || !std::isfinite(nl) || !std::isfinite(el)) {
@@ -154,7 +159,7 @@ void InverseSpatial(const SpatialTransform& t, float* p, uint32_t max_level) {
   const uint32_t base = h.base_count();
   std::vector<float> normals;
   for (uint32_t level = 1; level <= std::min(max_level, h.levels); ++level) {
-    if (t.local_frames) wavelet_detail::VertexNormals(h, level - 1, p, &normals);
+    if (t.local_frames) wavelet_detail::VertexNormals(h.level_vertices[level - 1], h.level_triangles[level - 1], p, &normals);
     for (uint32_t v = h.level_vertices[level - 1]; v < h.level_vertices[level]; ++v) {
       float* x = p + size_t(v) * 3;
       float d[3] = {x[0], x[1], x[2]};
@@ -164,13 +169,8 @@ void InverseSpatial(const SpatialTransform& t, float* p, uint32_t max_level) {
         wavelet_detail::LocalFrame(normals.data(), p, a, b, f);
         for (int k = 0; k < 3; ++k) d[k] = x[0] * f[k] + x[1] * f[3 + k] + x[2] * f[6 + k];
       }
-      float pred[3] = {0, 0, 0};
-      const uint32_t i = v - base;
-      for (uint32_t s = t.stencils.begin[i]; s < t.stencils.begin[i + 1]; ++s) {
-        const float* y = p + size_t(t.stencils.index[s]) * 3;
-        const float w = t.stencils.weight[s];
-        pred[0] += w * y[0], pred[1] += w * y[1], pred[2] += w * y[2];
-      }
+      float pred[3];
+      wavelet_detail::Predict(t.stencils, v - base, p, pred);
       for (int k = 0; k < 3; ++k) x[k] = d[k] + pred[k];
     }
   }

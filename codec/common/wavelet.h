@@ -63,10 +63,24 @@ namespace wavelet_detail {
 void LiftRows(float* rows, uint32_t n, size_t stride, size_t width, const LiftingStep& step, float sign);
 // Column blocks processed one at a time, so that a block of every row stays in cache.
 constexpr size_t kTemporalBlock = 1024;
-// Area-weighted vertex normals of level `level`'s triangles for vertices < V_level.
-void VertexNormals(const Hierarchy& h, uint32_t level, const float* positions, std::vector<float>* normals);
-// Orthonormal frame (normal, tangent, bitangent) for the vertex splitting (a, b).
+// Area-weighted (unnormalized) vertex normals of `triangles` for vertex_count vertices.
+void VertexNormals(uint32_t vertex_count, const std::vector<Triangle>& triangles, const float* positions,
+                   std::vector<float>* normals);
+// Orthonormal frame (normal, tangent, bitangent) from a normal direction and an
+// edge: the edge minus its normal part gives the tangent (any tangent when the
+// edge is along the normal); the identity when either vanishes.
+void OrthonormalFrame(const float normal[3], const float edge[3], float frame[9]);
+// The frame of the vertex splitting (a, b): normal N_a + N_b, edge a -> b.
 void LocalFrame(const float* normals, const float* positions, uint32_t a, uint32_t b, float frame[9]);
+// Prediction of new vertex v (index i = v - V_0) from its stencil.
+inline void Predict(const Stencils& s, uint32_t i, const float* positions, float pred[3]) {
+  pred[0] = pred[1] = pred[2] = 0;
+  for (uint32_t k = s.begin[i]; k < s.begin[i + 1]; ++k) {
+    const float* y = positions + size_t(s.index[k]) * 3;
+    const float w = s.weight[k];
+    pred[0] += w * y[0], pred[1] += w * y[1], pred[2] += w * y[2];
+  }
+}
 }  // namespace wavelet_detail
 
 }  // namespace meshwave

@@ -52,6 +52,18 @@ inline int SignificantSiblings(const Hierarchy& h, const uint8_t* significant, u
   return n < 2 ? n : 2;
 }
 
+// The lists a block starts from: every root is visible (LIP), and the roots
+// with children have an unopened set of descendants (LIS).
+inline void InitialZerotreeLists(const Hierarchy& h, std::vector<uint32_t>* lip, std::vector<uint32_t>* lis) {
+  lip->clear();
+  lis->clear();
+  for (uint32_t v = 0; v < h.vertex_count(); ++v)
+    if (h.tree_parent[v] == UINT32_MAX) {
+      lip->push_back(v);
+      if (h.child_begin[v + 1] > h.child_begin[v]) lis->push_back(v);
+    }
+}
+
 // Per-vertex level (capped for contexts) of a hierarchy.
 std::vector<uint8_t> VertexLevels(const Hierarchy& h);
 

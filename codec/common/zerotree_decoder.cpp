@@ -37,12 +37,8 @@ Status DecodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& level
   std::vector<uint32_t>& lip = ws->lip;
   std::vector<uint32_t>& lis = ws->lis;
   std::vector<uint32_t>& lsp = ws->lsp;
-  lip.clear(), lis.clear(), lsp.clear();
-  for (uint32_t v = 0; v < n; ++v)
-    if (h.tree_parent[v] == UINT32_MAX) {
-      lip.push_back(v);
-      if (h.child_begin[v + 1] > h.child_begin[v]) lis.push_back(v);
-    }
+  lsp.clear();
+  InitialZerotreeLists(h, &lip, &lis);
   int plane = top_plane;
   for (const PassSpan& span : passes) {
     RangeDecoder rc(span.data, span.size);

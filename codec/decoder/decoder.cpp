@@ -355,9 +355,6 @@ Result<Animation> Decoder::DecodeImpl(const uint8_t* data, size_t size, const Fr
 
   // What to decode.
   const uint32_t lod = opt.lod < 0 ? h.levels : uint32_t(std::min<int>(opt.lod, int(h.levels)));
-  if (opt.original_connectivity && has_orig && lod != h.levels && opt.lod >= 0) {
-    // The map works on any level: a point of a base face is located at that level.
-  }
   const uint32_t first = opt.first_frame;
   if (first >= head.frame_count) return Status(StatusCode::kInvalidArgument, "decode: first frame beyond the stream's frames");
   const uint32_t last = opt.frame_count ? uint32_t(std::min<uint64_t>(head.frame_count, uint64_t(first) + opt.frame_count))
@@ -373,6 +370,7 @@ Result<Animation> Decoder::DecodeImpl(const uint8_t* data, size_t size, const Fr
   struct GopJob {
     const ChunkRef* chunk;
     GopHeader header;
+    size_t header_size;                // bytes of the GOP header; the segments follow
     std::vector<uint32_t> out_frames;  // output frame index of each kept row
   };
   std::vector<GopJob> jobs;
@@ -387,12 +385,13 @@ Result<Animation> Decoder::DecodeImpl(const uint8_t* data, size_t size, const Fr
   }
   for (const ChunkRef* c : gop_chunks) {
     ByteReader gr(data + c->offset, c->size, c->offset);
-    GopJob job{c, {}, {}};
+    GopJob job{c, {}, 0, {}};
     Status st = ReadGopHeader(&gr, head.gop_size, &job.header);
     if (!st.ok()) {
       if (!c->complete) break;  // cut by the prefix inside the GOP header
       return st;
     }
+    job.header_size = gr.position();
     if (job.header.first_frame != expected_first)
       return Status(StatusCode::kParseError, "GOP_.first_frame " + std::to_string(job.header.first_frame) + " at byte " +
                                                  std::to_string(c->offset) + ": expected " + std::to_string(expected_first));
@@ -474,11 +473,8 @@ Result<Animation> Decoder::DecodeImpl(const uint8_t* data, size_t size, const Fr
     rows.assign(size_t(n) * width, 0.f);
     // Segment positions per block, in stream order, cut at the prefix.
     const ChunkRef& c = *j.chunk;
-    ByteReader gr(data + c.offset, c.size, c.offset);
-    GopHeader tmp;
-    (void)ReadGopHeader(&gr, head.gop_size, &tmp);  // positions the reader after the header
     std::vector<std::vector<PassSpan>> spans(j.header.top_plane.size());
-    size_t pos = gr.position();
+    size_t pos = j.header_size;
     // Bytes this decode needs: the GOP header and the segments of the bands it
     // uses (with random access; a reader of a plain prefix fetches up to the last one).
     uint64_t used = pos;
@@ -674,7 +670,6 @@ Status StreamDecoder::Push(const uint8_t* data, size_t size, const FrameCallback
         have_shape_ = true;
       }
       next_frame_ += frames;
-      info_ = gi;
       ++gops_;
     } else if (type == kChunkEnd) {
       if (length != 0) return Fail(Status(StatusCode::kParseError, "chunk END_.length at byte " + std::to_string(consumed_) + ": must be 0"));

@@ -6,8 +6,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
 #include <map>
 #include <unordered_map>
@@ -642,16 +640,6 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(const Animation& i
     out = assemble(chosen);
   }
   rep_t.seconds_allocation = SecondsSince(t0);
-  if (std::getenv("MESHWAVE_DEBUG_ALLOCATION")) {
-    const GopCode& g = gops[0];
-    for (size_t b = 0; b < g.blocks.size(); ++b) {
-      uint64_t bytes = 0;
-      for (uint32_t p = 0; p < chosen[0][b]; ++p) bytes += g.blocks[b].passes[p].size();
-      std::fprintf(stderr, "block %zu top %d passes %zu kept %u bytes %llu initial %.3g remaining %.3g\n", b, g.blocks[b].top_plane,
-                   g.blocks[b].passes.size(), chosen[0][b], (unsigned long long)bytes, g.blocks[b].initial_distortion,
-                   RemainingDistortion(GopCode{0, 0, {g.blocks[b]}, {g.hulls[b]}}, {chosen[0][b]}));
-    }
-  }
   rep_t.estimated_coding_rms = coding_rms(distortion_of(chosen));
   rep_t.bytes = out.size();
   rep_t.bytes_gops = out.size() - prefix.size() - 12;
@@ -694,7 +682,7 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeAuto(const Animation& i
   other.auto_mode = false;
   other.mode = EncodeMode::kTemporal;
   std::vector<EncodeReport> ra, rb;
-  Result<std::vector<std::vector<uint8_t>>> a = Encoder(EncoderSettings(settings_)).EncodeImpl(input, targets, &ra);
+  Result<std::vector<std::vector<uint8_t>>> a = EncodeImpl(input, targets, &ra);
   Result<std::vector<std::vector<uint8_t>>> b = Encoder(other).EncodeImpl(input, targets, &rb);
   if (!a.ok() && !b.ok()) return a.status();
   if (!a.ok() || !b.ok()) {  // e.g. a rate only one of them reaches

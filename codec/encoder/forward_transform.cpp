@@ -36,16 +36,12 @@ void ForwardSpatial(const SpatialTransform& t, float* p) {
   // Prediction only (no update): coarser levels keep their values, so every
   // level is predicted from the original positions, as the decoder will.
   for (uint32_t level = h.levels; level >= 1; --level) {
-    if (t.local_frames) wavelet_detail::VertexNormals(h, level - 1, p, &normals);
+    if (t.local_frames) wavelet_detail::VertexNormals(h.level_vertices[level - 1], h.level_triangles[level - 1], p, &normals);
     for (uint32_t v = h.level_vertices[level - 1]; v < h.level_vertices[level]; ++v) {
       float* x = p + size_t(v) * 3;
-      float pred[3] = {0, 0, 0};
       const uint32_t i = v - base;
-      for (uint32_t s = t.stencils.begin[i]; s < t.stencils.begin[i + 1]; ++s) {
-        const float* y = p + size_t(t.stencils.index[s]) * 3;
-        const float w = t.stencils.weight[s];
-        pred[0] += w * y[0], pred[1] += w * y[1], pred[2] += w * y[2];
-      }
+      float pred[3];
+      wavelet_detail::Predict(t.stencils, i, p, pred);
       const float d[3] = {x[0] - pred[0], x[1] - pred[1], x[2] - pred[2]};
       if (t.local_frames) {
         const auto [a, b] = h.parent_edge[i];

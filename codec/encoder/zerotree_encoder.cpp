@@ -32,11 +32,7 @@ CodedBlock EncodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& l
   RangeEncoder rc;
   std::vector<uint8_t> significant(n, 0), refined(n, 0);
   std::vector<uint32_t> lip, lis, lsp;
-  for (uint32_t v = 0; v < n; ++v)
-    if (h.tree_parent[v] == UINT32_MAX) {
-      lip.push_back(v);
-      if (h.child_begin[v + 1] > h.child_begin[v]) lis.push_back(v);
-    }
+  InitialZerotreeLists(h, &lip, &lis);
   auto error2 = [&](uint32_t v, double recon) {
     const double e = std::fabs(double(c[v])) - recon;
     return e * e;

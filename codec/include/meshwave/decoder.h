@@ -106,7 +106,6 @@ class StreamDecoder {
   uint64_t consumed_ = 0;
   Status error_;
   Animation shape_;
-  DecodeInfo info_;
 };
 
 }  // namespace meshwave

@@ -26,6 +26,10 @@ struct TopologyStats {
 
 TopologyStats ComputeTopology(uint32_t vertex_count, const std::vector<Triangle>& triangles);
 
+// Whether a and b hold the same oriented triangles, in any order and rotation
+// (encoders such as Draco reorder faces and their corners).
+bool SameTriangleSet(const std::vector<Triangle>& a, const std::vector<Triangle>& b);
+
 // Component label of each triangle, 0-based, in order of first appearance.
 std::vector<uint32_t> TriangleComponents(uint32_t vertex_count, const std::vector<Triangle>& triangles,
                                          uint32_t* component_count);
