@@ -70,7 +70,7 @@ void BM_ZerotreeDecode(benchmark::State& state) {
   ForwardSpatial(MakeSpatialTransform(s.h, SpatialFilter::kLinear, true), x.data());
   std::vector<float> c(s.h.vertex_count());
   for (uint32_t v = 0; v < c.size(); ++v) c[v] = x[size_t(v) * 3] / 1e-5f;  // normal component, step 1e-5
-  const CodedBlock block = EncodeZerotreeBlock(s.h, levels, c.data(), 0.5f);
+  const CodedBlock block = EncodeZerotreeBlock(s.h, levels, LevelBand{}, c.data(), 0.5f);
   const size_t keep = size_t(state.range(0));
   std::vector<PassSpan> spans;
   size_t bytes = 0;
@@ -82,7 +82,7 @@ void BM_ZerotreeDecode(benchmark::State& state) {
   std::vector<uint32_t> vertices;
   std::vector<float> values;
   for (auto _ : state) {
-    (void)DecodeZerotreeBlock(s.h, levels, block.top_plane, spans, 0.5f, &ws, &vertices, &values);
+    (void)DecodeZerotreeBlock(s.h, levels, LevelBand{}, block.top_plane, spans, 0.5f, nullptr, &ws, &vertices, &values, nullptr);
     benchmark::DoNotOptimize(values.data());
   }
   state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(c.size()));

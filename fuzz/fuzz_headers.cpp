@@ -15,7 +15,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     }
     case 1: {
       meshwave::GopHeader g;
-      if (meshwave::ReadGopHeader(&r, 64, &g).ok() && g.top_plane.size() != size_t(g.frame_count) * 3) __builtin_trap();
+      if (meshwave::ReadGopHeader(&r, 64, 2, &g).ok() && g.top_plane.size() != size_t(g.frame_count) * 6) __builtin_trap();
       break;
     }
     default: {

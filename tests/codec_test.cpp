@@ -215,7 +215,11 @@ INSTANTIATE_TEST_SUITE_P(AllFilters, SpatialLifting,
                          ::testing::Combine(::testing::Values(SpatialFilter::kLinear, SpatialFilter::kButterfly, SpatialFilter::kLoop),
                                             ::testing::Bool()));
 
-TEST(Zerotree, EveryPrefixOfPassesDecodesToTheTruncatedValues) {
+// Every band a stream can use: all levels, each level alone, and a split.
+class ZerotreeBands : public ::testing::TestWithParam<std::pair<uint32_t, uint32_t>> {};
+
+TEST_P(ZerotreeBands, EveryPrefixOfPassesDecodesToTheTruncatedValues) {
+  const LevelBand band{GetParam().first, GetParam().second};
   const SphereHierarchy s = Octasphere(3);
   const std::vector<uint8_t> levels = VertexLevels(s.h);
   std::mt19937 rng(11);
@@ -223,18 +227,28 @@ TEST(Zerotree, EveryPrefixOfPassesDecodesToTheTruncatedValues) {
   std::vector<float> c(s.h.vertex_count());
   for (uint32_t v = 0; v < c.size(); ++v)
     c[v] = (rng() & 1 ? 1.f : -1.f) * mag(rng) * 3000.f / float(1 << (2 * levels[v])) * ((rng() % 4) ? 1.f : 0.f);
-  const CodedBlock block = EncodeZerotreeBlock(s.h, levels, c.data(), 0.5f);
-  ASSERT_GE(block.top_plane, 8);
+  const CodedBlock block = EncodeZerotreeBlock(s.h, levels, band, c.data(), 0.5f);
+  ASSERT_GE(block.top_plane, 4);
+  // The planes at which the level under the band turns significant, as a
+  // fully decoded block of that level gives them.
+  std::vector<int8_t> outer(c.size(), -1);
+  for (uint32_t v = 0; v < c.size(); ++v)
+    if (levels[v] + 1u == band.lo)
+      for (uint32_t m = uint32_t(std::fabs(c[v])); m; m >>= 1) ++outer[v];
   ASSERT_EQ(block.passes.size(), size_t(block.top_plane) + 1);
   double distortion = block.initial_distortion;
   std::vector<float> out(c.size());
   for (size_t k = 0; k <= block.passes.size(); ++k) {
     std::vector<PassSpan> spans;
     for (size_t i = 0; i < k; ++i) spans.push_back({block.passes[i].data(), block.passes[i].size()});
-    ASSERT_TRUE(DecodeZerotreeBlock(s.h, levels, block.top_plane, spans, 0.5f, out.data()).ok());
+    ASSERT_TRUE(DecodeZerotreeBlock(s.h, levels, band, block.top_plane, spans, 0.5f, outer.data(), out.data()).ok());
     const int low = block.top_plane - int(k) + 1;  // lowest decoded plane
     double d = 0;
     for (uint32_t v = 0; v < c.size(); ++v) {
+      if (!band.Contains(levels[v])) {  // not this block's: left at 0, not counted
+        ASSERT_EQ(out[v], 0.f) << "vertex " << v << " outside the band";
+        continue;
+      }
       const uint32_t m = uint32_t(std::fabs(c[v]));
       float expect = 0;
       if (k > 0 && (m >> low) != 0) expect = float((m >> low) << low) + 0.5f * float(1u << low);
@@ -248,10 +262,19 @@ TEST(Zerotree, EveryPrefixOfPassesDecodesToTheTruncatedValues) {
   }
 }
 
+INSTANTIATE_TEST_SUITE_P(Bands, ZerotreeBands,
+                         ::testing::Values(std::make_pair(0u, UINT32_MAX), std::make_pair(0u, 0u), std::make_pair(1u, 1u),
+                                           std::make_pair(2u, 2u), std::make_pair(3u, 3u), std::make_pair(0u, 1u),
+                                           std::make_pair(2u, 3u)),
+                         [](const auto& param_info) {
+                           return "Levels" + std::to_string(param_info.param.first) + "to" +
+                                  (param_info.param.second == UINT32_MAX ? std::string("All") : std::to_string(param_info.param.second));
+                         });
+
 TEST(Zerotree, AllZeroBlockHasNoPasses) {
   const SphereHierarchy s = Octasphere(2);
   std::vector<float> c(s.h.vertex_count(), 0.4f);
-  const CodedBlock block = EncodeZerotreeBlock(s.h, VertexLevels(s.h), c.data(), 0.5f);
+  const CodedBlock block = EncodeZerotreeBlock(s.h, VertexLevels(s.h), LevelBand{}, c.data(), 0.5f);
   EXPECT_EQ(block.top_plane, -1);
   EXPECT_TRUE(block.passes.empty());
 }
@@ -368,15 +391,25 @@ TEST(Codec, ScalableDecodes) {
   for (size_t f = 0; f < 9; ++f)
     for (size_t i = 0; i < size_t(part->vertex_count) * 3; ++i)
       ASSERT_EQ(part->frame(f)[i], full->frame(9 + f)[i]) << "frame " << f;
-  // Each LOD has its level's vertices and triangles.
+  // Each LOD has its level's vertices and triangles, reads fewer bytes than
+  // the next (every level has blocks of its own), and its vertices are where
+  // the full decode puts them: the spatial transform has no update step.
+  uint64_t previous_bytes = 0;
   for (int lod = 0; lod <= 2; ++lod) {
     DecodeOptions o;
     o.lod = lod;
-    Result<Animation> a = Decoder(o).Decode(*bytes);
+    DecodeInfo info;
+    Result<Animation> a = Decoder(o).Decode(*bytes, &info);
     ASSERT_TRUE(a.ok());
     EXPECT_EQ(a->vertex_count, full_info.level_vertices[size_t(lod)]);
     EXPECT_EQ(a->frame_count(), 21u);
+    EXPECT_GT(info.bytes_read, previous_bytes) << "lod " << lod;
+    previous_bytes = info.bytes_read;
+    for (size_t f = 0; f < 21; f += 5)
+      for (size_t i = 0; i < size_t(a->vertex_count) * 3; ++i)
+        ASSERT_FLOAT_EQ(a->frame(f)[i], full->frame(f)[i]) << "lod " << lod << " frame " << f;
   }
+  EXPECT_EQ(previous_bytes, full_info.bytes_read);
   // Temporal level k: every 2^k-th frame of each GOP, fewer bytes read.
   DecodeOptions half;
   half.temporal_level = 1;

@@ -154,6 +154,9 @@ void RegisterCodec(CLI::App& app, int* exit_code) {
   enc->add_option("--spatial-filter", ea->spatial, "Spatial wavelet")->check(CLI::IsMember({"butterfly", "loop", "linear"}))->capture_default_str();
   enc->add_flag("!--no-spatial-high-bands", ea->settings.spatial_high_bands,
                 "Mode iii: spatial transform of the low band only, as in the paper (default: every band)");
+  enc->add_option("--level-split", ea->settings.level_split,
+                  "Levels 0..K share one block, finer levels get their own (--lod reads less); -1: one block for all")
+      ->check(CLI::Range(-1, 8))->capture_default_str();
   enc->add_flag("!--no-local-frames", ea->settings.local_frames, "Low-band details in x, y, z rather than the local frame");
   enc->add_option("--reconstruction-offset", ea->settings.reconstruction_offset, "Where in its interval a coefficient is rebuilt")
       ->check(CLI::Range(0.0, 0.99))->capture_default_str();

@@ -1,6 +1,9 @@
 #include "format.h"
 
+#include <algorithm>
 #include <cmath>
+
+#include "location_model.h"
 
 namespace meshwave {
 
@@ -20,6 +23,7 @@ void WriteSequenceHeader(const SequenceHeader& h, ByteWriter* w) {
   w->U8(uint8_t((h.spatial_high_bands ? 1 : 0) | (h.frame_rate_known ? 2 : 0) | (h.global_frame_low_band ? 4 : 0)));
   w->U8(h.temporal_levels);
   w->U8(h.spatial_levels);
+  w->U8(h.level_split);
   w->U16(h.gop_size);
   w->U32(h.frame_count);
   w->U32(h.input_vertex_count);
@@ -44,7 +48,7 @@ Status ReadSequenceHeader(ByteReader* r, SequenceHeader* h) {
   h->spatial_high_bands = flags & 1;
   h->frame_rate_known = flags & 2;
   h->global_frame_low_band = flags & 4;
-  if (!r->U8(&h->temporal_levels) || !r->U8(&h->spatial_levels) || !r->U16(&h->gop_size) ||
+  if (!r->U8(&h->temporal_levels) || !r->U8(&h->spatial_levels) || !r->U8(&h->level_split) || !r->U16(&h->gop_size) ||
       !r->U32(&h->frame_count) || !r->U32(&h->input_vertex_count) || !r->F64(&h->frame_rate) ||
       !r->F64(&h->start_time) || !r->F32(&h->step) || !r->F32(&h->center[0]) || !r->F32(&h->center[1]) ||
       !r->F32(&h->center[2]) || !r->F32(&h->reconstruction_offset))
@@ -53,6 +57,7 @@ Status ReadSequenceHeader(ByteReader* r, SequenceHeader* h) {
   if (h->spatial_levels > 8) return r->Error("HEAD.spatial_levels", "must be at most 8");
   if (h->mode == CodecMode::kTemporal && h->spatial_levels != 0)
     return r->Error("HEAD.spatial_levels", "must be 0 in mode 1");
+  if (h->level_split > h->spatial_levels) return r->Error("HEAD.level_split", "must be at most spatial_levels");
   if (h->gop_size == 0) return r->Error("HEAD.gop_size", "must be at least 1");
   if (h->frame_count == 0) return r->Error("HEAD.frame_count", "must be at least 1");
   if (!(h->frame_rate > 0) || !std::isfinite(h->frame_rate)) return r->Error("HEAD.frame_rate", "must be positive");
@@ -96,47 +101,181 @@ Status ReadToc(ByteReader* r, uint32_t expected_gops, std::vector<uint64_t>* siz
   return Status::Ok();
 }
 
+namespace {
+
+// Adaptive models of the GOP pass table.
+struct GopTableModels {
+  static constexpr int kGroups = 4, kPassContexts = 12;
+  BitModel top[kGroups][34];
+  BitModel kept[kGroups][34];
+  BitModel first_layer[kGroups][34];
+  BitModel next_layer[34];
+  BitModel size[kPassContexts][34];
+  static int Group(uint32_t g) { return g < kGroups ? int(g) : kGroups - 1; }
+  static int Pass(size_t i) { return i < kPassContexts ? int(i) : kPassContexts - 1; }
+};
+
+}  // namespace
+
+std::vector<GopPass> GopStreamOrder(const std::vector<std::vector<GopPassEntry>>& block_passes) {
+  struct Key {
+    uint32_t layer, block, pass, size;
+  };
+  std::vector<Key> keys;
+  for (uint32_t b = 0; b < block_passes.size(); ++b)
+    for (uint32_t i = 0; i < block_passes[b].size(); ++i) keys.push_back({block_passes[b][i].layer, b, i, block_passes[b][i].size});
+  std::sort(keys.begin(), keys.end(), [](const Key& a, const Key& b) {
+    if (a.layer != b.layer) return a.layer < b.layer;
+    if (a.block != b.block) return a.block < b.block;
+    return a.pass < b.pass;
+  });
+  std::vector<GopPass> out;
+  out.reserve(keys.size());
+  for (const Key& k : keys) out.push_back({k.block, k.size});
+  return out;
+}
+
+// The table: per block, in block order, with the previous block of the same
+// level group as reference (G blocks back):
+//   top plane + 1 (zigzag delta), passes kept (when the top plane is not -1),
+//   then per pass its layer (the first as a zigzag delta from the reference
+//   block's first layer, the others as the increase over the previous pass)
+//   and its size.
 void WriteGopHeader(const GopHeader& g, ByteWriter* w) {
   w->Varint(g.first_frame);
   w->Varint(g.frame_count);
-  for (int8_t t : g.top_plane) w->U8(uint8_t(t + 1));
-  w->Varint(g.passes.size());
-  for (const GopPass& p : g.passes) {
-    w->Varint(p.block);
-    w->Varint(p.size);
+  const uint32_t groups = g.frame_count ? uint32_t(g.top_plane.size() / (size_t(g.frame_count) * 3)) : 1;
+  GopTableModels m;
+  RangeEncoder rc;
+  std::vector<int64_t> prev_top(groups, 0), prev_layer(groups, 0);
+  for (size_t b = 0; b < g.top_plane.size(); ++b) {
+    const uint32_t grp = uint32_t(b % groups);
+    const int mg = GopTableModels::Group(grp);
+    const int64_t t = int64_t(g.top_plane[b]) + 1;
+    EncodeExpGolomb(rc, m.top[mg], ZigZag(t - prev_top[grp]));
+    prev_top[grp] = t;
+    if (t == 0) continue;
+    const std::vector<GopPassEntry>& passes = g.block_passes[b];
+    EncodeExpGolomb(rc, m.kept[mg], passes.size());
+    for (size_t i = 0; i < passes.size(); ++i) {
+      if (i == 0) {
+        EncodeExpGolomb(rc, m.first_layer[mg], ZigZag(int64_t(passes[0].layer) - prev_layer[grp]));
+        prev_layer[grp] = passes[0].layer;
+      } else {
+        EncodeExpGolomb(rc, m.next_layer, passes[i].layer - passes[i - 1].layer);
+      }
+      EncodeExpGolomb(rc, m.size[GopTableModels::Pass(i)], passes[i].size);
+    }
   }
+  const std::vector<uint8_t> table = rc.Finish();
+  w->Varint(table.size());
+  w->Bytes(table);
 }
 
-Status ReadGopHeader(ByteReader* r, uint32_t max_frames, GopHeader* g) {
-  uint64_t first, count, passes;
+uint64_t GopHeaderBound(uint32_t first_frame, uint32_t frame_count, const std::vector<int8_t>& top_plane,
+                        const std::vector<std::vector<GopPassEntry>>& block_passes) {
+  const uint32_t groups = frame_count ? uint32_t(top_plane.size() / (size_t(frame_count) * 3)) : 1;
+  uint64_t bits = 0;
+  std::vector<int64_t> prev_top(groups, 0), prev_layer(groups, 0);
+  for (size_t b = 0; b < top_plane.size(); ++b) {
+    const uint32_t grp = uint32_t(b % groups);
+    const int64_t t = int64_t(top_plane[b]) + 1;
+    bits += ExpGolombBits(ZigZag(t - prev_top[grp]));
+    prev_top[grp] = t;
+    if (t == 0) continue;
+    const std::vector<GopPassEntry>& passes = block_passes[b];
+    bits += ExpGolombBits(passes.size());
+    for (size_t i = 0; i < passes.size(); ++i) {
+      if (i == 0) {
+        bits += ExpGolombBits(ZigZag(int64_t(passes[0].layer) - prev_layer[grp]));
+        prev_layer[grp] = passes[0].layer;
+      } else {
+        bits += ExpGolombBits(passes[i].layer - passes[i - 1].layer);
+      }
+      bits += ExpGolombBits(passes[i].size);
+    }
+  }
+  const uint64_t table = bits / 8 + 2;
+  uint64_t varints = 0;
+  for (uint64_t v : {uint64_t(first_frame), uint64_t(frame_count), table}) {
+    uint64_t n = 1;
+    while (v >= 0x80) v >>= 7, ++n;
+    varints += n;
+  }
+  return table + varints;
+}
+
+Status ReadGopHeader(ByteReader* r, uint32_t max_frames, uint32_t level_groups, GopHeader* g) {
+  uint64_t first, count, table_size;
   if (!r->Varint(&first) || !r->Varint(&count)) return r->Error("GOP_.frames", "truncated");
   if (count == 0 || count > max_frames) return r->Error("GOP_.frame_count", "must be 1..gop_size");
   if (first > UINT32_MAX - count) return r->Error("GOP_.first_frame", "out of range");
   g->first_frame = uint32_t(first);
   g->frame_count = uint32_t(count);
-  const size_t blocks = size_t(count) * 3;
-  g->top_plane.resize(blocks);
+  if (!r->Varint(&table_size)) return r->Error("GOP_.table_size", "truncated");
+  if (table_size > r->remaining()) return r->Error("GOP_.table_size", "larger than the chunk");
+  const size_t blocks = size_t(count) * 3 * level_groups;
+  g->top_plane.assign(blocks, -1);
+  g->block_passes.assign(blocks, {});
+  RangeDecoder rc(r->cursor(), size_t(table_size));
+  GopTableModels m;
+  std::vector<int64_t> prev_top(level_groups, 0), prev_layer(level_groups, 0);
   for (size_t b = 0; b < blocks; ++b) {
-    uint8_t t;
-    if (!r->U8(&t)) return r->Error("GOP_.top_plane", "truncated");
-    if (t > kMaxPlanes) return r->Error("GOP_.top_plane", "must be at most " + std::to_string(kMaxPlanes));
-    g->top_plane[b] = int8_t(int(t) - 1);
+    const uint32_t grp = uint32_t(b % level_groups);
+    const int mg = GopTableModels::Group(grp);
+    uint64_t z;
+    if (!DecodeExpGolomb(rc, m.top[mg], &z)) return r->Error("GOP_.top_plane", "bad value");
+    const int64_t t = prev_top[grp] + UnZigZag(z);
+    if (t < 0 || t > kMaxPlanes)
+      return r->Error("GOP_.top_plane", "block " + std::to_string(b) + ": must be -1.." + std::to_string(kMaxPlanes - 1));
+    prev_top[grp] = t;
+    g->top_plane[b] = int8_t(t - 1);
+    if (t == 0) continue;
+    uint64_t kept;
+    if (!DecodeExpGolomb(rc, m.kept[mg], &kept) || kept > uint64_t(t))
+      return r->Error("GOP_.pass_count", "block " + std::to_string(b) + ": more passes than planes");
+    std::vector<GopPassEntry>& passes = g->block_passes[b];
+    passes.resize(size_t(kept));
+    for (size_t i = 0; i < passes.size(); ++i) {
+      int64_t layer;
+      if (i == 0) {
+        if (!DecodeExpGolomb(rc, m.first_layer[mg], &z)) return r->Error("GOP_.pass.layer", "bad value");
+        layer = prev_layer[grp] + UnZigZag(z);
+        prev_layer[grp] = layer;
+      } else {
+        if (!DecodeExpGolomb(rc, m.next_layer, &z)) return r->Error("GOP_.pass.layer", "bad value");
+        layer = int64_t(passes[i - 1].layer) + int64_t(std::min<uint64_t>(z, kMaxLayer + 1));
+      }
+      if (layer < 0 || layer > int64_t(kMaxLayer))
+        return r->Error("GOP_.pass.layer", "block " + std::to_string(b) + ": must be 0.." + std::to_string(kMaxLayer));
+      uint64_t size;
+      if (!DecodeExpGolomb(rc, m.size[GopTableModels::Pass(i)], &size)) return r->Error("GOP_.pass.size", "bad value");
+      if (size > UINT32_MAX) return r->Error("GOP_.pass.size", "out of range");
+      passes[i] = {uint32_t(layer), uint32_t(size)};
+    }
   }
-  if (!r->Varint(&passes)) return r->Error("GOP_.pass_count", "truncated");
-  if (passes > blocks * kMaxPlanes || passes * 2 > r->remaining())
-    return r->Error("GOP_.pass_count", "more passes than the chunk can hold");
-  g->passes.resize(passes);
-  std::vector<uint32_t> per_block(blocks, 0);
-  for (GopPass& p : g->passes) {
-    uint64_t block, size;
-    if (!r->Varint(&block) || !r->Varint(&size)) return r->Error("GOP_.pass", "truncated");
-    if (block >= blocks) return r->Error("GOP_.pass.block", "out of range");
-    if (++per_block[block] > uint32_t(g->top_plane[block] + 1))
-      return r->Error("GOP_.pass.block", "more passes than planes for block " + std::to_string(block));
-    if (size > r->remaining()) return r->Error("GOP_.pass.size", "larger than the chunk");
-    p.block = uint32_t(block);
-    p.size = uint32_t(size);
+  r->Skip(size_t(table_size));
+  // A block of a finer level group reads its contexts from the block below
+  // (same row and component): it may not go deeper than that block's planes,
+  // and each of its passes follows the block below's pass of the same plane.
+  for (size_t b = 0; b < blocks; ++b) {
+    if (b % level_groups == 0 || g->block_passes[b].empty()) continue;
+    const int top = g->top_plane[b], below_top = g->top_plane[b - 1];
+    const std::vector<GopPassEntry>& mine = g->block_passes[b];
+    const std::vector<GopPassEntry>& below = g->block_passes[b - 1];
+    const int lowest = top - int(mine.size()) + 1, below_lowest = below_top - int(below.size()) + 1;
+    if (lowest < below_lowest)
+      return r->Error("GOP_.pass_count", "block " + std::to_string(b) + " decodes plane " + std::to_string(lowest) +
+                                             ", below the planes of the block under it");
+    for (size_t i = 0; i < mine.size(); ++i) {
+      const int plane = top - int(i);
+      if (plane > below_top) continue;
+      if (mine[i].layer < below[size_t(below_top - plane)].layer)
+        return r->Error("GOP_.pass.layer", "block " + std::to_string(b) + ": plane " + std::to_string(plane) +
+                                               " comes before the same plane of the block under it");
+    }
   }
+  g->passes = GopStreamOrder(g->block_passes);
   return Status::Ok();
 }
 

@@ -22,7 +22,7 @@
 namespace meshwave {
 
 constexpr std::array<uint8_t, 8> kMagic = {0x8A, 'M', 'W', 'V', 0x0D, 0x0A, 0x1A, 0x0A};
-constexpr uint16_t kFormatVersion = 1;
+constexpr uint16_t kFormatVersion = 2;
 
 constexpr uint32_t FourCC(const char (&s)[5]) {
   return uint32_t(uint8_t(s[0])) | uint32_t(uint8_t(s[1])) << 8 | uint32_t(uint8_t(s[2])) << 16 |
@@ -47,6 +47,10 @@ struct SequenceHeader {
   bool frame_rate_known = false;
   uint8_t temporal_levels = 4;
   uint8_t spatial_levels = 3;
+  // Levels 0..level_split are coded together, one block per band row and
+  // component; every finer level has blocks of its own, so that a decoder of
+  // a coarser level of detail skips them. spatial_levels: one block spans all.
+  uint8_t level_split = 0;
   uint16_t gop_size = 16;
   uint32_t frame_count = 0;
   uint32_t input_vertex_count = 0;  // vertices of the (welded) input animation
@@ -64,6 +68,11 @@ struct SequenceHeader {
     return ((high ? 1u : 0u) * (temporal_levels + 1u) + depth) * (spatial_levels + 1u) + level;
   }
   size_t weight_count() const { return size_t(2) * (temporal_levels + 1u) * (spatial_levels + 1u); }
+  // Blocks per band row and component, and the levels of each.
+  uint32_t level_groups() const { return uint32_t(spatial_levels) - level_split + 1; }
+  LevelBand GroupBand(uint32_t g) const {
+    return g == 0 ? LevelBand{0, level_split} : LevelBand{level_split + g, level_split + g};
+  }
 };
 
 void WriteSequenceHeader(const SequenceHeader& h, ByteWriter* w);
@@ -72,26 +81,43 @@ Status ReadSequenceHeader(ByteReader* r, SequenceHeader* h);
 // Appends a chunk (type, length, payload, CRC) to `out`.
 void WriteChunk(uint32_t type, const std::vector<uint8_t>& payload, ByteWriter* out);
 
-// Per GOP: which frames, and for each block (band row r, component k, block
-// index 3 r + k) its top plane and coded passes; the passes follow in stream
-// order (block index and length each), then the segment bytes in that order.
+// Per GOP: which frames; for each block (band row r, component k, level
+// group g, block index (3 r + k) G + g with G = level_groups()) its top plane
+// and the passes kept, each with its size and its layer (a quantized
+// rate-distortion slope, non-decreasing along a block's passes). The segments
+// follow in stream order: by layer, then block, then pass. The table is one
+// range-coded segment (format-spec/README.md, 5.2).
 struct GopPass {
   uint32_t block;
+  uint32_t size;
+};
+struct GopPassEntry {
+  uint32_t layer;
   uint32_t size;
 };
 struct GopHeader {
   uint32_t first_frame = 0;
   uint32_t frame_count = 0;
-  std::vector<int8_t> top_plane;  // per block, -1 = empty
-  std::vector<GopPass> passes;    // stream order
+  std::vector<int8_t> top_plane;                         // per block, -1 = empty
+  std::vector<std::vector<GopPassEntry>> block_passes;   // per block, in pass order
+  std::vector<GopPass> passes;                           // stream order (derived)
 };
+constexpr uint32_t kMaxLayer = 1u << 20;
 void WriteGopHeader(const GopHeader& g, ByteWriter* w);
+// Stream order of the passes of block_passes.
+std::vector<GopPass> GopStreamOrder(const std::vector<std::vector<GopPassEntry>>& block_passes);
+// Bytes of a GOP_ header for these passes, from above: every value costs its
+// Exp-Golomb length, as if no model adapted (the range coder does better).
+uint64_t GopHeaderBound(uint32_t first_frame, uint32_t frame_count, const std::vector<int8_t>& top_plane,
+                        const std::vector<std::vector<GopPassEntry>>& block_passes);
 
 // TOC_: the size of every GOP_ chunk (framing included), in order; the first
 // starts right after TOC_. Lets a reader fetch the GOPs of a frame range alone.
 void WriteToc(const std::vector<uint64_t>& gop_chunk_sizes, ByteWriter* w);
 Status ReadToc(ByteReader* r, uint32_t expected_gops, std::vector<uint64_t>* gop_chunk_sizes);
-// `max_frames`: the GOP size from HEAD; block counts are checked against it.
-Status ReadGopHeader(ByteReader* r, uint32_t max_frames, GopHeader* g);
+// `max_frames`: the GOP size from HEAD; block counts are checked against it,
+// with `level_groups` blocks per band row and component. The segments' sizes
+// are not checked against the chunk (a prefix may cut it): the caller does.
+Status ReadGopHeader(ByteReader* r, uint32_t max_frames, uint32_t level_groups, GopHeader* g);
 
 }  // namespace meshwave

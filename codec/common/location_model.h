@@ -80,6 +80,12 @@ inline bool DecodeExpGolomb(RangeDecoder& rc, BitModel* unary, uint64_t* x) {
   *x = y - 1;
   return true;
 }
+// Length of x's Exp-Golomb code, in bits.
+inline uint32_t ExpGolombBits(uint64_t x) {
+  uint32_t n = 0;
+  while (((x + 1) >> (n + 1)) != 0) ++n;
+  return 2 * n + 1;
+}
 inline uint64_t ZigZag(int64_t v) { return v < 0 ? (uint64_t(-(v + 1)) << 1) | 1 : uint64_t(v) << 1; }
 inline int64_t UnZigZag(uint64_t z) { return (z & 1) ? -int64_t(z >> 1) - 1 : int64_t(z >> 1); }
 

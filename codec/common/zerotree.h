@@ -11,6 +11,14 @@
 // significant before this plane get their next magnitude bit. Roots (base and
 // level-1 vertices) are visible from the start.
 //
+// A block may code only the coefficients of levels lo..hi (a LevelBand), so
+// that a decoder of a coarser level of detail can skip the finer blocks. The
+// tree is then cut below level hi, and the tree nodes of levels under lo are
+// virtual: they carry no significance bit, only the descendant test of their
+// set, which opens straight into their children. Where a context asks whether
+// a level-(lo - 1) node is significant, the answer comes from the block that
+// codes that level (at the same plane), so that the split costs no context.
+//
 // Contexts: the level of the coefficient and whether its tree parent is
 // significant (significance), whether the coefficient itself is significant
 // (descendant test), the level (sign), and first or later refinement.
@@ -52,16 +60,30 @@ inline int SignificantSiblings(const Hierarchy& h, const uint8_t* significant, u
   return n < 2 ? n : 2;
 }
 
-// The lists a block starts from: every root is visible (LIP), and the roots
-// with children have an unopened set of descendants (LIS).
-inline void InitialZerotreeLists(const Hierarchy& h, std::vector<uint32_t>* lip, std::vector<uint32_t>* lis) {
+// Levels lo..hi of the hierarchy, both included.
+struct LevelBand {
+  uint32_t lo = 0, hi = UINT32_MAX;
+  bool Contains(uint32_t level) const { return level >= lo && level <= hi; }
+};
+
+// Whether v's set of descendants is coded in `band`: v has children, and they
+// are at most at level hi.
+inline bool HasBandDescendants(const Hierarchy& h, const std::vector<uint8_t>& levels, LevelBand band, uint32_t v) {
+  return levels[v] < band.hi && h.child_begin[v + 1] > h.child_begin[v];
+}
+
+// The lists a block starts from: the roots of the band's levels are visible
+// (LIP), and the roots with descendants in the band have an unopened set (LIS).
+// The roots are the base and level-1 vertices, the first level_vertices[1].
+inline void InitialZerotreeLists(const Hierarchy& h, const std::vector<uint8_t>& levels, LevelBand band,
+                                 std::vector<uint32_t>* lip, std::vector<uint32_t>* lis) {
   lip->clear();
   lis->clear();
-  for (uint32_t v = 0; v < h.vertex_count(); ++v)
-    if (h.tree_parent[v] == UINT32_MAX) {
-      lip->push_back(v);
-      if (h.child_begin[v + 1] > h.child_begin[v]) lis->push_back(v);
-    }
+  const uint32_t roots = h.level_vertices[h.levels >= 1 ? 1 : 0];
+  for (uint32_t v = 0; v < roots; ++v) {
+    if (band.Contains(levels[v])) lip->push_back(v);
+    if (HasBandDescendants(h, levels, band, v)) lis->push_back(v);
+  }
 }
 
 // Per-vertex level (capped for contexts) of a hierarchy.
@@ -80,18 +102,25 @@ struct ZerotreeWorkspace {
   std::vector<uint32_t> lip, lis, lsp;
 };
 
-// Decodes the first passes.size() planes of a block whose top plane is
-// top_plane. The nonzero coefficients, in units of the quantizer step, are
-// returned as (vertex, value) in significant and values: each is the point at
-// `reconstruction_offset` in [0, 1) of the interval its known bits leave.
+// Decodes the first passes.size() planes of the block of `band` whose top
+// plane is top_plane. The nonzero coefficients, in units of the quantizer step,
+// are returned as (vertex, value) in significant and values: each is the point
+// at `reconstruction_offset` in [0, 1) of the interval its known bits leave.
+// With out_planes, also the plane at which each turned significant.
+// When band.lo >= 1, outer_plane gives, for each vertex of level lo - 1, the
+// plane at which its coefficient turned significant in the block below (-1:
+// not within its decoded planes); the caller guarantees that block was decoded
+// at least down to this block's lowest plane (the stream's pass order does).
 // Segments are read as if followed by zeros, so any bytes decode to some
 // coefficients; integrity is the container's CRC's job.
-Status DecodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& levels, int top_plane,
-                           const std::vector<PassSpan>& passes, float reconstruction_offset, ZerotreeWorkspace* ws,
-                           std::vector<uint32_t>* significant, std::vector<float>* values);
+Status DecodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& levels, LevelBand band, int top_plane,
+                           const std::vector<PassSpan>& passes, float reconstruction_offset, const int8_t* outer_plane,
+                           ZerotreeWorkspace* ws, std::vector<uint32_t>* significant, std::vector<float>* values,
+                           std::vector<int8_t>* out_planes);
 
 // Dense form: every coefficient (vertex_count values, zeros included) to out.
-Status DecodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& levels, int top_plane,
-                           const std::vector<PassSpan>& passes, float reconstruction_offset, float* out);
+Status DecodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& levels, LevelBand band, int top_plane,
+                           const std::vector<PassSpan>& passes, float reconstruction_offset, const int8_t* outer_plane,
+                           float* out);
 
 }  // namespace meshwave

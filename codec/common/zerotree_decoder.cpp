@@ -14,13 +14,16 @@ std::vector<uint8_t> VertexLevels(const Hierarchy& h) {
   return levels;
 }
 
-Status DecodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& levels, int top_plane,
-                           const std::vector<PassSpan>& passes, float offset, ZerotreeWorkspace* ws,
-                           std::vector<uint32_t>* out_vertices, std::vector<float>* out_values) {
+Status DecodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& levels, LevelBand band, int top_plane,
+                           const std::vector<PassSpan>& passes, float offset, const int8_t* outer_plane,
+                           ZerotreeWorkspace* ws, std::vector<uint32_t>* out_vertices, std::vector<float>* out_values,
+                           std::vector<int8_t>* out_planes) {
   const uint32_t n = h.vertex_count();
   out_vertices->clear();
   out_values->clear();
+  if (out_planes) out_planes->clear();
   if (passes.empty() || top_plane < 0) return Status::Ok();
+  if (band.lo >= 1 && !outer_plane) return Status(StatusCode::kInvalidArgument, "zerotree block: the coarser level's planes are missing");
   if (top_plane > kMaxPlanes || passes.size() > size_t(top_plane) + 1)
     return Status(StatusCode::kParseError, "zerotree block: more passes than planes");
   ZerotreeModels m;
@@ -38,18 +41,23 @@ Status DecodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& level
   std::vector<uint32_t>& lis = ws->lis;
   std::vector<uint32_t>& lsp = ws->lsp;
   lsp.clear();
-  InitialZerotreeLists(h, &lip, &lis);
+  InitialZerotreeLists(h, levels, band, &lip, &lis);
   int plane = top_plane;
   for (const PassSpan& span : passes) {
     RangeDecoder rc(span.data, span.size);
     const uint32_t bit = 1u << plane;
     const size_t old_lsp = lsp.size();
+    auto state = [&](uint32_t v) -> int {
+      if (levels[v] >= band.lo) return significant[v];
+      return levels[v] + 1u == band.lo && outer_plane[v] >= plane;
+    };
     auto parent_state = [&](uint32_t v) {
       const uint32_t p = h.tree_parent[v];
-      return p == UINT32_MAX ? 2 : significant[p];
+      return p == UINT32_MAX ? 2 : state(p);
     };
     auto become_significant = [&](uint32_t v, int cl) {
       significant[v] = 1;
+      if (out_planes) out_planes->push_back(int8_t(plane));
       mag[v] = bit;
       negative[v] = uint8_t(rc.Decode(m.sign[cl]));
       lsp.push_back(v);
@@ -68,19 +76,21 @@ Status DecodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& level
     for (size_t i = 0; i < lis.size(); ++i) {
       const uint32_t v = lis[i];
       const int cl = ContextLevel(levels[v]);
-      if (!rc.Decode(m.descendants[cl][significant[v]])) {
+      if (!rc.Decode(m.descendants[cl][state(v)])) {
         lis[keep++] = v;
         continue;
       }
       int found = 0;
       for (uint32_t c = h.child_begin[v]; c < h.child_begin[v + 1]; ++c) {
         const uint32_t child = h.child_list[c];
-        const int ccl = ContextLevel(levels[child]);
-        if (rc.Decode(m.child_significance[ccl][significant[v]][found < 2 ? found : 2]))
-          become_significant(child, ccl), ++found;
-        else
-          lip.push_back(child);
-        if (h.child_begin[child + 1] > h.child_begin[child]) lis.push_back(child);
+        if (levels[child] >= band.lo) {
+          const int ccl = ContextLevel(levels[child]);
+          if (rc.Decode(m.child_significance[ccl][state(v)][found < 2 ? found : 2]))
+            become_significant(child, ccl), ++found;
+          else
+            lip.push_back(child);
+        }
+        if (HasBandDescendants(h, levels, band, child)) lis.push_back(child);
       }
     }
     lis.resize(keep);  // opened sets leave; sets queued in this pass were tested in it
@@ -104,12 +114,13 @@ Status DecodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& level
   return Status::Ok();
 }
 
-Status DecodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& levels, int top_plane,
-                           const std::vector<PassSpan>& passes, float offset, float* out) {
+Status DecodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& levels, LevelBand band, int top_plane,
+                           const std::vector<PassSpan>& passes, float offset, const int8_t* outer_plane, float* out) {
   ZerotreeWorkspace ws;
   std::vector<uint32_t> vertices;
   std::vector<float> values;
-  MESHWAVE_RETURN_IF_ERROR(DecodeZerotreeBlock(h, levels, top_plane, passes, offset, &ws, &vertices, &values));
+  MESHWAVE_RETURN_IF_ERROR(
+      DecodeZerotreeBlock(h, levels, band, top_plane, passes, offset, outer_plane, &ws, &vertices, &values, nullptr));
   std::fill(out, out + h.vertex_count(), 0.f);
   for (size_t i = 0; i < vertices.size(); ++i) out[vertices[i]] = values[i];
   return Status::Ok();

@@ -386,12 +386,20 @@ Result<Animation> Decoder::DecodeImpl(const uint8_t* data, size_t size, const Fr
   for (const ChunkRef* c : gop_chunks) {
     ByteReader gr(data + c->offset, c->size, c->offset);
     GopJob job{c, {}, 0, {}};
-    Status st = ReadGopHeader(&gr, head.gop_size, &job.header);
+    Status st = ReadGopHeader(&gr, head.gop_size, head.level_groups(), &job.header);
     if (!st.ok()) {
       if (!c->complete) break;  // cut by the prefix inside the GOP header
       return st;
     }
     job.header_size = gr.position();
+    if (c->complete) {
+      uint64_t segments = 0;
+      for (const GopPass& p : job.header.passes) segments += p.size;
+      if (segments != c->size - job.header_size)
+        return Status(StatusCode::kParseError, "GOP_.pass.size at byte " + std::to_string(c->offset) + ": the segments take " +
+                                                   std::to_string(segments) + " bytes, the chunk holds " +
+                                                   std::to_string(c->size - job.header_size));
+    }
     if (job.header.first_frame != expected_first)
       return Status(StatusCode::kParseError, "GOP_.first_frame " + std::to_string(job.header.first_frame) + " at byte " +
                                                  std::to_string(c->offset) + ": expected " + std::to_string(expected_first));
@@ -478,11 +486,12 @@ Result<Animation> Decoder::DecodeImpl(const uint8_t* data, size_t size, const Fr
     // Bytes this decode needs: the GOP header and the segments of the bands it
     // uses (with random access; a reader of a plain prefix fetches up to the last one).
     uint64_t used = pos;
+    const uint32_t groups = head.level_groups();
     for (const GopPass& p : j.header.passes) {
       if (pos + p.size > c.size) break;  // the prefix ends inside this segment
-      const uint32_t row = p.block / 3;
+      const uint32_t row = p.block / (3 * groups);
       const uint32_t band = bands.band_of_row[row];
-      const bool needed = band == 0 || bands.depth[band] > stop;
+      const bool needed = (band == 0 || bands.depth[band] > stop) && head.GroupBand(p.block % groups).lo <= lod;
       if (needed) {
         spans[p.block].push_back({data + c.offset + pos, p.size});
         used += p.size;
@@ -493,22 +502,37 @@ Result<Animation> Decoder::DecodeImpl(const uint8_t* data, size_t size, const Fr
     thread_local ZerotreeWorkspace ws;
     thread_local std::vector<uint32_t> sig;
     thread_local std::vector<float> val;
+    thread_local std::vector<int8_t> planes, plane_of;  // plane_of: per vertex, for the next level group
+    thread_local std::vector<uint32_t> touched;
+    if (plane_of.size() != nv) plane_of.assign(nv, -1);
     for (uint32_t row = 0; row < n; ++row) {
       const uint32_t band = bands.band_of_row[row];
       const bool high = band > 0;
       if (high && bands.depth[band] <= stop) continue;
       float* dst = rows.data() + size_t(row) * width;
+      float scale[kContextLevels * 4];
+      for (uint32_t j2 = 0; j2 <= h.levels; ++j2) scale[j2] = head.step / head.weights[head.WeightIndex(high, bands.depth[band], j2)];
       for (int comp = 0; comp < 3; ++comp) {
-        const uint32_t b = row * 3 + uint32_t(comp);
-        Status st = DecodeZerotreeBlock(h, levels, j.header.top_plane[b], spans[b], head.reconstruction_offset, &ws, &sig, &val);
-        if (!st.ok()) {
-          std::lock_guard<std::mutex> lock(error_mutex);
-          if (first_error.ok()) first_error = st;
-          return;
+        for (uint32_t g = 0; g < groups; ++g) {
+          const LevelBand level_band = head.GroupBand(g);
+          if (level_band.lo > lod) break;
+          const uint32_t b = (row * 3 + uint32_t(comp)) * groups + g;
+          Status st = DecodeZerotreeBlock(h, levels, level_band, j.header.top_plane[b], spans[b], head.reconstruction_offset,
+                                          plane_of.data(), &ws, &sig, &val, g + 1 < groups ? &planes : nullptr);
+          if (!st.ok()) {
+            std::lock_guard<std::mutex> lock(error_mutex);
+            if (first_error.ok()) first_error = st;
+            return;
+          }
+          for (size_t i = 0; i < sig.size(); ++i) dst[size_t(sig[i]) * 3 + size_t(comp)] = val[i] * scale[levels[sig[i]]];
+          for (uint32_t v : touched) plane_of[v] = -1;
+          touched.clear();
+          if (g + 1 < groups)
+            for (size_t i = 0; i < sig.size(); ++i)
+              if (levels[sig[i]] == level_band.hi) plane_of[sig[i]] = planes[i], touched.push_back(sig[i]);
         }
-        float scale[kContextLevels * 4];
-        for (uint32_t j2 = 0; j2 <= h.levels; ++j2) scale[j2] = head.step / head.weights[head.WeightIndex(high, bands.depth[band], j2)];
-        for (size_t i = 0; i < sig.size(); ++i) dst[size_t(sig[i]) * 3 + size_t(comp)] = val[i] * scale[levels[sig[i]]];
+        for (uint32_t v : touched) plane_of[v] = -1;
+        touched.clear();
       }
       if (spatial && !high) InverseSpatial(low_t, dst, lod);
       if (spatial && high && head.spatial_high_bands) InverseSpatial(high_t, dst, lod);

@@ -42,7 +42,7 @@ BlockHull MakeHull(const CodedBlock& b) {
   BlockHull h;
   std::vector<double> rate{0}, drop{0};
   for (size_t i = 0; i < b.passes.size(); ++i) {
-    rate.push_back(rate.back() + double(b.passes[i].size()) + 2.0);  // + pass table entry
+    rate.push_back(rate.back() + double(b.passes[i].size()) + 1.5);  // + pass table entry (measured: about 1.5 bytes)
     drop.push_back(drop.back() + b.distortion_drop[i]);
   }
   h.passes.push_back(0);
@@ -67,42 +67,84 @@ BlockHull MakeHull(const CodedBlock& b) {
 
 struct GopCode {
   uint32_t first_frame = 0, frame_count = 0;
-  std::vector<CodedBlock> blocks;  // 3 per row: components
+  std::vector<CodedBlock> blocks;  // per row, component and level group
   std::vector<BlockHull> hulls;
+  std::vector<std::vector<uint32_t>> layers;  // per block and pass: quantized slope (0 = steepest)
+  uint32_t groups = 1;                        // level groups: blocks per row and component
 };
 
-uint32_t VarintSize(uint64_t v) {
-  uint32_t n = 1;
-  while (v >= 0x80) v >>= 7, ++n;
-  return n;
+// Most passes block b may keep: a block of a finer level group takes contexts
+// from the block under it, so it may not go below that block's lowest plane.
+uint32_t AllowedPasses(const GopCode& g, const std::vector<uint32_t>& keep, size_t b) {
+  const int passes = int(g.blocks[b].passes.size());
+  if (b % g.groups == 0) return uint32_t(passes);
+  const int below_lowest = g.blocks[b - 1].top_plane - int(keep[b - 1]) + 1;
+  return uint32_t(std::clamp(g.blocks[b].top_plane - below_lowest + 1, 0, passes));
 }
 
-// The GOP chunk for a given number of passes per block.
+void Constrain(const GopCode& g, std::vector<uint32_t>* keep) {
+  for (size_t b = 0; b < keep->size(); ++b) (*keep)[b] = std::min((*keep)[b], AllowedPasses(g, *keep, b));
+}
+
+// Layers: 8 per halving of the slope below the GOP's steepest. Passes of one
+// hull segment share its slope; passes past the last hull point (they remove
+// no distortion) go last.
+constexpr double kLayersPerOctave = 8;
+
+void ComputeLayers(GopCode* g) {
+  double steepest = 0;
+  for (const BlockHull& h : g->hulls)
+    for (size_t k = 1; k < h.slopes.size(); ++k)
+      if (std::isfinite(h.slopes[k])) steepest = std::max(steepest, h.slopes[k]);
+  auto layer_of = [&](double slope) {
+    if (!(slope > 0)) return kMaxLayer;
+    if (!std::isfinite(slope) || slope >= steepest) return 0u;
+    return uint32_t(std::min<double>(kMaxLayer, std::floor(kLayersPerOctave * std::log2(steepest / slope))));
+  };
+  g->layers.resize(g->blocks.size());
+  for (size_t b = 0; b < g->blocks.size(); ++b) {
+    const BlockHull& h = g->hulls[b];
+    std::vector<uint32_t>& layers = g->layers[b];
+    layers.assign(g->blocks[b].passes.size(), kMaxLayer);
+    for (size_t k = 1; k < h.passes.size(); ++k)
+      for (uint32_t p = h.passes[k - 1]; p < h.passes[k]; ++p) layers[p] = layer_of(h.slopes[k]);
+    // A pass follows the same plane of the block under it.
+    if (b % g->groups != 0) {
+      const int below_top = g->blocks[b - 1].top_plane;
+      for (size_t i = 0; i < layers.size(); ++i) {
+        const int plane = g->blocks[b].top_plane - int(i);
+        if (plane <= below_top && size_t(below_top - plane) < g->layers[b - 1].size())
+          layers[i] = std::max(layers[i], g->layers[b - 1][size_t(below_top - plane)]);
+      }
+    }
+    for (size_t p = 1; p < layers.size(); ++p) layers[p] = std::max(layers[p], layers[p - 1]);
+  }
+}
+
+std::vector<std::vector<GopPassEntry>> KeptPasses(const GopCode& g, const std::vector<uint32_t>& keep) {
+  std::vector<std::vector<GopPassEntry>> out(g.blocks.size());
+  for (size_t b = 0; b < g.blocks.size(); ++b)
+    for (uint32_t p = 0; p < keep[b]; ++p) out[b].push_back({g.layers[b][p], uint32_t(g.blocks[b].passes[p].size())});
+  return out;
+}
+
+std::vector<int8_t> TopPlanes(const GopCode& g) {
+  std::vector<int8_t> t;
+  for (const CodedBlock& b : g.blocks) t.push_back(int8_t(b.top_plane));
+  return t;
+}
+
+// The GOP chunk's payload for a given number of passes per block.
 std::vector<uint8_t> AssembleGop(const GopCode& g, const std::vector<uint32_t>& keep) {
   GopHeader header;
   header.first_frame = g.first_frame;
   header.frame_count = g.frame_count;
-  struct Entry {
-    double slope;
-    uint32_t block, pass;
-  };
-  std::vector<Entry> order;
-  for (uint32_t b = 0; b < g.blocks.size(); ++b) {
-    header.top_plane.push_back(int8_t(g.blocks[b].top_plane));
-    const BlockHull& h = g.hulls[b];
-    // Passes inside one hull segment share its slope.
-    for (size_t k = 1; k < h.passes.size() && h.passes[k - 1] < keep[b]; ++k)
-      for (uint32_t p = h.passes[k - 1]; p < h.passes[k] && p < keep[b]; ++p) order.push_back({h.slopes[k], b, p});
-  }
-  std::stable_sort(order.begin(), order.end(), [](const Entry& a, const Entry& b) {
-    if (a.slope != b.slope) return a.slope > b.slope;
-    if (a.block != b.block) return a.block < b.block;
-    return a.pass < b.pass;
-  });
-  for (const Entry& e : order) header.passes.push_back({e.block, uint32_t(g.blocks[e.block].passes[e.pass].size())});
+  header.top_plane = TopPlanes(g);
+  header.block_passes = KeptPasses(g, keep);
   ByteWriter w;
   WriteGopHeader(header, &w);
-  for (const Entry& e : order) w.Bytes(g.blocks[e.block].passes[e.pass]);
+  std::vector<uint32_t> next(g.blocks.size(), 0);
+  for (const GopPass& p : GopStreamOrder(header.block_passes)) w.Bytes(g.blocks[p.block].passes[next[p.block]++]);
   return std::move(w.bytes());
 }
 
@@ -113,19 +155,18 @@ std::vector<uint32_t> KeepAt(const GopCode& g, double lambda) {
     const BlockHull& h = g.hulls[b];
     for (size_t k = 1; k < h.passes.size() && h.slopes[k] >= lambda; ++k) keep[b] = h.passes[k];
   }
+  Constrain(g, &keep);
   return keep;
 }
 
-uint64_t GopBytesAt(const GopCode& g, const std::vector<uint32_t>& keep) {
-  uint64_t n = 12 + VarintSize(g.first_frame) + VarintSize(g.frame_count) + g.blocks.size();
-  uint64_t passes = 0;
+// Chunk bytes (framing included), with the pass table estimated as
+// table_scale times its bound.
+uint64_t GopBytesAt(const GopCode& g, const std::vector<uint32_t>& keep, double table_scale) {
+  uint64_t n = 12;
   for (size_t b = 0; b < g.blocks.size(); ++b)
-    for (uint32_t p = 0; p < keep[b]; ++p) {
-      const uint64_t size = g.blocks[b].passes[p].size();
-      n += size + VarintSize(b) + VarintSize(size);
-      ++passes;
-    }
-  return n + VarintSize(passes);
+    for (uint32_t p = 0; p < keep[b]; ++p) n += g.blocks[b].passes[p].size();
+  const uint64_t table = GopHeaderBound(g.first_frame, g.frame_count, TopPlanes(g), KeptPasses(g, keep));
+  return n + uint64_t(std::ceil(double(table) * table_scale));
 }
 
 double RemainingDistortion(const GopCode& g, const std::vector<uint32_t>& keep) {
@@ -373,6 +414,7 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(const Animation& i
     while ((2u << tl) <= s.gop) ++tl;
   head.temporal_levels = uint8_t(std::min<uint32_t>(tl, 10));
   head.spatial_levels = uint8_t(levels);
+  head.level_split = uint8_t(s.level_split < 0 ? levels : std::min<uint32_t>(uint32_t(s.level_split), levels));
   head.gop_size = uint16_t(s.gop);
   head.frame_count = uint32_t(frames);
   head.input_vertex_count = input.vertex_count;
@@ -468,6 +510,7 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(const Animation& i
     GopCode& g = gops[gi];
     g.first_frame = uint32_t(gi * s.gop);
     g.frame_count = uint32_t(std::min<size_t>(s.gop, frames - g.first_frame));
+    g.groups = head.level_groups();
     std::vector<float> rows(positions.begin() + ptrdiff_t(size_t(g.first_frame) * width),
                             positions.begin() + ptrdiff_t(size_t(g.first_frame + g.frame_count) * width));
     ForwardTemporal(rows.data(), g.frame_count, width, head.temporal_filter, head.temporal_levels);
@@ -482,10 +525,13 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(const Animation& i
       for (int c = 0; c < 3; ++c) {
         for (uint32_t v = 0; v < nv; ++v)
           block[v] = row[size_t(v) * 3 + size_t(c)] * head.weights[head.WeightIndex(high, bands.depth[band], vertex_levels[v])] / head.step;
-        g.blocks.push_back(EncodeZerotreeBlock(h, vertex_levels, block.data(), head.reconstruction_offset));
-        g.hulls.push_back(MakeHull(g.blocks.back()));
+        for (uint32_t lg = 0; lg < head.level_groups(); ++lg) {
+          g.blocks.push_back(EncodeZerotreeBlock(h, vertex_levels, head.GroupBand(lg), block.data(), head.reconstruction_offset));
+          g.hulls.push_back(MakeHull(g.blocks.back()));
+        }
       }
     }
+    ComputeLayers(&g);
     const size_t d = ++done;
     if (s.progress && !s.progress(double(d) / gop_count)) cancelled = true;
   });
@@ -501,9 +547,12 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(const Animation& i
     for (const GopCode& g : gops) sel.push_back(KeepAt(g, lambda));
     return sel;
   };
+  // Pass tables are estimated from their bound times table_scale, which is
+  // then measured on an assembled stream; the final stream is checked.
+  double table_scale = 1.0;
   auto bytes_of = [&](const Selection& sel) {
     uint64_t n = fixed;
-    for (size_t i = 0; i < gops.size(); ++i) n += GopBytesAt(gops[i], sel[i]);
+    for (size_t i = 0; i < gops.size(); ++i) n += GopBytesAt(gops[i], sel[i], table_scale);
     return n;
   };
   auto distortion_of = [&](const Selection& sel) {
@@ -516,61 +565,6 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(const Animation& i
   auto coding_rms = [&](double distortion) {
     return 100.0 * std::sqrt(distortion * step2 / (double(nv) * double(frames))) / diagonal;
   };
-  for (const double rate_target : targets) {
-  t0 = std::chrono::steady_clock::now();
-  EncodeReport rep_t = rep;
-  Selection chosen = select_at(0);  // everything
-  if (rate_target > 0) {
-    const uint64_t target = uint64_t(rate_target * vertex_frames / 8.0);
-    const uint64_t minimum = bytes_of(select_at(INFINITY));
-    if (minimum > target && targets.size() > 1) {
-      rep_t.below_minimum = true;
-      chosen = select_at(INFINITY);
-    } else if (minimum > target)
-      return Status(StatusCode::kInvalidArgument,
-                    "encode: --rate " + std::to_string(rate_target) + " is below what the headers, base mesh and map need (" +
-                        std::to_string(double(minimum) * 8 / vertex_frames) + " bpvf)");
-    if (!rep_t.below_minimum && bytes_of(chosen) > target) {
-      double lo = -40, hi = 40;  // log2 lambda: bytes fall as lambda grows
-      for (int it = 0; it < 60; ++it) {
-        const double mid = (lo + hi) / 2;
-        if (bytes_of(select_at(std::exp2(mid))) > target) lo = mid; else hi = mid;
-      }
-      chosen = select_at(std::exp2(hi));
-      // Fill what the last hull step left: single passes by falling slope, while they fit.
-      struct Candidate {
-        double slope;
-        size_t gop, block;
-      };
-      for (int round = 0; round < 4; ++round) {
-        std::vector<Candidate> next;
-        for (size_t gi = 0; gi < gops.size(); ++gi)
-          for (size_t b = 0; b < gops[gi].blocks.size(); ++b) {
-            const uint32_t p = chosen[gi][b];
-            if (p >= gops[gi].blocks[b].passes.size()) continue;
-            next.push_back({gops[gi].blocks[b].distortion_drop[p] / (double(gops[gi].blocks[b].passes[p].size()) + 2), gi, b});
-          }
-        std::sort(next.begin(), next.end(), [](const Candidate& a, const Candidate& b) {
-          if (a.slope != b.slope) return a.slope > b.slope;
-          return a.gop != b.gop ? a.gop < b.gop : a.block < b.block;
-        });
-        uint64_t total = bytes_of(chosen);
-        bool added = false;
-        for (const Candidate& c : next) {
-          const uint64_t before = GopBytesAt(gops[c.gop], chosen[c.gop]);
-          ++chosen[c.gop][c.block];
-          const uint64_t after = GopBytesAt(gops[c.gop], chosen[c.gop]);
-          if (total - before + after <= target) {
-            total = total - before + after;
-            added = true;
-          } else {
-            --chosen[c.gop][c.block];
-          }
-        }
-        if (!added) break;
-      }
-    }
-  }
   auto assemble = [&](const Selection& sel) {
     std::vector<ByteWriter> chunks(gops.size());
     std::vector<uint64_t> sizes;
@@ -587,6 +581,116 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(const Animation& i
     WriteChunk(kChunkEnd, {}, &file);
     return std::move(file.bytes());
   };
+  // Passes by falling slope, each with what it would add to the stream.
+  struct Candidate {
+    double slope;
+    size_t gop, block;
+  };
+  auto next_passes = [&](const Selection& sel) {
+    std::vector<Candidate> next;
+    for (size_t gi = 0; gi < gops.size(); ++gi)
+      for (size_t b = 0; b < gops[gi].blocks.size(); ++b) {
+        const uint32_t p = sel[gi][b];
+        if (p >= gops[gi].blocks[b].passes.size()) continue;
+        next.push_back({gops[gi].blocks[b].distortion_drop[p] / (double(gops[gi].blocks[b].passes[p].size()) + 1.5), gi, b});
+      }
+    std::sort(next.begin(), next.end(), [](const Candidate& x, const Candidate& y) {
+      if (x.slope != y.slope) return x.slope > y.slope;
+      return x.gop != y.gop ? x.gop < y.gop : x.block < y.block;
+    });
+    return next;
+  };
+  auto pass_cost = [&](size_t gi, size_t b, uint32_t p) {
+    const uint64_t size = gops[gi].blocks[b].passes[p].size();
+    return double(size) + table_scale * double(ExpGolombBits(size) + 4) / 8.0;
+  };
+  // Drops the last kept pass of the lowest-slope blocks until `excess` bytes are saved.
+  auto trim = [&](Selection* sel, double excess) {
+    std::vector<Candidate> last;
+    for (size_t gi = 0; gi < gops.size(); ++gi)
+      for (size_t b = 0; b < gops[gi].blocks.size(); ++b) {
+        const uint32_t p = (*sel)[gi][b];
+        if (p == 0) continue;
+        last.push_back({gops[gi].blocks[b].distortion_drop[p - 1] / (double(gops[gi].blocks[b].passes[p - 1].size()) + 1.5), gi, b});
+      }
+    std::sort(last.begin(), last.end(), [](const Candidate& x, const Candidate& y) {
+      if (x.slope != y.slope) return x.slope < y.slope;
+      return x.gop != y.gop ? x.gop < y.gop : x.block < y.block;
+    });
+    double saved = 0;
+    for (const Candidate& c : last) {
+      if (saved >= excess) break;
+      saved += pass_cost(c.gop, c.block, --(*sel)[c.gop][c.block]);
+    }
+    for (size_t gi = 0; gi < gops.size(); ++gi) Constrain(gops[gi], &(*sel)[gi]);
+  };
+  // The selection of at most `target` bytes (estimated): slope bisection, then
+  // single passes by falling slope while they fit.
+  auto allocate = [&](uint64_t target) {
+    Selection sel = select_at(0);
+    if (bytes_of(sel) <= target) return sel;
+    double lo = -40, hi = 40;  // log2 lambda: bytes fall as lambda grows
+    for (int it = 0; it < 60; ++it) {
+      const double mid = (lo + hi) / 2;
+      if (bytes_of(select_at(std::exp2(mid))) > target) lo = mid; else hi = mid;
+    }
+    sel = select_at(std::exp2(hi));
+    for (int round = 0; round < 4; ++round) {
+      double total = double(bytes_of(sel));
+      bool added = false;
+      for (const Candidate& c : next_passes(sel)) {
+        if (sel[c.gop][c.block] >= AllowedPasses(gops[c.gop], sel[c.gop], c.block)) continue;
+        const double cost = pass_cost(c.gop, c.block, sel[c.gop][c.block]);
+        if (total + cost > double(target)) continue;
+        total += cost;
+        ++sel[c.gop][c.block];
+        added = true;
+      }
+      const uint64_t exact = bytes_of(sel);
+      if (exact > target) trim(&sel, double(exact - target));
+      if (!added) break;
+    }
+    for (int guard = 0; guard < 16; ++guard) {
+      const uint64_t exact = bytes_of(sel);
+      if (exact <= target) break;
+      trim(&sel, double(exact - target));
+    }
+    return sel;
+  };
+  for (const double rate_target : targets) {
+  t0 = std::chrono::steady_clock::now();
+  EncodeReport rep_t = rep;
+  Selection chosen = select_at(0);  // everything
+  std::vector<uint8_t> assembled;
+  if (rate_target > 0) {
+    const uint64_t target = uint64_t(rate_target * vertex_frames / 8.0);
+    table_scale = 1.0;
+    const uint64_t minimum = bytes_of(select_at(INFINITY));
+    if (minimum > target && targets.size() > 1) {
+      rep_t.below_minimum = true;
+      chosen = select_at(INFINITY);
+    } else if (minimum > target) {
+      return Status(StatusCode::kInvalidArgument,
+                    "encode: --rate " + std::to_string(rate_target) + " is below what the headers, base mesh and map need (" +
+                        std::to_string(double(minimum) * 8 / vertex_frames) + " bpvf)");
+    }
+    if (!rep_t.below_minimum) {
+      chosen = allocate(target);
+      // Measure the tables' real size against their bound, allocate again.
+      assembled = assemble(chosen);
+      const double bound = double(bytes_of(chosen));
+      uint64_t segments = fixed;
+      for (size_t i = 0; i < gops.size(); ++i) segments += GopBytesAt(gops[i], chosen[i], 0.0);
+      if (bound > double(segments) && double(assembled.size()) > double(segments))
+        table_scale = std::min(1.0, (double(assembled.size()) - double(segments)) / (bound - double(segments)) * 1.02);
+      chosen = allocate(target);
+      assembled = assemble(chosen);
+      for (int guard = 0; guard < 16 && assembled.size() > target; ++guard) {
+        trim(&chosen, double(assembled.size() - target));
+        assembled = assemble(chosen);
+      }
+    }
+  }
   std::vector<uint8_t> out;
   if (s.max_error > 0) {
     // Bisection on the measured RMS surface distance (about 24 sampled frames).
@@ -637,7 +741,7 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(const Animation& i
     }
     out = std::move(best);
   } else {
-    out = assemble(chosen);
+    out = assembled.empty() ? assemble(chosen) : std::move(assembled);
   }
   rep_t.seconds_allocation = SecondsSince(t0);
   rep_t.estimated_coding_rms = coding_rms(distortion_of(chosen));

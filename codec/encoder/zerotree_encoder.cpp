@@ -4,14 +4,15 @@
 
 namespace meshwave {
 
-CodedBlock EncodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& levels, const float* c,
-                               float offset, int min_plane) {
+CodedBlock EncodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& levels, LevelBand band,
+                               const float* c, float offset, int min_plane) {
   CodedBlock out;
   const uint32_t n = h.vertex_count();
   std::vector<uint32_t> mag(n);
   std::vector<uint8_t> negative(n);
   uint32_t max_mag = 0;
   for (uint32_t v = 0; v < n; ++v) {
+    if (!band.Contains(levels[v])) continue;  // stays 0
     const double a = std::fabs(double(c[v]));
     out.initial_distortion += a * a;
     mag[v] = a >= double(1u << kMaxPlanes) ? (1u << kMaxPlanes) - 1 : uint32_t(a);
@@ -19,20 +20,33 @@ CodedBlock EncodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& l
     max_mag = std::max(max_mag, mag[v]);
   }
   if (max_mag == 0) return out;
+  // The levels-(lo - 1) coefficients, coded in the block below this one: the
+  // plane each turns significant at (-1: never) gives their children's contexts.
+  std::vector<int8_t> outer_plane;
+  if (band.lo >= 1) {
+    outer_plane.assign(n, -1);
+    for (uint32_t v = 0; v < n; ++v) {
+      if (levels[v] + 1u != band.lo) continue;
+      const double a = std::fabs(double(c[v]));
+      uint32_t q = a >= double(1u << kMaxPlanes) ? (1u << kMaxPlanes) - 1 : uint32_t(a);
+      while (q) q >>= 1, ++outer_plane[v];
+    }
+  }
   int top = 0;
   while ((max_mag >> (top + 1)) != 0) ++top;
   out.top_plane = top;
-  // Largest magnitude among each vertex's strict descendants (children come after parents).
+  // Largest magnitude among each vertex's strict descendants in the band
+  // (children come after parents; outside the band mag is 0).
   std::vector<uint32_t> below(n, 0);
   for (uint32_t v = n; v-- > 0;) {
     const uint32_t p = h.tree_parent[v];
-    if (p != UINT32_MAX) below[p] = std::max(below[p], std::max(mag[v], below[v]));
+    if (p != UINT32_MAX && levels[v] <= band.hi) below[p] = std::max(below[p], std::max(mag[v], below[v]));
   }
   ZerotreeModels m;
   RangeEncoder rc;
   std::vector<uint8_t> significant(n, 0), refined(n, 0);
   std::vector<uint32_t> lip, lis, lsp;
-  InitialZerotreeLists(h, &lip, &lis);
+  InitialZerotreeLists(h, levels, band, &lip, &lis);
   auto error2 = [&](uint32_t v, double recon) {
     const double e = std::fabs(double(c[v])) - recon;
     return e * e;
@@ -42,9 +56,14 @@ CodedBlock EncodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& l
     const double step = double(bit);
     double drop = 0;
     const size_t old_lsp = lsp.size();
+    // Significance of any tree node at this plane, as the decoder knows it.
+    auto state = [&](uint32_t v) -> int {
+      if (levels[v] >= band.lo) return significant[v];
+      return levels[v] + 1u == band.lo && outer_plane[v] >= plane;
+    };
     auto parent_state = [&](uint32_t v) {
       const uint32_t p = h.tree_parent[v];
-      return p == UINT32_MAX ? 2 : significant[p];
+      return p == UINT32_MAX ? 2 : state(p);
     };
     auto become_significant = [&](uint32_t v, int cl) {
       significant[v] = 1;
@@ -70,7 +89,7 @@ CodedBlock EncodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& l
       const uint32_t v = lis[i];
       const int cl = ContextLevel(levels[v]);
       const int open = below[v] >= bit;
-      rc.Encode(m.descendants[cl][significant[v]], open);
+      rc.Encode(m.descendants[cl][state(v)], open);
       if (!open) {
         lis[keep++] = v;
         continue;
@@ -78,14 +97,16 @@ CodedBlock EncodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& l
       int found = 0;
       for (uint32_t k = h.child_begin[v]; k < h.child_begin[v + 1]; ++k) {
         const uint32_t child = h.child_list[k];
-        const int ccl = ContextLevel(levels[child]);
-        const int s = (mag[child] & ~(bit - 1)) != 0;
-        rc.Encode(m.child_significance[ccl][significant[v]][found < 2 ? found : 2], s);
-        if (s)
-          become_significant(child, ccl), ++found;
-        else
-          lip.push_back(child);
-        if (h.child_begin[child + 1] > h.child_begin[child]) lis.push_back(child);
+        if (levels[child] >= band.lo) {
+          const int ccl = ContextLevel(levels[child]);
+          const int s = (mag[child] & ~(bit - 1)) != 0;
+          rc.Encode(m.child_significance[ccl][state(v)][found < 2 ? found : 2], s);
+          if (s)
+            become_significant(child, ccl), ++found;
+          else
+            lip.push_back(child);
+        }
+        if (HasBandDescendants(h, levels, band, child)) lis.push_back(child);
       }
     }
     lis.resize(keep);

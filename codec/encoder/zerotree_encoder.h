@@ -17,9 +17,9 @@ struct CodedBlock {
   double initial_distortion = 0;  // sum of squared coefficients (no pass decoded)
 };
 
-// coefficients: vertex_count values in units of the quantizer step (signed).
-// Codes planes top .. min_plane (min_plane >= 0).
-CodedBlock EncodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& levels, const float* coefficients,
-                               float reconstruction_offset, int min_plane = 0);
+// coefficients: vertex_count values in units of the quantizer step (signed);
+// those of the levels in `band` are coded, planes top .. min_plane (>= 0).
+CodedBlock EncodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& levels, LevelBand band,
+                               const float* coefficients, float reconstruction_offset, int min_plane = 0);
 
 }  // namespace meshwave

@@ -35,6 +35,10 @@ struct EncoderSettings {
   SpatialWavelet spatial_filter = SpatialWavelet::kLinear;
   bool spatial_high_bands = true;  // spatial transform of the temporal high bands too (global frame)
   bool local_frames = true;  // low-band details in (normal, tangent, bitangent)
+  // Levels 0..level_split share one zerotree block per band and component;
+  // each finer level gets its own, so a decoder of a coarser level of detail
+  // reads fewer bytes. -1: one block spans every level.
+  int level_split = 0;
   bool original_connectivity = true;  // store the ORIG chunk (input triangles and the map onto the surface)
   uint32_t precision_bits = 16;  // finest quantizer step = diagonal * 2^-precision_bits
   uint32_t location_bits = 5;    // map precision inside a finest face (ORIG chunk)
