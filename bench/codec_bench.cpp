@@ -82,7 +82,7 @@ void BM_ZerotreeDecode(benchmark::State& state) {
   std::vector<uint32_t> vertices;
   std::vector<float> values;
   for (auto _ : state) {
-    (void)DecodeZerotreeBlock(s.h, levels, LevelBand{}, block.top_plane, spans, 0.5f, nullptr, &ws, &vertices, &values, nullptr);
+    (void)DecodeZerotreeBlock(s.h, levels, LevelBand{}, block.top_plane, spans, 0.5f, &ws, &vertices, &values);
     benchmark::DoNotOptimize(values.data());
   }
   state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(c.size()));

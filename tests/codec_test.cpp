@@ -229,19 +229,13 @@ TEST_P(ZerotreeBands, EveryPrefixOfPassesDecodesToTheTruncatedValues) {
     c[v] = (rng() & 1 ? 1.f : -1.f) * mag(rng) * 3000.f / float(1 << (2 * levels[v])) * ((rng() % 4) ? 1.f : 0.f);
   const CodedBlock block = EncodeZerotreeBlock(s.h, levels, band, c.data(), 0.5f);
   ASSERT_GE(block.top_plane, 4);
-  // The planes at which the level under the band turns significant, as a
-  // fully decoded block of that level gives them.
-  std::vector<int8_t> outer(c.size(), -1);
-  for (uint32_t v = 0; v < c.size(); ++v)
-    if (levels[v] + 1u == band.lo)
-      for (uint32_t m = uint32_t(std::fabs(c[v])); m; m >>= 1) ++outer[v];
   ASSERT_EQ(block.passes.size(), size_t(block.top_plane) + 1);
   double distortion = block.initial_distortion;
   std::vector<float> out(c.size());
   for (size_t k = 0; k <= block.passes.size(); ++k) {
     std::vector<PassSpan> spans;
     for (size_t i = 0; i < k; ++i) spans.push_back({block.passes[i].data(), block.passes[i].size()});
-    ASSERT_TRUE(DecodeZerotreeBlock(s.h, levels, band, block.top_plane, spans, 0.5f, outer.data(), out.data()).ok());
+    ASSERT_TRUE(DecodeZerotreeBlock(s.h, levels, band, block.top_plane, spans, 0.5f, out.data()).ok());
     const int low = block.top_plane - int(k) + 1;  // lowest decoded plane
     double d = 0;
     for (uint32_t v = 0; v < c.size(); ++v) {

@@ -255,26 +255,6 @@ Status ReadGopHeader(ByteReader* r, uint32_t max_frames, uint32_t level_groups, 
     }
   }
   r->Skip(size_t(table_size));
-  // A block of a finer level group reads its contexts from the block below
-  // (same row and component): it may not go deeper than that block's planes,
-  // and each of its passes follows the block below's pass of the same plane.
-  for (size_t b = 0; b < blocks; ++b) {
-    if (b % level_groups == 0 || g->block_passes[b].empty()) continue;
-    const int top = g->top_plane[b], below_top = g->top_plane[b - 1];
-    const std::vector<GopPassEntry>& mine = g->block_passes[b];
-    const std::vector<GopPassEntry>& below = g->block_passes[b - 1];
-    const int lowest = top - int(mine.size()) + 1, below_lowest = below_top - int(below.size()) + 1;
-    if (lowest < below_lowest)
-      return r->Error("GOP_.pass_count", "block " + std::to_string(b) + " decodes plane " + std::to_string(lowest) +
-                                             ", below the planes of the block under it");
-    for (size_t i = 0; i < mine.size(); ++i) {
-      const int plane = top - int(i);
-      if (plane > below_top) continue;
-      if (mine[i].layer < below[size_t(below_top - plane)].layer)
-        return r->Error("GOP_.pass.layer", "block " + std::to_string(b) + ": plane " + std::to_string(plane) +
-                                               " comes before the same plane of the block under it");
-    }
-  }
   g->passes = GopStreamOrder(g->block_passes);
   return Status::Ok();
 }

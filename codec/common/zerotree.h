@@ -15,9 +15,8 @@
 // that a decoder of a coarser level of detail can skip the finer blocks. The
 // tree is then cut below level hi, and the tree nodes of levels under lo are
 // virtual: they carry no significance bit, only the descendant test of their
-// set, which opens straight into their children. Where a context asks whether
-// a level-(lo - 1) node is significant, the answer comes from the block that
-// codes that level (at the same plane), so that the split costs no context.
+// set, which opens straight into their children. Blocks are independent: a
+// virtual node counts as insignificant in every context.
 //
 // Contexts: the level of the coefficient and whether its tree parent is
 // significant (significance), whether the coefficient itself is significant
@@ -106,21 +105,14 @@ struct ZerotreeWorkspace {
 // plane is top_plane. The nonzero coefficients, in units of the quantizer step,
 // are returned as (vertex, value) in significant and values: each is the point
 // at `reconstruction_offset` in [0, 1) of the interval its known bits leave.
-// With out_planes, also the plane at which each turned significant.
-// When band.lo >= 1, outer_plane gives, for each vertex of level lo - 1, the
-// plane at which its coefficient turned significant in the block below (-1:
-// not within its decoded planes); the caller guarantees that block was decoded
-// at least down to this block's lowest plane (the stream's pass order does).
 // Segments are read as if followed by zeros, so any bytes decode to some
 // coefficients; integrity is the container's CRC's job.
 Status DecodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& levels, LevelBand band, int top_plane,
-                           const std::vector<PassSpan>& passes, float reconstruction_offset, const int8_t* outer_plane,
-                           ZerotreeWorkspace* ws, std::vector<uint32_t>* significant, std::vector<float>* values,
-                           std::vector<int8_t>* out_planes);
+                           const std::vector<PassSpan>& passes, float reconstruction_offset, ZerotreeWorkspace* ws,
+                           std::vector<uint32_t>* significant, std::vector<float>* values);
 
 // Dense form: every coefficient (vertex_count values, zeros included) to out.
 Status DecodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& levels, LevelBand band, int top_plane,
-                           const std::vector<PassSpan>& passes, float reconstruction_offset, const int8_t* outer_plane,
-                           float* out);
+                           const std::vector<PassSpan>& passes, float reconstruction_offset, float* out);
 
 }  // namespace meshwave

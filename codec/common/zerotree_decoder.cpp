@@ -15,15 +15,12 @@ std::vector<uint8_t> VertexLevels(const Hierarchy& h) {
 }
 
 Status DecodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& levels, LevelBand band, int top_plane,
-                           const std::vector<PassSpan>& passes, float offset, const int8_t* outer_plane,
-                           ZerotreeWorkspace* ws, std::vector<uint32_t>* out_vertices, std::vector<float>* out_values,
-                           std::vector<int8_t>* out_planes) {
+                           const std::vector<PassSpan>& passes, float offset, ZerotreeWorkspace* ws,
+                           std::vector<uint32_t>* out_vertices, std::vector<float>* out_values) {
   const uint32_t n = h.vertex_count();
   out_vertices->clear();
   out_values->clear();
-  if (out_planes) out_planes->clear();
   if (passes.empty() || top_plane < 0) return Status::Ok();
-  if (band.lo >= 1 && !outer_plane) return Status(StatusCode::kInvalidArgument, "zerotree block: the coarser level's planes are missing");
   if (top_plane > kMaxPlanes || passes.size() > size_t(top_plane) + 1)
     return Status(StatusCode::kParseError, "zerotree block: more passes than planes");
   ZerotreeModels m;
@@ -47,17 +44,12 @@ Status DecodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& level
     RangeDecoder rc(span.data, span.size);
     const uint32_t bit = 1u << plane;
     const size_t old_lsp = lsp.size();
-    auto state = [&](uint32_t v) -> int {
-      if (levels[v] >= band.lo) return significant[v];
-      return levels[v] + 1u == band.lo && outer_plane[v] >= plane;
-    };
     auto parent_state = [&](uint32_t v) {
       const uint32_t p = h.tree_parent[v];
-      return p == UINT32_MAX ? 2 : state(p);
+      return p == UINT32_MAX ? 2 : significant[p];
     };
     auto become_significant = [&](uint32_t v, int cl) {
       significant[v] = 1;
-      if (out_planes) out_planes->push_back(int8_t(plane));
       mag[v] = bit;
       negative[v] = uint8_t(rc.Decode(m.sign[cl]));
       lsp.push_back(v);
@@ -76,7 +68,7 @@ Status DecodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& level
     for (size_t i = 0; i < lis.size(); ++i) {
       const uint32_t v = lis[i];
       const int cl = ContextLevel(levels[v]);
-      if (!rc.Decode(m.descendants[cl][state(v)])) {
+      if (!rc.Decode(m.descendants[cl][significant[v]])) {
         lis[keep++] = v;
         continue;
       }
@@ -85,7 +77,7 @@ Status DecodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& level
         const uint32_t child = h.child_list[c];
         if (levels[child] >= band.lo) {
           const int ccl = ContextLevel(levels[child]);
-          if (rc.Decode(m.child_significance[ccl][state(v)][found < 2 ? found : 2]))
+          if (rc.Decode(m.child_significance[ccl][significant[v]][found < 2 ? found : 2]))
             become_significant(child, ccl), ++found;
           else
             lip.push_back(child);
@@ -115,12 +107,11 @@ Status DecodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& level
 }
 
 Status DecodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& levels, LevelBand band, int top_plane,
-                           const std::vector<PassSpan>& passes, float offset, const int8_t* outer_plane, float* out) {
+                           const std::vector<PassSpan>& passes, float offset, float* out) {
   ZerotreeWorkspace ws;
   std::vector<uint32_t> vertices;
   std::vector<float> values;
-  MESHWAVE_RETURN_IF_ERROR(
-      DecodeZerotreeBlock(h, levels, band, top_plane, passes, offset, outer_plane, &ws, &vertices, &values, nullptr));
+  MESHWAVE_RETURN_IF_ERROR(DecodeZerotreeBlock(h, levels, band, top_plane, passes, offset, &ws, &vertices, &values));
   std::fill(out, out + h.vertex_count(), 0.f);
   for (size_t i = 0; i < vertices.size(); ++i) out[vertices[i]] = values[i];
   return Status::Ok();

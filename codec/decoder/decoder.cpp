@@ -502,9 +502,6 @@ Result<Animation> Decoder::DecodeImpl(const uint8_t* data, size_t size, const Fr
     thread_local ZerotreeWorkspace ws;
     thread_local std::vector<uint32_t> sig;
     thread_local std::vector<float> val;
-    thread_local std::vector<int8_t> planes, plane_of;  // plane_of: per vertex, for the next level group
-    thread_local std::vector<uint32_t> touched;
-    if (plane_of.size() != nv) plane_of.assign(nv, -1);
     for (uint32_t row = 0; row < n; ++row) {
       const uint32_t band = bands.band_of_row[row];
       const bool high = band > 0;
@@ -518,21 +515,14 @@ Result<Animation> Decoder::DecodeImpl(const uint8_t* data, size_t size, const Fr
           if (level_band.lo > lod) break;
           const uint32_t b = (row * 3 + uint32_t(comp)) * groups + g;
           Status st = DecodeZerotreeBlock(h, levels, level_band, j.header.top_plane[b], spans[b], head.reconstruction_offset,
-                                          plane_of.data(), &ws, &sig, &val, g + 1 < groups ? &planes : nullptr);
+                                          &ws, &sig, &val);
           if (!st.ok()) {
             std::lock_guard<std::mutex> lock(error_mutex);
             if (first_error.ok()) first_error = st;
             return;
           }
           for (size_t i = 0; i < sig.size(); ++i) dst[size_t(sig[i]) * 3 + size_t(comp)] = val[i] * scale[levels[sig[i]]];
-          for (uint32_t v : touched) plane_of[v] = -1;
-          touched.clear();
-          if (g + 1 < groups)
-            for (size_t i = 0; i < sig.size(); ++i)
-              if (levels[sig[i]] == level_band.hi) plane_of[sig[i]] = planes[i], touched.push_back(sig[i]);
         }
-        for (uint32_t v : touched) plane_of[v] = -1;
-        touched.clear();
       }
       if (spatial && !high) InverseSpatial(low_t, dst, lod);
       if (spatial && high && head.spatial_high_bands) InverseSpatial(high_t, dst, lod);

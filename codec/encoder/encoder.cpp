@@ -70,21 +70,7 @@ struct GopCode {
   std::vector<CodedBlock> blocks;  // per row, component and level group
   std::vector<BlockHull> hulls;
   std::vector<std::vector<uint32_t>> layers;  // per block and pass: quantized slope (0 = steepest)
-  uint32_t groups = 1;                        // level groups: blocks per row and component
 };
-
-// Most passes block b may keep: a block of a finer level group takes contexts
-// from the block under it, so it may not go below that block's lowest plane.
-uint32_t AllowedPasses(const GopCode& g, const std::vector<uint32_t>& keep, size_t b) {
-  const int passes = int(g.blocks[b].passes.size());
-  if (b % g.groups == 0) return uint32_t(passes);
-  const int below_lowest = g.blocks[b - 1].top_plane - int(keep[b - 1]) + 1;
-  return uint32_t(std::clamp(g.blocks[b].top_plane - below_lowest + 1, 0, passes));
-}
-
-void Constrain(const GopCode& g, std::vector<uint32_t>* keep) {
-  for (size_t b = 0; b < keep->size(); ++b) (*keep)[b] = std::min((*keep)[b], AllowedPasses(g, *keep, b));
-}
 
 // Layers: 8 per halving of the slope below the GOP's steepest. Passes of one
 // hull segment share its slope; passes past the last hull point (they remove
@@ -108,15 +94,6 @@ void ComputeLayers(GopCode* g) {
     layers.assign(g->blocks[b].passes.size(), kMaxLayer);
     for (size_t k = 1; k < h.passes.size(); ++k)
       for (uint32_t p = h.passes[k - 1]; p < h.passes[k]; ++p) layers[p] = layer_of(h.slopes[k]);
-    // A pass follows the same plane of the block under it.
-    if (b % g->groups != 0) {
-      const int below_top = g->blocks[b - 1].top_plane;
-      for (size_t i = 0; i < layers.size(); ++i) {
-        const int plane = g->blocks[b].top_plane - int(i);
-        if (plane <= below_top && size_t(below_top - plane) < g->layers[b - 1].size())
-          layers[i] = std::max(layers[i], g->layers[b - 1][size_t(below_top - plane)]);
-      }
-    }
     for (size_t p = 1; p < layers.size(); ++p) layers[p] = std::max(layers[p], layers[p - 1]);
   }
 }
@@ -155,7 +132,6 @@ std::vector<uint32_t> KeepAt(const GopCode& g, double lambda) {
     const BlockHull& h = g.hulls[b];
     for (size_t k = 1; k < h.passes.size() && h.slopes[k] >= lambda; ++k) keep[b] = h.passes[k];
   }
-  Constrain(g, &keep);
   return keep;
 }
 
@@ -510,7 +486,6 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(const Animation& i
     GopCode& g = gops[gi];
     g.first_frame = uint32_t(gi * s.gop);
     g.frame_count = uint32_t(std::min<size_t>(s.gop, frames - g.first_frame));
-    g.groups = head.level_groups();
     std::vector<float> rows(positions.begin() + ptrdiff_t(size_t(g.first_frame) * width),
                             positions.begin() + ptrdiff_t(size_t(g.first_frame + g.frame_count) * width));
     ForwardTemporal(rows.data(), g.frame_count, width, head.temporal_filter, head.temporal_levels);
@@ -622,7 +597,6 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(const Animation& i
       if (saved >= excess) break;
       saved += pass_cost(c.gop, c.block, --(*sel)[c.gop][c.block]);
     }
-    for (size_t gi = 0; gi < gops.size(); ++gi) Constrain(gops[gi], &(*sel)[gi]);
   };
   // The selection of at most `target` bytes (estimated): slope bisection, then
   // single passes by falling slope while they fit.
@@ -639,7 +613,6 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(const Animation& i
       double total = double(bytes_of(sel));
       bool added = false;
       for (const Candidate& c : next_passes(sel)) {
-        if (sel[c.gop][c.block] >= AllowedPasses(gops[c.gop], sel[c.gop], c.block)) continue;
         const double cost = pass_cost(c.gop, c.block, sel[c.gop][c.block]);
         if (total + cost > double(target)) continue;
         total += cost;

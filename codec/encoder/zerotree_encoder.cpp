@@ -20,18 +20,6 @@ CodedBlock EncodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& l
     max_mag = std::max(max_mag, mag[v]);
   }
   if (max_mag == 0) return out;
-  // The levels-(lo - 1) coefficients, coded in the block below this one: the
-  // plane each turns significant at (-1: never) gives their children's contexts.
-  std::vector<int8_t> outer_plane;
-  if (band.lo >= 1) {
-    outer_plane.assign(n, -1);
-    for (uint32_t v = 0; v < n; ++v) {
-      if (levels[v] + 1u != band.lo) continue;
-      const double a = std::fabs(double(c[v]));
-      uint32_t q = a >= double(1u << kMaxPlanes) ? (1u << kMaxPlanes) - 1 : uint32_t(a);
-      while (q) q >>= 1, ++outer_plane[v];
-    }
-  }
   int top = 0;
   while ((max_mag >> (top + 1)) != 0) ++top;
   out.top_plane = top;
@@ -56,14 +44,9 @@ CodedBlock EncodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& l
     const double step = double(bit);
     double drop = 0;
     const size_t old_lsp = lsp.size();
-    // Significance of any tree node at this plane, as the decoder knows it.
-    auto state = [&](uint32_t v) -> int {
-      if (levels[v] >= band.lo) return significant[v];
-      return levels[v] + 1u == band.lo && outer_plane[v] >= plane;
-    };
     auto parent_state = [&](uint32_t v) {
       const uint32_t p = h.tree_parent[v];
-      return p == UINT32_MAX ? 2 : state(p);
+      return p == UINT32_MAX ? 2 : significant[p];
     };
     auto become_significant = [&](uint32_t v, int cl) {
       significant[v] = 1;
@@ -89,7 +72,7 @@ CodedBlock EncodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& l
       const uint32_t v = lis[i];
       const int cl = ContextLevel(levels[v]);
       const int open = below[v] >= bit;
-      rc.Encode(m.descendants[cl][state(v)], open);
+      rc.Encode(m.descendants[cl][significant[v]], open);
       if (!open) {
         lis[keep++] = v;
         continue;
@@ -100,7 +83,7 @@ CodedBlock EncodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& l
         if (levels[child] >= band.lo) {
           const int ccl = ContextLevel(levels[child]);
           const int s = (mag[child] & ~(bit - 1)) != 0;
-          rc.Encode(m.child_significance[ccl][state(v)][found < 2 ? found : 2], s);
+          rc.Encode(m.child_significance[ccl][significant[v]][found < 2 ? found : 2], s);
           if (s)
             become_significant(child, ccl), ++found;
           else
