@@ -10,22 +10,32 @@ data="${MESHWAVE_DATA_DIR:-../shared/data}"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 field() { /usr/bin/python3 -c 'import json,sys; print(json.loads(sys.argv[1])[sys.argv[2]])' "$1" "$2"; }
-"$mw" encode "$data/samba.pc2" -o "$work/samba.mwv" --rate 2 --mode iii > /dev/null
-size=$(stat -c %s "$work/samba.mwv")
-echo "samba at 2 bpvf, mode iii 3D (GOP 64): $size bytes"
-echo
-echo "| decode | frames | vertices | bytes read | share |"
-echo "|---|---|---|---|---|"
-row() {
-  j=$("$mw" decode "$work/samba.mwv" "$@" --json)
-  r=$(field "$j" bytes_read)
-  echo "| ${*:-full} | $(field "$j" frames) | $(field "$j" vertices) | $r | $(/usr/bin/python3 -c "print(f'{$r / $size:.1%}')") |"
+# Bytes read by each scalable decode of SEQ encoded at RATE bpvf (default settings: one
+# zerotree block per level, so every LOD reads only its levels).
+table() {
+  seq="$1" rate="$2"
+  "$mw" encode "$data/$seq.pc2" -o "$work/$seq.mwv" --rate "$rate" --mode iii > /dev/null
+  size=$(stat -c %s "$work/$seq.mwv")
+  echo
+  echo "$seq at $rate bpvf, mode iii 3D (GOP 64): $size bytes"
+  echo
+  echo "| decode | frames | vertices | bytes read | share | decode s (2 threads) |"
+  echo "|---|---|---|---|---|---|"
+  row() {
+    j=$("$mw" decode "$work/$seq.mwv" "$@" --json)
+    r=$(field "$j" bytes_read)
+    echo "| ${*:-full} | $(field "$j" frames) | $(field "$j" vertices) | $r | $(/usr/bin/python3 -c "print(f'{$r / $size:.1%}')") | $(/usr/bin/python3 -c "print(f'{$(field "$j" seconds):.3f}')") |"
+  }
+  row
+  for k in 1 2 3; do row --temporal-level "$k"; done
+  levels=$(/usr/bin/python3 -c 'import json,sys; print(json.loads(sys.argv[1])["levels"])' "$("$mw" decode "$work/$seq.mwv" --frames 0:1 --json)")
+  for ((l = 0; l < levels; ++l)); do row --lod "$l"; done
+  row --lod 1 --temporal-level 2
+  row --frames 0:64
+  row --frames 100:110
 }
-row
-for k in 1 2 3; do row --temporal-level "$k"; done
-for l in 0 1 2; do row --lod "$l"; done
-row --frames 0:64
-row --frames 100:110
+table samba 2
+table horse-gallop 8
 # Prefix of one GOP: the first 64 frames as their own sequence.
 /usr/bin/python3 - "$data/samba.pc2" "$work/samba64.pc2" <<'PY'
 import struct, sys

@@ -43,15 +43,48 @@ set_target_properties(meshwave_metrics PROPERTIES EXPORT_NAME metrics POSITION_I
 target_link_libraries(meshwave_metrics PUBLIC meshwave_common
   PRIVATE Eigen3::Eigen Threads::Threads $<BUILD_INTERFACE:meshwave_build_flags>)
 
-# meshwave::decoder: the .mwv decoder; common + Draco + the standard library only.
+# meshwave_decoder: the .mwv decoder as a static library for the tools and tests
+# (common + Draco + the standard library).
 add_library(meshwave_decoder STATIC
   decoder/decoder.cpp
   decoder/draco_connectivity.cpp
   decoder/c_api.cpp)
-add_library(meshwave::decoder ALIAS meshwave_decoder)
-set_target_properties(meshwave_decoder PROPERTIES EXPORT_NAME decoder POSITION_INDEPENDENT_CODE ON)
+set_target_properties(meshwave_decoder PROPERTIES EXPORT_NAME decoder_static POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(meshwave_decoder PUBLIC meshwave_common
   PRIVATE draco::draco Threads::Threads $<BUILD_INTERFACE:meshwave_build_flags>)
+
+# The installed meshwave::decoder: a shared library holding the decoder, the
+# common code and, from Draco's static archive, only the objects the decoder
+# pulls in (Draco's symbols stay inside). A player links it with nothing else
+# than the C and C++ standard libraries.
+find_library(MESHWAVE_DRACO_ARCHIVE NAMES libdraco.a)
+add_library(meshwave_decoder_shared SHARED
+  decoder/decoder.cpp
+  decoder/draco_connectivity.cpp
+  decoder/c_api.cpp)
+set_target_properties(meshwave_decoder_shared PROPERTIES OUTPUT_NAME meshwave_decoder EXPORT_NAME decoder
+  VERSION ${PROJECT_VERSION} SOVERSION 0)
+target_include_directories(meshwave_decoder_shared PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_include_directories(meshwave_decoder_shared PRIVATE $<TARGET_PROPERTY:draco::draco,INTERFACE_INCLUDE_DIRECTORIES>)
+if(MESHWAVE_DRACO_ARCHIVE)
+  target_link_libraries(meshwave_decoder_shared PRIVATE $<BUILD_INTERFACE:meshwave_common> ${MESHWAVE_DRACO_ARCHIVE}
+    Threads::Threads $<BUILD_INTERFACE:meshwave_build_flags>)
+  target_link_options(meshwave_decoder_shared PRIVATE -Wl,--exclude-libs,libdraco.a
+    -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/decoder/exports.map)
+  set_property(TARGET meshwave_decoder_shared APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/decoder/exports.map)
+else()
+  message(STATUS "meshwave: no libdraco.a; the shared decoder links libdraco dynamically")
+  target_link_libraries(meshwave_decoder_shared PRIVATE $<BUILD_INTERFACE:meshwave_common> draco::draco
+    Threads::Threads $<BUILD_INTERFACE:meshwave_build_flags>)
+endif()
+add_library(meshwave::decoder ALIAS meshwave_decoder_shared)
+if(MESHWAVE_DRACO_ARCHIVE)
+  set(MESHWAVE_DECODER_NEEDS_DRACO FALSE PARENT_SCOPE)
+else()
+  set(MESHWAVE_DECODER_NEEDS_DRACO TRUE PARENT_SCOPE)
+endif()
 
 # meshwave::encoder: motion estimation, MAPS remeshing, forward transforms, zerotree coding, rate allocation.
 add_library(meshwave_encoder STATIC
@@ -70,8 +103,8 @@ target_link_libraries(meshwave_encoder PUBLIC meshwave_common meshwave_decoder
   PRIVATE meshwave_io meshwave_metrics draco::draco Eigen3::Eigen OpenMeshCore OpenMeshTools Threads::Threads
   $<BUILD_INTERFACE:meshwave_build_flags>)
 
-install(TARGETS meshwave_common meshwave_io meshwave_metrics meshwave_decoder meshwave_encoder EXPORT meshwaveTargets
-  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS meshwave_common meshwave_io meshwave_metrics meshwave_decoder meshwave_decoder_shared meshwave_encoder
+  EXPORT meshwaveTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/meshwave DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 if(MESHWAVE_BUILD_CLI)

@@ -109,6 +109,8 @@ int RunDecode(DecodeArgs& a) {
   j["bytes"] = bytes.size();
   j["bytes_read"] = info.bytes_read;
   j["gops"] = info.gops_decoded;
+  j["levels"] = info.levels;
+  j["level_vertices"] = info.level_vertices;
   j["seconds"] = info.seconds;
   j["complete"] = info.complete;
   // FNV-1a 64 of the output's float32 positions and uint32 triangle indices

@@ -64,7 +64,7 @@ def repair(b):
 cs = chunks(src)
 cases = []
 b = bytearray(src); b[1] = ord("X"); cases.append(("bad-magic", b, "bad magic"))
-b = bytearray(src); b[8] = 2; cases.append(("bad-version", b, "version"))
+b = bytearray(src); b[8] = 1; cases.append(("bad-version", b, "version"))
 b = bytearray(src); b[10] = 1; cases.append(("reserved-flags", b, "reserved bits"))
 b = bytearray(src); b[cs[2][0] + 20] ^= 1; cases.append(("bad-crc", b, "CRC-32C mismatch"))
 cases.append(("trailing-byte", src + b"\0", "after END_"))
@@ -73,6 +73,34 @@ b = bytearray(src); struct.pack_into("<I", b, cs[1][0] + 8, 0xFFFFFFF0); cases.a
 toc = [c for c in cs if c[1] == b"TOC_"][0]
 b = bytearray(src); b[toc[0] + 9] ^= 1; cases.append(("toc-mismatch", repair(b), "TOC_"))
 cases.append(("head-only", src[:cs[1][0]], "BASE"))
+b = bytearray(src); b[cs[0][0] + 8 + 6] = 9; cases.append(("bad-level-split", repair(b), "HEAD.level_split"))
+# Edits of the first GOP's payload, with its length and TOC_ entry fixed.
+def varint(v):
+    out = bytearray()
+    while True:
+        x = v & 0x7F; v >>= 7
+        out.append(x | (0x80 if v else 0))
+        if not v: return bytes(out)
+def read_varint(b, pos):
+    v, shift = 0, 0
+    while True:
+        v |= (b[pos] & 0x7F) << shift; shift += 7; pos += 1
+        if not b[pos - 1] & 0x80: return v, pos
+gop = [c for c in cs if c[1] == b"GOP_"][0]
+payload = src[gop[0] + 8:gop[0] + 8 + gop[2]]
+def with_gop(new_payload):
+    b = bytearray(src)
+    b[gop[0] + 8:gop[0] + 8 + gop[2]] = new_payload
+    struct.pack_into("<I", b, gop[0] + 4, len(new_payload))
+    old, new = varint(12 + gop[2]), varint(12 + len(new_payload))
+    assert len(old) == len(new) and b[toc[0] + 9:toc[0] + 9 + len(old)] == old  # fewer than 128 GOPs
+    b[toc[0] + 9:toc[0] + 9 + len(old)] = new
+    return repair(b)
+_, p1 = read_varint(payload, 0)
+_, p2 = read_varint(payload, p1)
+_, p3 = read_varint(payload, p2)
+cases.append(("forged-table-size", with_gop(payload[:p2] + varint(len(payload) + 100) + payload[p3:]), "GOP_.table_size"))
+cases.append(("gop-extra-byte", with_gop(payload + b"\0"), "the segments take"))
 with open(f"{here}/invalid.tsv", "w") as f:
     f.write("# name\texpected error text\n")
     for name, data, text in cases:

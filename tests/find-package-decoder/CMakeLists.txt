@@ -1,5 +1,6 @@
-# A decoder-only consumer: find_package(meshwave COMPONENTS decoder) needs Draco
-# only, and the program links meshwave::decoder through the C API.
+# A decoder-only consumer: find_package(meshwave COMPONENTS decoder) needs no
+# other package (run.sh forbids finding Draco), and the program links the shared
+# meshwave::decoder through the C API.
 cmake_minimum_required(VERSION 3.20)
 project(meshwave_decoder_consumer LANGUAGES C CXX)
 find_package(meshwave 0.1 REQUIRED COMPONENTS decoder)
