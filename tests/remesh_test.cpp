@@ -116,6 +116,39 @@ TEST(Remesh, SmoothingKeepsTheStructureValid) {
   ExpectSameTopology(r->mesh, a);
 }
 
+TEST(Remesh, SnappedInputVerticesResampleExactly) {
+  Animation a = MakeWavingTorus(48, 16, 4);
+  RemeshOptions options;
+  options.levels = 2;
+  RemeshReport report;
+  Result<Remeshed> r = RemeshAnimation(a, options, &report);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  ExpectWellFormed(r->mesh, a);
+  ExpectSameTopology(r->mesh, a);
+  const uint32_t movable = a.vertex_count - r->mesh.level_vertices[0];
+  EXPECT_GT(report.snapped_vertices, movable / 2);
+  EXPECT_LE(report.snapped_vertices, movable);
+  // A snapped input vertex sits on a corner of its face, and that corner follows it in every frame.
+  const Animation back = ResampleOnInput(r->mesh, r->animation, a);
+  uint32_t exact = 0;
+  for (uint32_t v = 0; v < a.vertex_count; ++v) {
+    const auto& b = r->mesh.original_bary[v];
+    if (!(b[0] == 1.f || b[1] == 1.f || b[2] == 1.f)) continue;
+    for (size_t f = 0; f < a.frame_count(); ++f)
+      for (int k = 0; k < 3; ++k) ASSERT_NEAR(back.vertex(f, v)[k], a.vertex(f, v)[k], 1e-5f) << "vertex " << v << " frame " << f;
+    ++exact;
+  }
+  EXPECT_GE(exact, report.snapped_vertices);
+  // Without snapping, resampling is not exact.
+  options.snap_input_vertices = false;
+  Result<Remeshed> plain = RemeshAnimation(a, options);
+  ASSERT_TRUE(plain.ok());
+  const Result<double> kg_snap = KarniGotsmanError(a, back);
+  const Result<double> kg_plain = KarniGotsmanError(a, ResampleOnInput(plain->mesh, plain->animation, a));
+  ASSERT_TRUE(kg_snap.ok() && kg_plain.ok());
+  EXPECT_LT(*kg_snap, *kg_plain);
+}
+
 TEST(Remesh, DiscAndTwoComponents) {
   // A grid (one boundary loop) and a sphere, far apart, in one animation.
   Animation grid = MakeGrid(20, 20, 1, 1, 0, 2), sphere = MakeSphere(12, 24, 0.3, 2);
@@ -170,11 +203,12 @@ TEST_P(SharedRemesh, DefaultRemeshIsWellFormedAndWithinBounds) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Data, SharedRemesh,
-                         ::testing::Values(SharedRemeshCase{"horse-gallop.pc2", 0.025, 0.4},
-                                           SharedRemeshCase{"samba.pc2", 0.015, 0.15},
-                                           SharedRemeshCase{"chickenCrossing.pc2", 0.03, 0.5},
-                                           SharedRemeshCase{"pcow.pc2", 0.08, 0.6},
-                                           SharedRemeshCase{"objseq/dolphin-md2", 0.4, 3.5}),
+                         // Issue targets: RMS 0.02 %, KG 0.05 % (chickenCrossing 0.1 %); pcow misses both.
+                         ::testing::Values(SharedRemeshCase{"horse-gallop.pc2", 0.012, 0.05},
+                                           SharedRemeshCase{"samba.pc2", 0.008, 0.02},
+                                           SharedRemeshCase{"chickenCrossing.pc2", 0.025, 0.05},
+                                           SharedRemeshCase{"pcow.pc2", 0.05, 0.16},
+                                           SharedRemeshCase{"objseq/dolphin-md2", 0.3, 1.5}),
                          [](const auto& param_info) { return test::ParamName(param_info.param.path); });
 
 TEST(SharedRemeshTracking, SurfaceTrackingBeatsAffineOnHorse) {

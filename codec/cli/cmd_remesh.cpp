@@ -53,6 +53,7 @@ int RunRemesh(RemeshArgs& args) {
   j["tracking"] = args.tracking;
   j["maps_frame"] = args.maps_frame;
   j["smoothing"] = args.remesh.smoothing_iterations;
+  j["snapped_vertices"] = rep.snapped_vertices;
   j["seconds"] = {{"motion", rep.seconds_motion}, {"maps", rep.seconds_maps},
                   {"subdivision", rep.seconds_subdivision}, {"frames", rep.seconds_frames}, {"total", seconds}};
   if (!args.no_error) {
@@ -115,6 +116,8 @@ void RegisterRemesh(CLI::App& app, int* exit_code) {
   cmd->add_option("--smoothing", args->remesh.smoothing_iterations,
                   "Rounds of tangential relaxation of the semiregular vertices")
       ->capture_default_str();
+  cmd->add_flag("!--no-snap", args->remesh.snap_input_vertices,
+                "Do not move finest-level vertices onto the input vertices next to them");
   cmd->add_option("--threads", args->remesh.threads, "Worker threads (0 = all cores)")->capture_default_str();
   cmd->add_option("--samples-per-triangle", args->samples_per_triangle, "Surface-distance sampling density")->capture_default_str();
   cmd->add_option("--frame-step", args->frame_step, "Surface distance on every k-th frame only")->capture_default_str();

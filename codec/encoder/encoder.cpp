@@ -638,7 +638,7 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(const Animation& i
   if (rate_target > 0) {
     const uint64_t target = uint64_t(rate_target * vertex_frames / 8.0);
     table_scale = 1.0;
-    const uint64_t minimum = bytes_of(select_at(INFINITY));
+    const uint64_t minimum = assemble(select_at(INFINITY)).size();  // exact: the tables are coded
     if (minimum > target && targets.size() > 1) {
       rep_t.below_minimum = true;
       chosen = select_at(INFINITY);

@@ -55,8 +55,9 @@ Result<Remeshed> RemeshAnimation(const Animation& prepared, const RemeshOptions&
   start = std::chrono::steady_clock::now();
   Remeshed out;
   out.mesh = semiregular::Build(*domain, options.levels, prepared, average, options.smoothing_iterations,
-                                &rep.located_outside);
+                                options.snap_input_vertices, &rep.located_outside);
   rep.level_vertices = out.mesh.level_vertices;
+  rep.snapped_vertices = out.mesh.snapped_vertices;
   rep.seconds_subdivision = SecondsSince(start);
 
   start = std::chrono::steady_clock::now();

@@ -262,10 +262,109 @@ void RefineInverseMap(const maps::BaseDomain& domain, const std::vector<DomainFa
   }
 }
 
+// Snapping: onto an input vertex located in a finest face moves, when one is
+// free, a corner of that face of the finest level (the nearest first, in the
+// order of the barycentric weights over all input vertices): that semiregular
+// vertex then sits exactly on the input vertex in every frame (surface
+// tracking), so resampling the semiregular animation back onto the input's
+// connectivity is exact there. Only vertices of the finest level move (no
+// coarser prediction depends on them), by less than a face, and only when no
+// face around them turns by more than 75 degrees from its unsnapped shape or
+// degenerates (average frame). The input vertices
+// located in the faces around a moved vertex are located again in those faces.
+uint32_t SnapToInput(const Animation& input, const std::vector<float>& positions, SemiregularMesh& m) {
+  if (m.levels == 0) return 0;
+  const uint32_t first_movable = m.level_vertices[0];  // base vertices are input vertices already
+  const std::vector<Triangle>& finest = m.finest();
+  std::vector<std::vector<uint32_t>> faces_of(m.vertex_count());
+  for (uint32_t f = 0; f < finest.size(); ++f)
+    for (uint32_t c : finest[f]) faces_of[c].push_back(f);
+  std::vector<uint32_t> triangle_of(input.vertex_count, UINT32_MAX);
+  for (uint32_t t = 0; t < input.triangles.size(); ++t)
+    for (uint32_t c : input.triangles[t])
+      if (triangle_of[c] == UINT32_MAX) triangle_of[c] = t;
+  std::vector<Eigen::Vector3d> sr(m.vertex_count());
+  for (uint32_t v = 0; v < m.vertex_count(); ++v) sr[v] = SourcePoint(input, positions, m.source_triangle, m.source_bary, v);
+  const std::vector<Eigen::Vector3d> sr0 = sr;  // faces are checked against their unsnapped shape
+  struct Claim {
+    float weight;
+    uint32_t input, corner;  // corner 0..2 of the input vertex's face
+  };
+  std::vector<Claim> claims;
+  for (uint32_t v = 0; v < input.vertex_count; ++v) {
+    if (m.original_face[v] == UINT32_MAX || triangle_of[v] == UINT32_MAX) continue;
+    const Triangle& t = finest[m.original_face[v]];
+    for (uint32_t k = 0; k < 3; ++k)
+      if (t[k] >= first_movable) claims.push_back({m.original_bary[v][k], v, k});
+  }
+  std::sort(claims.begin(), claims.end(), [](const Claim& a, const Claim& b) {
+    return a.weight != b.weight ? a.weight > b.weight : a.input < b.input;
+  });
+  std::vector<uint8_t> taken(m.vertex_count(), 0);
+  std::vector<uint8_t> relocate(finest.size(), 0);
+  uint32_t snapped = 0;
+  std::vector<uint32_t> snapped_input(m.vertex_count(), UINT32_MAX);
+  std::vector<uint8_t> done(input.vertex_count, 0);
+  for (const Claim& c : claims) {
+    const uint32_t s = finest[m.original_face[c.input]][c.corner];
+    if (taken[s] || done[c.input]) continue;
+    const Eigen::Vector3d target = InputPoint(positions, c.input);
+    bool ok = true;
+    for (uint32_t f : faces_of[s]) {
+      const Triangle& t = finest[f];
+      Eigen::Vector3d p[3], q[3];
+      for (int k = 0; k < 3; ++k) p[k] = sr0[t[size_t(k)]], q[k] = sr[t[size_t(k)]];
+      for (int k = 0; k < 3; ++k)
+        if (t[size_t(k)] == s) q[k] = target;
+      const Eigen::Vector3d n0 = (p[1] - p[0]).cross(p[2] - p[0]), n1 = (q[1] - q[0]).cross(q[2] - q[0]);
+      if (!(n0.dot(n1) > 0.1 * n0.squaredNorm())) ok = false;  // flipped, tilted or shrunk
+    }
+    if (!ok) continue;
+    taken[s] = 1;
+    done[c.input] = 1;
+    sr[s] = target;
+    const Triangle& it = input.triangles[triangle_of[c.input]];
+    m.source_triangle[s] = triangle_of[c.input];
+    for (int k = 0; k < 3; ++k) m.source_bary[s][size_t(k)] = it[size_t(k)] == c.input ? 1.f : 0.f;
+    snapped_input[s] = c.input;
+    for (uint32_t f : faces_of[s]) relocate[f] = 1;
+    ++snapped;
+  }
+  // Locate again the input vertices of the faces that changed, among the faces around their face.
+  for (uint32_t v = 0; v < input.vertex_count; ++v) {
+    const uint32_t f0 = m.original_face[v];
+    if (f0 == UINT32_MAX || !relocate[f0]) continue;
+    const Triangle& t0 = finest[f0];
+    bool exact = false;
+    for (int k = 0; k < 3; ++k)
+      if (snapped_input[t0[size_t(k)]] == v) {
+        m.original_bary[v] = {0, 0, 0};
+        m.original_bary[v][size_t(k)] = 1;
+        exact = true;
+      }
+    if (exact) continue;
+    const Eigen::Vector3d p = InputPoint(positions, v);
+    double best = INFINITY;
+    for (uint32_t corner : t0)
+      for (uint32_t f : faces_of[corner]) {
+        const Triangle& t = finest[f];
+        const Eigen::Vector3d q = metrics::ClosestPointOnTriangle(p, sr[t[0]], sr[t[1]], sr[t[2]]);
+        const double d = (q - p).squaredNorm();
+        if (d >= best) continue;
+        best = d;
+        const Bary b = PointBarycentric(sr[t[0]], sr[t[1]], sr[t[2]], q);
+        m.original_face[v] = f;
+        m.original_bary[v] = {float(b[0]), float(b[1]), float(b[2])};
+      }
+  }
+  return snapped;
+}
+
 }  // namespace
 
 SemiregularMesh Build(const maps::BaseDomain& domain, uint32_t levels, const Animation& input,
-                      const std::vector<float>& positions, uint32_t smoothing_iterations, uint32_t* located_outside) {
+                      const std::vector<float>& positions, uint32_t smoothing_iterations, bool snap_input_vertices,
+                      uint32_t* located_outside) {
   const uint32_t input_vertex_count = input.vertex_count;
   const std::vector<Triangle>& input_triangles = input.triangles;
   SemiregularMesh m;
@@ -480,6 +579,7 @@ SemiregularMesh Build(const maps::BaseDomain& domain, uint32_t levels, const Ani
     m.original_bary[v] = out;
   }
   RefineInverseMap(domain, faces, input, positions, m);
+  if (snap_input_vertices) m.snapped_vertices = SnapToInput(input, positions, m);
   return m;
 }
 

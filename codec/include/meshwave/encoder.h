@@ -46,7 +46,15 @@ struct EncoderSettings {
   // local frame (3 values per vertex, once): lowers the remeshing's KG floor.
   bool map_corrections = true;
   float reconstruction_offset = 0.5f;
-  RemeshOptions remesh;  // modes (ii) and (iii); remesh.levels is the spatial level count
+  // Modes (ii) and (iii); remesh.levels is the spatial level count. Snapping
+  // is off: it makes resampling exact but costs more bits than it saves below
+  // about 16 bpvf (horse at 4 bpvf: KG 0.240 % with it, 0.164 % without;
+  // samba at 2: 0.257 vs 0.154; pcow at 16: 0.152 vs 0.198).
+  RemeshOptions remesh = [] {
+    RemeshOptions r;
+    r.snap_input_vertices = false;
+    return r;
+  }();
   int threads = 0;
   ProgressCallback progress;
 };

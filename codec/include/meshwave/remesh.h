@@ -48,6 +48,9 @@ struct RemeshOptions {
   bool maps_on_average_frame = true;
   // Rounds of tangential relaxation of the semiregular vertices on the input surface.
   uint32_t smoothing_iterations = 0;
+  // Move each input vertex's nearest finest-level semiregular vertex onto it
+  // (when free and no face flips): resampling onto the input is then exact there.
+  bool snap_input_vertices = true;
   MotionOptions motion;
   double max_normal_flip_degrees = 60;  // per collapse
   double min_aspect_ratio = 0.05;       // per new triangle (shortest height / longest edge)
@@ -70,6 +73,7 @@ struct SemiregularMesh {
   std::vector<uint32_t> original_face;
   std::vector<std::array<float, 3>> original_bary;
   uint32_t base_components = 0;
+  uint32_t snapped_vertices = 0;  // input vertices that a semiregular vertex sits on exactly
   uint32_t vertex_count() const { return level_vertices.empty() ? 0 : level_vertices.back(); }
   const std::vector<Triangle>& finest() const { return level_triangles.back(); }
 };
@@ -82,6 +86,7 @@ struct RemeshReport {
   uint32_t located_outside = 0;
   uint32_t clamped_in_maps = 0;  // parameterization points clamped during the collapses
   uint32_t collapses = 0;
+  uint32_t snapped_vertices = 0;  // input vertices a finest-level vertex was moved onto
   double seconds_motion = 0, seconds_maps = 0, seconds_subdivision = 0, seconds_frames = 0;
 };
 
