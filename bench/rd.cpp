@@ -239,7 +239,10 @@ int main(int argc, char** argv) {
     m2.settings.mode = mw::EncodeMode::kRemeshedTemporal;
     m3.settings.mode = mw::EncodeMode::kSpatioTemporal;
     m3.settings.spatial_high_bands = false;  // the paper's (iii): spatial transform of the low band only
-    methods = {m1, m2, m3, m4, m5};
+    // meshwave-3d on a remesh with semiregular vertices snapped onto the input's (exact resampling).
+    Method m6{"meshwave-3d-snap", s};
+    m6.settings.remesh.snap_input_vertices = true;
+    methods = {m1, m2, m3, m4, m5, m6};
   }
   const double run_start = Now();
   std::vector<Point> points;

@@ -548,3 +548,26 @@ INSTANTIATE_TEST_SUITE_P(Sequences, CodecRate,
 
 }  // namespace
 }  // namespace meshwave
+
+namespace meshwave {
+namespace {
+
+// One analysis for several rates gives, at each rate, the stream a single
+// encode at that rate gives.
+TEST(Codec, EncodeRatesMatchesSingleEncodes) {
+  const Animation torus = MakeWavingTorus(32, 12, 20);
+  EncoderSettings s = FastSettings(EncodeMode::kSpatioTemporal);
+  const std::vector<double> rates = {3, 6, 12};
+  Result<std::vector<std::vector<uint8_t>>> many = Encoder(s).EncodeRates(torus, rates);
+  ASSERT_TRUE(many.ok()) << many.status().ToString();
+  ASSERT_EQ(many->size(), rates.size());
+  for (size_t i = 0; i < rates.size(); ++i) {
+    s.rate_bpvf = rates[i];
+    Result<std::vector<uint8_t>> one = Encoder(s).Encode(torus);
+    ASSERT_TRUE(one.ok());
+    EXPECT_TRUE(*one == (*many)[i]) << "rate " << rates[i] << ": " << one->size() << " vs " << (*many)[i].size() << " bytes";
+  }
+}
+
+}  // namespace
+}  // namespace meshwave

@@ -94,9 +94,11 @@ TEST(Remesh, WithoutSimplificationReproducesTheInputExactly) {
 }
 
 TEST(Remesh, TorusKeepsItsTopologyThroughTheLevels) {
+  // Simplified down to the target (the default error bound stops early on this coarse torus).
   Animation a = MakeWavingTorus(48, 16, 3);
   RemeshOptions options;
   options.levels = 3;
+  options.max_simplification_error = 0;
   Result<Remeshed> r = RemeshAnimation(a, options);
   ASSERT_TRUE(r.ok()) << r.status().ToString();
   ExpectWellFormed(r->mesh, a);
@@ -203,11 +205,11 @@ TEST_P(SharedRemesh, DefaultRemeshIsWellFormedAndWithinBounds) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Data, SharedRemesh,
-                         // Issue targets: RMS 0.02 %, KG 0.05 % (chickenCrossing 0.1 %); pcow misses both.
+                         // Issue targets: RMS 0.02 %, KG 0.05 % (chickenCrossing 0.1 %).
                          ::testing::Values(SharedRemeshCase{"horse-gallop.pc2", 0.012, 0.05},
                                            SharedRemeshCase{"samba.pc2", 0.008, 0.02},
                                            SharedRemeshCase{"chickenCrossing.pc2", 0.025, 0.05},
-                                           SharedRemeshCase{"pcow.pc2", 0.05, 0.16},
+                                           SharedRemeshCase{"pcow.pc2", 0.02, 0.05},
                                            SharedRemeshCase{"objseq/dolphin-md2", 0.3, 1.5}),
                          [](const auto& param_info) { return test::ParamName(param_info.param.path); });
 

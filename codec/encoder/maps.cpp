@@ -295,7 +295,10 @@ Result<BaseDomain> BuildBaseDomain(uint32_t vertex_count, const std::vector<Tria
   decimater.add(flips);
   decimater.add(aspect);
   decimater.add(maps);
-  decimater.module(quadric).unset_max_err();
+  if (options.max_quadric_error > 0)
+    decimater.module(quadric).set_max_err(options.max_quadric_error, false);
+  else
+    decimater.module(quadric).unset_max_err();
   decimater.module(flips).set_max_normal_deviation(options.max_normal_flip_degrees);
   decimater.module(aspect).set_aspect_ratio(float(1.0 / std::max(options.min_aspect_ratio, 1e-6)));
   decimater.module(maps).set_parameterization(&param);

@@ -31,6 +31,9 @@ struct BaseDomain {
 
 struct MapsOptions {
   uint32_t target_vertices = 0;
+  // Collapses whose quadric error (sum of squared distances to the planes of
+  // the faces merged into the vertex) exceeds this are not made; 0: no bound.
+  double max_quadric_error = 0;
   double max_normal_flip_degrees = 60;
   double min_aspect_ratio = 0.05;
 };

@@ -42,6 +42,13 @@ Result<Remeshed> RemeshAnimation(const Animation& prepared, const RemeshOptions&
   maps_options.target_vertices = options.base_vertices
                                      ? options.base_vertices
                                      : std::max(prepared.vertex_count / 8, std::min(prepared.vertex_count, 128u));
+  if (options.max_simplification_error > 0) {
+    float lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (size_t i = 0; i < average.size(); ++i) lo[i % 3] = std::min(lo[i % 3], average[i]), hi[i % 3] = std::max(hi[i % 3], average[i]);
+    double d2 = 0;
+    for (int k = 0; k < 3; ++k) d2 += double(hi[k] - lo[k]) * double(hi[k] - lo[k]);
+    maps_options.max_quadric_error = options.max_simplification_error * options.max_simplification_error * d2;
+  }
   maps_options.max_normal_flip_degrees = options.max_normal_flip_degrees;
   maps_options.min_aspect_ratio = options.min_aspect_ratio;
   Result<maps::BaseDomain> domain = maps::BuildBaseDomain(prepared.vertex_count, prepared.triangles, average, maps_options);

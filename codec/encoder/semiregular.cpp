@@ -148,7 +148,7 @@ Bary PointBarycentric(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const 
   const Eigen::Vector2d uv = basis.colPivHouseholderQr().solve(q - a);
   double u = std::clamp(uv[0], 0.0, 1.0), w = std::clamp(uv[1], 0.0, 1.0);
   if (u + w > 1) u /= (u + w), w = 1 - u;
-  return {1 - u - w, u, w};
+  return {std::max(1 - u - w, 0.0), u, w};  // round-off may leave -1e-16
 }
 
 // Vertices the parameterization could not place (outside every candidate) go,
@@ -354,7 +354,7 @@ uint32_t SnapToInput(const Animation& input, const std::vector<float>& positions
         best = d;
         const Bary b = PointBarycentric(sr[t[0]], sr[t[1]], sr[t[2]], q);
         m.original_face[v] = f;
-        m.original_bary[v] = {float(b[0]), float(b[1]), float(b[2])};
+        m.original_bary[v] = {float(std::max(b[0], 0.0)), float(std::max(b[1], 0.0)), float(std::max(b[2], 0.0))};
       }
   }
   return snapped;

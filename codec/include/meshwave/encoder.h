@@ -50,9 +50,11 @@ struct EncoderSettings {
   // is off: it makes resampling exact but costs more bits than it saves below
   // about 16 bpvf (horse at 4 bpvf: KG 0.240 % with it, 0.164 % without;
   // samba at 2: 0.257 vs 0.154; pcow at 16: 0.152 vs 0.198).
+  // The simplification bound is off too (not measured on the codec yet).
   RemeshOptions remesh = [] {
     RemeshOptions r;
     r.snap_input_vertices = false;
+    r.max_simplification_error = 0;
     return r;
   }();
   int threads = 0;
