@@ -31,8 +31,9 @@ table() {
   levels=$(/usr/bin/python3 -c 'import json,sys; print(json.loads(sys.argv[1])["levels"])' "$("$mw" decode "$work/$seq.mwv" --frames 0:1 --json)")
   for ((l = 0; l < levels; ++l)); do row --lod "$l"; done
   row --lod 1 --temporal-level 2
-  row --frames 0:64
-  row --frames 100:110
+  frames=$(field "$("$mw" decode "$work/$seq.mwv" --lod 0 --json)" frames)
+  row --frames 0:$((frames < 64 ? frames / 2 : 64))
+  row --frames $((frames / 2)):$((frames / 2 + 10))
 }
 table samba 2
 table horse-gallop 8

@@ -163,7 +163,7 @@ void RegisterCodec(CLI::App& app, int* exit_code) {
   enc->add_option("--reconstruction-offset", ea->settings.reconstruction_offset, "Where in its interval a coefficient is rebuilt")
       ->check(CLI::Range(0.0, 0.99))->capture_default_str();
   enc->add_flag("--snap", ea->settings.remesh.snap_input_vertices,
-                "Move semiregular vertices onto the input vertices next to them (pays above about 16 bpvf)");
+                "Move semiregular vertices onto the input vertices next to them (measured: pays at 16 bpvf, at 8 only on chickenCrossing)");
   enc->add_option("--tracking", ea->tracking, "How remeshed frames follow the input")->check(CLI::IsMember({"surface", "affine"}))->capture_default_str();
   enc->add_option("--precision", ea->settings.precision_bits, "Finest quantizer step: diagonal / 2^N")->check(CLI::Range(4u, 24u))->capture_default_str();
   enc->add_option("--location-bits", ea->settings.location_bits, "Map precision inside a finest face")->check(CLI::Range(0u, 16u))->capture_default_str();

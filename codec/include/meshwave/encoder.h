@@ -47,9 +47,9 @@ struct EncoderSettings {
   bool map_corrections = true;
   float reconstruction_offset = 0.5f;
   // Modes (ii) and (iii); remesh.levels is the spatial level count. Snapping
-  // is off: it makes resampling exact but costs more bits than it saves below
-  // about 16 bpvf (horse at 4 bpvf: KG 0.240 % with it, 0.164 % without;
-  // samba at 2: 0.257 vs 0.154; pcow at 16: 0.152 vs 0.198).
+  // is off: it makes resampling exact but costs more bits than it saves up to
+  // 8 bpvf (horse at 4 bpvf: KG 0.240 % with it, 0.164 % without; samba at 2:
+  // 0.257 vs 0.154); where it wins (16 bpvf), mode (i) wins more.
   // The simplification bound is off too (not measured on the codec yet).
   RemeshOptions remesh = [] {
     RemeshOptions r;
