@@ -14,33 +14,13 @@
 #include "meshwave/decoder.h"
 #include "meshwave/encoder.h"
 #include "meshwave/procedural.h"
+#include "../tests/octasphere.h"
 
 namespace meshwave {
 namespace {
 
-// An octahedron subdivided `levels` times, on the unit sphere with some noise.
-struct Sphere {
-  Hierarchy h;
-  std::vector<float> p;
-};
-Sphere MakeOctasphere(uint32_t levels) {
-  Sphere s;
-  const std::vector<Triangle> t = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
-  s.h = BuildHierarchy(6, t, levels);
-  s.p.resize(size_t(s.h.vertex_count()) * 3);
-  const float base[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
-  for (int v = 0; v < 6; ++v)
-    for (int d = 0; d < 3; ++d) s.p[size_t(v) * 3 + size_t(d)] = base[v][d];
-  std::mt19937 rng(5);
-  std::normal_distribution<float> noise(0.f, 1e-3f);
-  for (uint32_t v = 6; v < s.h.vertex_count(); ++v) {
-    const auto e = s.h.parent_edge[v - 6];
-    float q[3], n = 0;
-    for (int d = 0; d < 3; ++d) q[d] = (s.p[size_t(e[0]) * 3 + size_t(d)] + s.p[size_t(e[1]) * 3 + size_t(d)]) / 2, n += q[d] * q[d];
-    for (int d = 0; d < 3; ++d) s.p[size_t(v) * 3 + size_t(d)] = q[d] / std::sqrt(n) + noise(rng);
-  }
-  return s;
-}
+// The unit octasphere with noise of 1e-3, as the lifting benchmarks' signal.
+test::SphereHierarchy MakeOctasphere(uint32_t levels) { return test::Octasphere(levels, 1e-3f); }
 
 void BM_RangeDecode(benchmark::State& state) {
   std::mt19937 rng(1);
@@ -64,7 +44,7 @@ void BM_RangeDecode(benchmark::State& state) {
 BENCHMARK(BM_RangeDecode)->Unit(benchmark::kMillisecond);
 
 void BM_ZerotreeDecode(benchmark::State& state) {
-  const Sphere s = MakeOctasphere(6);
+  const test::SphereHierarchy s = MakeOctasphere(6);
   const std::vector<uint8_t> levels = VertexLevels(s.h);
   std::vector<float> x = s.p;
   ForwardSpatial(MakeSpatialTransform(s.h, SpatialFilter::kLinear, true), x.data());
@@ -105,7 +85,7 @@ void BM_InverseTemporal(benchmark::State& state) {
 BENCHMARK(BM_InverseTemporal)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 void BM_InverseSpatial(benchmark::State& state) {
-  const Sphere s = MakeOctasphere(6);
+  const test::SphereHierarchy s = MakeOctasphere(6);
   const SpatialTransform t = MakeSpatialTransform(s.h, SpatialFilter(state.range(0)), state.range(1) != 0);
   std::vector<float> x = s.p;
   ForwardSpatial(t, x.data());

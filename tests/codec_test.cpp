@@ -22,6 +22,7 @@
 #include "meshwave/procedural.h"
 #include "meshwave/remesh.h"
 #include "meshwave/topology.h"
+#include "octasphere.h"
 #include "test_support.h"
 
 namespace meshwave {
@@ -107,27 +108,8 @@ INSTANTIATE_TEST_SUITE_P(AllFilters, TemporalLifting,
                          ::testing::Combine(::testing::Values(TemporalFilter::kHaar, TemporalFilter::kLeGall53, TemporalFilter::kCdf97),
                                             ::testing::Values(1u, 2u, 3u, 4u, 6u)));
 
-// An octahedron subdivided L times with the new vertices pushed onto the unit sphere.
-struct SphereHierarchy {
-  Hierarchy h;
-  std::vector<float> p;
-};
-SphereHierarchy Octasphere(uint32_t levels) {
-  SphereHierarchy s;
-  const std::vector<Triangle> t = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
-  s.h = BuildHierarchy(6, t, levels);
-  s.p.resize(size_t(s.h.vertex_count()) * 3);
-  const float base[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
-  for (int v = 0; v < 6; ++v)
-    for (int d = 0; d < 3; ++d) s.p[size_t(v) * 3 + d] = base[v][d];
-  for (uint32_t v = 6; v < s.h.vertex_count(); ++v) {
-    const auto e = s.h.parent_edge[v - 6];
-    float q[3], n = 0;
-    for (int d = 0; d < 3; ++d) q[d] = (s.p[size_t(e[0]) * 3 + d] + s.p[size_t(e[1]) * 3 + d]) / 2, n += q[d] * q[d];
-    for (int d = 0; d < 3; ++d) s.p[size_t(v) * 3 + d] = q[d] / std::sqrt(n);
-  }
-  return s;
-}
+using test::Octasphere;
+using test::SphereHierarchy;
 
 TEST(Hierarchy, CountsParentsAndZerotree) {
   const SphereHierarchy s = Octasphere(3);

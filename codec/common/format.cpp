@@ -141,32 +141,51 @@ std::vector<GopPass> GopStreamOrder(const std::vector<std::vector<GopPassEntry>>
 //   then per pass its layer (the first as a zigzag delta from the reference
 //   block's first layer, the others as the increase over the previous pass)
 //   and its size.
+namespace {
+
+// Walks the table in coding order, handing each value and the models it is
+// coded with to code(models, value): the writer and the size bound share it.
+template <class Code>
+void WalkGopTable(uint32_t frame_count, const std::vector<int8_t>& top_plane,
+                  const std::vector<std::vector<GopPassEntry>>& block_passes, GopTableModels& m, Code&& code) {
+  const uint32_t groups = frame_count ? uint32_t(top_plane.size() / (size_t(frame_count) * 3)) : 1;
+  std::vector<int64_t> prev_top(groups, 0), prev_layer(groups, 0);
+  for (size_t b = 0; b < top_plane.size(); ++b) {
+    const uint32_t grp = uint32_t(b % groups);
+    const int mg = GopTableModels::Group(grp);
+    const int64_t t = int64_t(top_plane[b]) + 1;
+    code(m.top[mg], ZigZag(t - prev_top[grp]));
+    prev_top[grp] = t;
+    if (t == 0) continue;
+    const std::vector<GopPassEntry>& passes = block_passes[b];
+    code(m.kept[mg], passes.size());
+    for (size_t i = 0; i < passes.size(); ++i) {
+      if (i == 0) {
+        code(m.first_layer[mg], ZigZag(int64_t(passes[0].layer) - prev_layer[grp]));
+        prev_layer[grp] = passes[0].layer;
+      } else {
+        code(m.next_layer, passes[i].layer - passes[i - 1].layer);
+      }
+      code(m.size[GopTableModels::Pass(i)], passes[i].size);
+    }
+  }
+}
+
+uint32_t VarintBytes(uint64_t v) {
+  uint32_t n = 1;
+  while (v >= 0x80) v >>= 7, ++n;
+  return n;
+}
+
+}  // namespace
+
 void WriteGopHeader(const GopHeader& g, ByteWriter* w) {
   w->Varint(g.first_frame);
   w->Varint(g.frame_count);
-  const uint32_t groups = g.frame_count ? uint32_t(g.top_plane.size() / (size_t(g.frame_count) * 3)) : 1;
   GopTableModels m;
   RangeEncoder rc;
-  std::vector<int64_t> prev_top(groups, 0), prev_layer(groups, 0);
-  for (size_t b = 0; b < g.top_plane.size(); ++b) {
-    const uint32_t grp = uint32_t(b % groups);
-    const int mg = GopTableModels::Group(grp);
-    const int64_t t = int64_t(g.top_plane[b]) + 1;
-    EncodeExpGolomb(rc, m.top[mg], ZigZag(t - prev_top[grp]));
-    prev_top[grp] = t;
-    if (t == 0) continue;
-    const std::vector<GopPassEntry>& passes = g.block_passes[b];
-    EncodeExpGolomb(rc, m.kept[mg], passes.size());
-    for (size_t i = 0; i < passes.size(); ++i) {
-      if (i == 0) {
-        EncodeExpGolomb(rc, m.first_layer[mg], ZigZag(int64_t(passes[0].layer) - prev_layer[grp]));
-        prev_layer[grp] = passes[0].layer;
-      } else {
-        EncodeExpGolomb(rc, m.next_layer, passes[i].layer - passes[i - 1].layer);
-      }
-      EncodeExpGolomb(rc, m.size[GopTableModels::Pass(i)], passes[i].size);
-    }
-  }
+  WalkGopTable(g.frame_count, g.top_plane, g.block_passes, m,
+               [&](BitModel* models, uint64_t x) { EncodeExpGolomb(rc, models, x); });
   const std::vector<uint8_t> table = rc.Finish();
   w->Varint(table.size());
   w->Bytes(table);
@@ -174,35 +193,11 @@ void WriteGopHeader(const GopHeader& g, ByteWriter* w) {
 
 uint64_t GopHeaderBound(uint32_t first_frame, uint32_t frame_count, const std::vector<int8_t>& top_plane,
                         const std::vector<std::vector<GopPassEntry>>& block_passes) {
-  const uint32_t groups = frame_count ? uint32_t(top_plane.size() / (size_t(frame_count) * 3)) : 1;
+  GopTableModels m;
   uint64_t bits = 0;
-  std::vector<int64_t> prev_top(groups, 0), prev_layer(groups, 0);
-  for (size_t b = 0; b < top_plane.size(); ++b) {
-    const uint32_t grp = uint32_t(b % groups);
-    const int64_t t = int64_t(top_plane[b]) + 1;
-    bits += ExpGolombBits(ZigZag(t - prev_top[grp]));
-    prev_top[grp] = t;
-    if (t == 0) continue;
-    const std::vector<GopPassEntry>& passes = block_passes[b];
-    bits += ExpGolombBits(passes.size());
-    for (size_t i = 0; i < passes.size(); ++i) {
-      if (i == 0) {
-        bits += ExpGolombBits(ZigZag(int64_t(passes[0].layer) - prev_layer[grp]));
-        prev_layer[grp] = passes[0].layer;
-      } else {
-        bits += ExpGolombBits(passes[i].layer - passes[i - 1].layer);
-      }
-      bits += ExpGolombBits(passes[i].size);
-    }
-  }
+  WalkGopTable(frame_count, top_plane, block_passes, m, [&](BitModel*, uint64_t x) { bits += ExpGolombBits(x); });
   const uint64_t table = bits / 8 + 2;
-  uint64_t varints = 0;
-  for (uint64_t v : {uint64_t(first_frame), uint64_t(frame_count), table}) {
-    uint64_t n = 1;
-    while (v >= 0x80) v >>= 7, ++n;
-    varints += n;
-  }
-  return table + varints;
+  return table + VarintBytes(first_frame) + VarintBytes(frame_count) + VarintBytes(table);
 }
 
 Status ReadGopHeader(ByteReader* r, uint32_t max_frames, uint32_t level_groups, GopHeader* g) {

@@ -32,6 +32,9 @@ double SecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+// What a pass adds to its GOP's pass table, on average (measured: about 1.5 bytes).
+constexpr double kPassTableBytes = 1.5;
+
 // Truncation points of a block on the upper convex hull of its (rate, distortion drop) curve.
 struct BlockHull {
   std::vector<uint32_t> passes;  // cumulative pass count at each hull point (first is 0)
@@ -42,7 +45,7 @@ BlockHull MakeHull(const CodedBlock& b) {
   BlockHull h;
   std::vector<double> rate{0}, drop{0};
   for (size_t i = 0; i < b.passes.size(); ++i) {
-    rate.push_back(rate.back() + double(b.passes[i].size()) + 1.5);  // + pass table entry (measured: about 1.5 bytes)
+    rate.push_back(rate.back() + double(b.passes[i].size()) + kPassTableBytes);
     drop.push_back(drop.back() + b.distortion_drop[i]);
   }
   h.passes.push_back(0);
@@ -70,6 +73,7 @@ struct GopCode {
   std::vector<CodedBlock> blocks;  // per row, component and level group
   std::vector<BlockHull> hulls;
   std::vector<std::vector<uint32_t>> layers;  // per block and pass: quantized slope (0 = steepest)
+  std::vector<int8_t> top_planes;             // per block, as the GOP header stores them
 };
 
 // Layers: 8 per halving of the slope below the GOP's steepest. Passes of one
@@ -77,6 +81,7 @@ struct GopCode {
 // no distortion) go last.
 constexpr double kLayersPerOctave = 8;
 
+// Also records the blocks' top planes.
 void ComputeLayers(GopCode* g) {
   double steepest = 0;
   for (const BlockHull& h : g->hulls)
@@ -87,6 +92,8 @@ void ComputeLayers(GopCode* g) {
     if (!std::isfinite(slope) || slope >= steepest) return 0u;
     return uint32_t(std::min<double>(kMaxLayer, std::floor(kLayersPerOctave * std::log2(steepest / slope))));
   };
+  g->top_planes.clear();
+  for (const CodedBlock& b : g->blocks) g->top_planes.push_back(int8_t(b.top_plane));
   g->layers.resize(g->blocks.size());
   for (size_t b = 0; b < g->blocks.size(); ++b) {
     const BlockHull& h = g->hulls[b];
@@ -105,18 +112,13 @@ std::vector<std::vector<GopPassEntry>> KeptPasses(const GopCode& g, const std::v
   return out;
 }
 
-std::vector<int8_t> TopPlanes(const GopCode& g) {
-  std::vector<int8_t> t;
-  for (const CodedBlock& b : g.blocks) t.push_back(int8_t(b.top_plane));
-  return t;
-}
 
 // The GOP chunk's payload for a given number of passes per block.
 std::vector<uint8_t> AssembleGop(const GopCode& g, const std::vector<uint32_t>& keep) {
   GopHeader header;
   header.first_frame = g.first_frame;
   header.frame_count = g.frame_count;
-  header.top_plane = TopPlanes(g);
+  header.top_plane = g.top_planes;
   header.block_passes = KeptPasses(g, keep);
   ByteWriter w;
   WriteGopHeader(header, &w);
@@ -141,7 +143,7 @@ uint64_t GopBytesAt(const GopCode& g, const std::vector<uint32_t>& keep, double 
   uint64_t n = 12;
   for (size_t b = 0; b < g.blocks.size(); ++b)
     for (uint32_t p = 0; p < keep[b]; ++p) n += g.blocks[b].passes[p].size();
-  const uint64_t table = GopHeaderBound(g.first_frame, g.frame_count, TopPlanes(g), KeptPasses(g, keep));
+  const uint64_t table = GopHeaderBound(g.first_frame, g.frame_count, g.top_planes, KeptPasses(g, keep));
   return n + uint64_t(std::ceil(double(table) * table_scale));
 }
 
@@ -561,13 +563,17 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(const Animation& i
     double slope;
     size_t gop, block;
   };
+  auto pass_slope = [&](size_t gi, size_t b, uint32_t p) {
+    const CodedBlock& block = gops[gi].blocks[b];
+    return block.distortion_drop[p] / (double(block.passes[p].size()) + kPassTableBytes);
+  };
   auto next_passes = [&](const Selection& sel) {
     std::vector<Candidate> next;
     for (size_t gi = 0; gi < gops.size(); ++gi)
       for (size_t b = 0; b < gops[gi].blocks.size(); ++b) {
         const uint32_t p = sel[gi][b];
         if (p >= gops[gi].blocks[b].passes.size()) continue;
-        next.push_back({gops[gi].blocks[b].distortion_drop[p] / (double(gops[gi].blocks[b].passes[p].size()) + 1.5), gi, b});
+        next.push_back({pass_slope(gi, b, p), gi, b});
       }
     std::sort(next.begin(), next.end(), [](const Candidate& x, const Candidate& y) {
       if (x.slope != y.slope) return x.slope > y.slope;
@@ -586,7 +592,7 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(const Animation& i
       for (size_t b = 0; b < gops[gi].blocks.size(); ++b) {
         const uint32_t p = (*sel)[gi][b];
         if (p == 0) continue;
-        last.push_back({gops[gi].blocks[b].distortion_drop[p - 1] / (double(gops[gi].blocks[b].passes[p - 1].size()) + 1.5), gi, b});
+        last.push_back({pass_slope(gi, b, p - 1), gi, b});
       }
     std::sort(last.begin(), last.end(), [](const Candidate& x, const Candidate& y) {
       if (x.slope != y.slope) return x.slope < y.slope;

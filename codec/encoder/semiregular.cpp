@@ -224,6 +224,19 @@ void Relax(const Animation& input, const std::vector<float>& positions, uint32_t
   }
 }
 
+// Locates input vertex v (at p) in finest face f, with corners t at sr, when
+// f's closest point to p is nearer than *best (which it then lowers).
+void LocateIfCloser(const Eigen::Vector3d& p, uint32_t f, const Triangle& t, const std::vector<Eigen::Vector3d>& sr,
+                    uint32_t v, double* best, SemiregularMesh& m) {
+  const Eigen::Vector3d q = metrics::ClosestPointOnTriangle(p, sr[t[0]], sr[t[1]], sr[t[2]]);
+  const double d = (q - p).squaredNorm();
+  if (d >= *best) return;
+  *best = d;
+  const Bary b = PointBarycentric(sr[t[0]], sr[t[1]], sr[t[2]], q);
+  m.original_face[v] = f;
+  m.original_bary[v] = {float(b[0]), float(b[1]), float(b[2])};
+}
+
 // The grid cell of an input vertex is where the parameterization puts it; where
 // the semiregular vertices around it were placed less exactly, a finest face of
 // the same or a neighbouring base face may pass closer to the vertex. Take the
@@ -249,16 +262,7 @@ void RefineInverseMap(const maps::BaseDomain& domain, const std::vector<DomainFa
     std::sort(near.begin(), near.end());
     near.erase(std::unique(near.begin(), near.end()), near.end());
     for (uint32_t base : near)
-      for (uint32_t fi : finest_of_base[base]) {
-        const Triangle& t = faces[fi].corners;
-        const Eigen::Vector3d q = metrics::ClosestPointOnTriangle(p, sr[t[0]], sr[t[1]], sr[t[2]]);
-        const double d = (q - p).squaredNorm();
-        if (d >= best) continue;
-        best = d;
-        const Bary b = PointBarycentric(sr[t[0]], sr[t[1]], sr[t[2]], q);
-        m.original_face[v] = fi;
-        m.original_bary[v] = {float(b[0]), float(b[1]), float(b[2])};
-      }
+      for (uint32_t fi : finest_of_base[base]) LocateIfCloser(p, fi, faces[fi].corners, sr, v, &best, m);
   }
 }
 
@@ -346,16 +350,7 @@ uint32_t SnapToInput(const Animation& input, const std::vector<float>& positions
     const Eigen::Vector3d p = InputPoint(positions, v);
     double best = INFINITY;
     for (uint32_t corner : t0)
-      for (uint32_t f : faces_of[corner]) {
-        const Triangle& t = finest[f];
-        const Eigen::Vector3d q = metrics::ClosestPointOnTriangle(p, sr[t[0]], sr[t[1]], sr[t[2]]);
-        const double d = (q - p).squaredNorm();
-        if (d >= best) continue;
-        best = d;
-        const Bary b = PointBarycentric(sr[t[0]], sr[t[1]], sr[t[2]], q);
-        m.original_face[v] = f;
-        m.original_bary[v] = {float(std::max(b[0], 0.0)), float(std::max(b[1], 0.0)), float(std::max(b[2], 0.0))};
-      }
+      for (uint32_t f : faces_of[corner]) LocateIfCloser(p, f, finest[f], sr, v, &best, m);
   }
   return snapped;
 }
@@ -510,7 +505,7 @@ SemiregularMesh Build(const maps::BaseDomain& domain, uint32_t levels, const Ani
           have_wide = true;
         }
         double wide_score = -1e300;
-        Bary wide_best;
+        Bary wide_best{1, 0, 0};
         uint32_t wide_t = 0;
         search(wide, q, &wide_score, &wide_best, &wide_t);
         if (wide_score >= -1e-9) best_score = wide_score, best = wide_best, best_t = wide_t;
