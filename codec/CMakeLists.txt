@@ -7,6 +7,7 @@ add_library(meshwave_common STATIC
   common/crc32c.cpp
   common/range_coder.cpp
   common/hierarchy.cpp
+  common/vertex_hierarchy.cpp
   common/wavelet.cpp
   common/zerotree_decoder.cpp
   common/format.cpp)
@@ -47,6 +48,7 @@ target_link_libraries(meshwave_metrics PUBLIC meshwave_common
 # (common + Draco + the standard library).
 add_library(meshwave_decoder STATIC
   decoder/decoder.cpp
+  decoder/orig_chunk_parse.cpp
   decoder/draco_connectivity.cpp
   decoder/c_api.cpp)
 set_target_properties(meshwave_decoder PROPERTIES EXPORT_NAME decoder_static POSITION_INDEPENDENT_CODE ON)
@@ -60,6 +62,7 @@ target_link_libraries(meshwave_decoder PUBLIC meshwave_common
 find_library(MESHWAVE_DRACO_ARCHIVE NAMES libdraco.a)
 add_library(meshwave_decoder_shared SHARED
   decoder/decoder.cpp
+  decoder/orig_chunk_parse.cpp
   decoder/draco_connectivity.cpp
   decoder/c_api.cpp)
 set_target_properties(meshwave_decoder_shared PROPERTIES OUTPUT_NAME meshwave_decoder EXPORT_NAME decoder
@@ -96,6 +99,9 @@ add_library(meshwave_encoder STATIC
   encoder/zerotree_encoder.cpp
   encoder/location_coder.cpp
   encoder/draco_connectivity_encoder.cpp
+  encoder/orig_chunk.cpp
+  encoder/vertex_mode.cpp
+  encoder/auto_mode.cpp
   encoder/encoder.cpp)
 add_library(meshwave::encoder ALIAS meshwave_encoder)
 set_target_properties(meshwave_encoder PROPERTIES EXPORT_NAME encoder POSITION_INDEPENDENT_CODE ON)

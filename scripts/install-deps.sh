@@ -5,7 +5,7 @@ set -euo pipefail
 packages=(
   cmake ninja-build g++ pkg-config
   libeigen3-dev libtinygltf-dev libcli11-dev nlohmann-json3-dev
-  libdraco-dev libopenmesh-dev libzstd-dev
+  libdraco-dev libopenmesh-dev libzstd-dev libmeshoptimizer-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 missing=()

@@ -339,7 +339,8 @@ TEST_P(CodecModes, RoundTripAndDeterminism) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Modes, CodecModes,
-                         ::testing::Values(EncodeMode::kTemporal, EncodeMode::kRemeshedTemporal, EncodeMode::kSpatioTemporal),
+                         ::testing::Values(EncodeMode::kTemporal, EncodeMode::kRemeshedTemporal, EncodeMode::kSpatioTemporal,
+                                           EncodeMode::kVertexHierarchy),
                          [](const auto& param_info) { return "Mode" + std::to_string(int(param_info.param)); });
 
 TEST(Codec, ScalableDecodes) {
@@ -520,7 +521,7 @@ TEST_P(CodecRate, HitsTheRateAndDecodesOntoTheInput) {
   // Bounds with margin above the values measured when this test was written.
   EXPECT_LT(kg, 0.45) << GetParam().file;
   // The default (auto) mode measured the stream it kept.
-  EXPECT_TRUE(rep.mode == 1 || rep.mode == 3);
+  EXPECT_TRUE(rep.mode == 1 || rep.mode == 3 || rep.mode == 4);
   EXPECT_NEAR(rep.kg_percent, kg, 1e-9);
 }
 

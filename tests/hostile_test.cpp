@@ -109,7 +109,7 @@ TEST_P(Hostile, BitFlipsBehindARepairedCrc) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Modes, Hostile, ::testing::Values(EncodeMode::kTemporal, EncodeMode::kSpatioTemporal),
+INSTANTIATE_TEST_SUITE_P(Modes, Hostile, ::testing::Values(EncodeMode::kTemporal, EncodeMode::kSpatioTemporal, EncodeMode::kVertexHierarchy),
                          [](const auto& param_info) { return "Mode" + std::to_string(int(param_info.param)); });
 
 TEST(HostileStream, TrailingBytesAfterTheEndAreRejected) {

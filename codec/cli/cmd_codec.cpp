@@ -24,7 +24,10 @@ int RunEncode(EncodeArgs& a) {
   Result<Animation> input = ReadAnimation(a.input, a.read);
   if (!input.ok()) return ReportError(input.status());
   EncoderSettings& s = a.settings;
-  s.mode = a.mode == "i" ? EncodeMode::kTemporal : a.mode == "ii" ? EncodeMode::kRemeshedTemporal : EncodeMode::kSpatioTemporal;
+  s.mode = a.mode == "i"    ? EncodeMode::kTemporal
+           : a.mode == "ii" ? EncodeMode::kRemeshedTemporal
+           : a.mode == "iv" ? EncodeMode::kVertexHierarchy
+                            : EncodeMode::kSpatioTemporal;
   s.auto_mode = a.mode == "auto";
   s.temporal_filter = a.temporal == "haar" ? TemporalWavelet::kHaar : a.temporal == "97" ? TemporalWavelet::kCdf97 : TemporalWavelet::kLeGall53;
   s.spatial_filter = a.spatial == "loop" ? SpatialWavelet::kLoop : a.spatial == "linear" ? SpatialWavelet::kLinear : SpatialWavelet::kButterfly;
@@ -43,7 +46,8 @@ int RunEncode(EncodeArgs& a) {
   j["input"] = a.input;
   j["output"] = a.output;
   j["mode"] = a.mode;
-  j["mode_used"] = rep.mode == 1 ? "i" : rep.mode == 2 ? "ii" : "iii";
+  static const char* const kModeNames[] = {"?", "i", "ii", "iii", "iv"};
+  j["mode_used"] = kModeNames[rep.mode >= 1 && rep.mode <= 4 ? rep.mode : 0];
   if (rep.kg_percent >= 0) j["kg_percent"] = rep.kg_percent;
   j["bytes"] = rep.bytes;
   j["bpvf"] = rep.bpvf;
@@ -145,8 +149,9 @@ void RegisterCodec(CLI::App& app, int* exit_code) {
   enc->add_option("--max-error", ea->settings.max_error, "Target RMS surface distance, % of the bounding-box diagonal");
   enc->add_option("--mode", ea->mode,
                   "i: temporal wavelet, ii: temporal after remeshing, iii: spatio-temporal after remeshing, "
+                  "iv: spatio-temporal over a vertex hierarchy of the input mesh, "
                   "auto: iii and i, keeping the lower KG error")
-      ->check(CLI::IsMember({"i", "ii", "iii", "auto"}))
+      ->check(CLI::IsMember({"i", "ii", "iii", "iv", "auto"}))
       ->capture_default_str();
   enc->add_option("--gop", ea->settings.gop, "Frames per independently decodable group")->check(CLI::Range(1u, 1024u))->capture_default_str();
   enc->add_option("--temporal-levels", ea->settings.temporal_levels, "Temporal levels (0: log2 of the GOP)")->capture_default_str();
@@ -156,6 +161,12 @@ void RegisterCodec(CLI::App& app, int* exit_code) {
   enc->add_option("--spatial-filter", ea->spatial, "Spatial wavelet")->check(CLI::IsMember({"butterfly", "loop", "linear"}))->capture_default_str();
   enc->add_flag("!--no-spatial-high-bands", ea->settings.spatial_high_bands,
                 "Mode iii: spatial transform of the low band only, as in the paper (default: every band)");
+  enc->add_option("--vertex-base", ea->settings.vertex_base_vertices,
+                  "Mode iv: simplify the input mesh down to this many vertices")->capture_default_str();
+  enc->add_option("--vertex-blocks", ea->settings.vertex_level_blocks,
+                  "Mode iv: finest levels with zerotree blocks of their own (--lod reads less)")->capture_default_str();
+  enc->add_flag("--vertex-local-frames", ea->settings.vertex_local_frames,
+               "Mode iv: details in the local frame of the coarser level (measured worse)");
   enc->add_option("--level-split", ea->settings.level_split,
                   "Levels 0..K share one block, finer levels get their own (--lod reads less); -1: one block for all")
       ->check(CLI::Range(-1, 8))->capture_default_str();

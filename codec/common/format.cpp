@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "location_model.h"
+#include "vertex_hierarchy.h"
 
 namespace meshwave {
 
@@ -38,7 +39,7 @@ void WriteSequenceHeader(const SequenceHeader& h, ByteWriter* w) {
 Status ReadSequenceHeader(ByteReader* r, SequenceHeader* h) {
   uint8_t mode, tf, sf, flags;
   if (!r->U8(&mode) || !r->U8(&tf) || !r->U8(&sf) || !r->U8(&flags)) return r->Error("HEAD", "truncated");
-  if (mode < 1 || mode > 3) return r->Error("HEAD.mode", "must be 1, 2 or 3, is " + std::to_string(mode));
+  if (mode < 1 || mode > 4) return r->Error("HEAD.mode", "must be 1..4, is " + std::to_string(mode));
   if (tf > 2) return r->Error("HEAD.temporal_filter", "must be 0..2, is " + std::to_string(tf));
   if (sf > 2) return r->Error("HEAD.spatial_filter", "must be 0..2, is " + std::to_string(sf));
   if (flags & ~7u) return r->Error("HEAD.flags", "reserved bits set");
@@ -54,7 +55,11 @@ Status ReadSequenceHeader(ByteReader* r, SequenceHeader* h) {
       !r->F32(&h->center[2]) || !r->F32(&h->reconstruction_offset))
     return r->Error("HEAD", "truncated");
   if (h->temporal_levels > 10) return r->Error("HEAD.temporal_levels", "must be at most 10");
-  if (h->spatial_levels > 8) return r->Error("HEAD.spatial_levels", "must be at most 8");
+  const bool vertex_mode = h->mode == CodecMode::kVertexHierarchy;
+  if (h->spatial_levels > (vertex_mode ? kMaxVertexLevels : 8))
+    return r->Error("HEAD.spatial_levels", vertex_mode ? "must be at most 32 in mode 4" : "must be at most 8");
+  if (vertex_mode && (!h->spatial_high_bands || h->spatial_filter != SpatialFilter::kLinear))
+    return r->Error("HEAD.flags", "mode 4 needs spatial_high_bands set and spatial_filter 0");
   if (h->mode == CodecMode::kTemporal && h->spatial_levels != 0)
     return r->Error("HEAD.spatial_levels", "must be 0 in mode 1");
   if (h->level_split > h->spatial_levels) return r->Error("HEAD.level_split", "must be at most spatial_levels");

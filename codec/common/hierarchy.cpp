@@ -66,6 +66,13 @@ Hierarchy BuildHierarchy(uint32_t base_count, const std::vector<Triangle>& base_
       }
     }
   }
+  BuildChildLists(&h);
+  return h;
+}
+
+void BuildChildLists(Hierarchy* hp) {
+  Hierarchy& h = *hp;
+  const uint32_t n = uint32_t(h.tree_parent.size());
   h.child_begin.assign(n + 1, 0);
   for (uint32_t v = 0; v < n; ++v)
     if (h.tree_parent[v] != UINT32_MAX) ++h.child_begin[h.tree_parent[v] + 1];
@@ -74,7 +81,6 @@ Hierarchy BuildHierarchy(uint32_t base_count, const std::vector<Triangle>& base_
   std::vector<uint32_t> fill(h.child_begin.begin(), h.child_begin.end() - 1);
   for (uint32_t v = 0; v < n; ++v)
     if (h.tree_parent[v] != UINT32_MAX) h.child_list[fill[h.tree_parent[v]]++] = v;
-  return h;
 }
 
 namespace {

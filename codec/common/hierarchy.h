@@ -26,6 +26,10 @@ struct Hierarchy {
   std::vector<uint32_t> child_begin;  // children of v: child_list[child_begin[v] .. child_begin[v + 1])
   std::vector<uint32_t> child_list;
 
+  // Zerotree contexts: levels up to context_base share context level 0, finer
+  // ones count from there (a deep vertex hierarchy keeps its finest levels apart).
+  uint32_t context_base = 0;
+
   uint32_t vertex_count() const { return level_vertices.back(); }
   uint32_t base_count() const { return level_vertices[0]; }
   uint8_t LevelOf(uint32_t v) const {
@@ -41,6 +45,9 @@ struct Hierarchy {
 // [a, ab, ca], [ab, b, bc], [ca, bc, c], [ab, bc, ca].
 Hierarchy BuildHierarchy(uint32_t base_count, const std::vector<Triangle>& base_triangles, uint32_t levels);
 
+// Fills child_begin / child_list from tree_parent.
+void BuildChildLists(Hierarchy* h);
+
 using SpatialFilter = SpatialWavelet;
 
 // Prediction of each new vertex of level j from the vertices of level j - 1, as
@@ -50,6 +57,9 @@ struct Stencils {
   std::vector<uint32_t> begin;
   std::vector<uint32_t> index;
   std::vector<float> weight;
+  // Optional update step (empty: prediction only): coarse vertex index[k]
+  // gets update[k] times the detail of the new vertex, in x, y, z.
+  std::vector<float> update;
 };
 
 // Butterfly: 1/2 (a + b) + 1/8 (c + d) - 1/16 (e + f + g + h), a missing wing

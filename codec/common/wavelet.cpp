@@ -154,7 +154,47 @@ SpatialTransform MakeSpatialTransform(const Hierarchy& h, SpatialFilter filter, 
   return t;
 }
 
+namespace {
+
+// With an update step: per level, details to x, y, z (frames from the updated
+// coarser level), the update undone, then the prediction added.
+void InverseSpatialWithUpdate(const SpatialTransform& t, float* p, uint32_t max_level) {
+  const Hierarchy& h = *t.hierarchy;
+  const Stencils& s = t.stencils;
+  const uint32_t base = h.base_count();
+  std::vector<float> normals;
+  for (uint32_t level = 1; level <= std::min(max_level, h.levels); ++level) {
+    if (t.local_frames) wavelet_detail::VertexNormals(h.level_vertices[level - 1], h.level_triangles[level - 1], p, &normals);
+    for (uint32_t v = h.level_vertices[level - 1]; v < h.level_vertices[level]; ++v) {
+      float* x = p + size_t(v) * 3;
+      if (t.local_frames) {
+        const auto [a, b] = h.parent_edge[v - base];
+        float f[9];
+        wavelet_detail::LocalFrame(normals.data(), p, a, b, f);
+        const float c[3] = {x[0], x[1], x[2]};
+        for (int k = 0; k < 3; ++k) x[k] = c[0] * f[k] + c[1] * f[3 + k] + c[2] * f[6 + k];
+      }
+    }
+    for (uint32_t v = h.level_vertices[level - 1]; v < h.level_vertices[level]; ++v) {
+      const float* x = p + size_t(v) * 3;
+      for (uint32_t k = s.begin[v - base]; k < s.begin[v - base + 1]; ++k) {
+        float* y = p + size_t(s.index[k]) * 3;
+        for (int d = 0; d < 3; ++d) y[d] -= s.update[k] * x[d];
+      }
+    }
+    for (uint32_t v = h.level_vertices[level - 1]; v < h.level_vertices[level]; ++v) {
+      float* x = p + size_t(v) * 3;
+      float pred[3];
+      wavelet_detail::Predict(s, v - base, p, pred);
+      for (int k = 0; k < 3; ++k) x[k] += pred[k];
+    }
+  }
+}
+
+}  // namespace
+
 void InverseSpatial(const SpatialTransform& t, float* p, uint32_t max_level) {
+  if (!t.stencils.update.empty()) return InverseSpatialWithUpdate(t, p, max_level);
   const Hierarchy& h = *t.hierarchy;
   const uint32_t base = h.base_count();
   std::vector<float> normals;

@@ -45,7 +45,10 @@ struct ZerotreeModels {
   BitModel refinement[2];
 };
 
-inline int ContextLevel(uint8_t level) { return level < kContextLevels ? level : kContextLevels - 1; }
+inline int ContextLevel(const Hierarchy& h, uint8_t level) {
+  const uint32_t l = level > h.context_base ? level - h.context_base : 0;
+  return l < kContextLevels ? int(l) : kContextLevels - 1;
+}
 
 // Significant siblings of v (the other children of its tree parent), capped at 2.
 inline int SignificantSiblings(const Hierarchy& h, const uint8_t* significant, uint32_t v) {

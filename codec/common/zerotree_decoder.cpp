@@ -57,7 +57,7 @@ Status DecodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& level
     size_t keep = 0;
     for (size_t i = 0; i < lip.size(); ++i) {
       const uint32_t v = lip[i];
-      const int cl = ContextLevel(levels[v]);
+      const int cl = ContextLevel(h, levels[v]);
       if (rc.Decode(m.significance[cl][parent_state(v)][SignificantSiblings(h, significant, v)]))
         become_significant(v, cl);
       else
@@ -67,7 +67,7 @@ Status DecodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& level
     keep = 0;
     for (size_t i = 0; i < lis.size(); ++i) {
       const uint32_t v = lis[i];
-      const int cl = ContextLevel(levels[v]);
+      const int cl = ContextLevel(h, levels[v]);
       if (!rc.Decode(m.descendants[cl][significant[v]])) {
         lis[keep++] = v;
         continue;
@@ -76,7 +76,7 @@ Status DecodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& level
       for (uint32_t c = h.child_begin[v]; c < h.child_begin[v + 1]; ++c) {
         const uint32_t child = h.child_list[c];
         if (levels[child] >= band.lo) {
-          const int ccl = ContextLevel(levels[child]);
+          const int ccl = ContextLevel(h, levels[child]);
           if (rc.Decode(m.child_significance[ccl][significant[v]][found < 2 ? found : 2]))
             become_significant(child, ccl), ++found;
           else

@@ -11,198 +11,16 @@
 #include "../common/byte_io.h"
 #include "../common/format.h"
 #include "../common/hierarchy.h"
+#include "../common/vertex_hierarchy.h"
 #include "../common/location_model.h"
 #include "../common/parallel.h"
 #include "../common/wavelet.h"
 #include "../common/zerotree.h"
 #include "../common/edge_map.h"
 #include "draco_connectivity.h"
+#include "orig_chunk_parse.h"
 
 namespace meshwave {
-namespace {
-
-struct ChunkRef {
-  uint32_t type;
-  size_t offset;  // of the payload in the file
-  size_t size;    // payload bytes present (less than declared when cut by a prefix)
-  bool complete;
-};
-
-struct OrigData {
-  uint32_t vertex_count = 0;
-  std::vector<Triangle> triangles;        // in the input's vertex numbering
-  std::vector<uint32_t> input_index;      // Draco vertex k is input vertex input_index[k]
-  uint32_t location_bits = 0;
-  struct Loc {
-    bool located;
-    uint32_t face, u, v;
-  };
-  std::vector<Loc> locations;             // by Draco vertex
-  std::vector<float> raw;                 // trajectories of unlocated vertices, in Draco order
-  bool has_map = false;
-  std::vector<float> corrections;             // per prepared vertex, (normal, tangent, bitangent) components
-  std::vector<uint32_t> correction_neighbor;
-  // Unweld table: the input's vertices (each a prepared vertex) and triangles.
-  bool has_unweld = false;
-  std::vector<uint32_t> input_to_vertex;
-  std::vector<Triangle> input_triangles;
-};
-
-// Counts after subdivision (Euler): V' = V + E, E' = 2E + 3F, F' = 4F.
-bool LevelCounts(uint64_t v, uint64_t e, uint64_t f, uint32_t levels, uint64_t limit, std::vector<uint64_t>* out) {
-  out->push_back(v);
-  for (uint32_t j = 0; j < levels; ++j) {
-    v += e;
-    e = 2 * e + 3 * f;
-    f = 4 * f;
-    if (v > limit) return false;
-    out->push_back(v);
-  }
-  return true;
-}
-
-Status ParseMap(ByteReader& r, uint32_t frames, uint32_t levels, uint32_t base_faces, uint64_t max_vertices, OrigData* o) {
-  uint32_t tri_count, draco_size;
-  if (!r.U32(&o->vertex_count) || !r.U32(&tri_count) || !r.U32(&draco_size)) return r.Error("ORIG", "truncated");
-  if (o->vertex_count == 0 || o->vertex_count > max_vertices)
-    return r.Error("ORIG.vertex_count", "0 or above the vertex limit");
-  if (tri_count == 0 || tri_count > 4 * uint64_t(o->vertex_count) + 16)
-    return r.Error("ORIG.triangle_count", "implausible for the vertex count");
-  if (draco_size > r.remaining()) return r.Error("ORIG.draco_size", "larger than the chunk");
-  Result<DecodedConnectivity> conn = DecodeConnectivity(r.cursor(), draco_size, o->vertex_count, tri_count, false, "ORIG.draco");
-  if (!conn.ok()) return conn.status();
-  r.Skip(draco_size);
-  uint8_t bits;
-  uint32_t loc_size;
-  if (!r.U8(&bits) || !r.U32(&loc_size)) return r.Error("ORIG.locations", "truncated");
-  if (bits > 16) return r.Error("ORIG.location_bits", "must be at most 16");
-  if (loc_size > r.remaining()) return r.Error("ORIG.location_size", "larger than the chunk");
-  o->location_bits = uint32_t(bits) + levels;
-  const int64_t one = int64_t(1) << o->location_bits;
-  RangeDecoder rc(r.cursor(), loc_size);
-  r.Skip(loc_size);
-  LocationModels m;
-  o->locations.resize(o->vertex_count);
-  uint32_t unlocated = 0;
-  const std::vector<uint32_t> reference = LocationReferences(o->vertex_count, conn->triangles);
-  o->input_index.resize(o->vertex_count);
-  std::vector<uint8_t> seen(o->vertex_count, 0);
-  for (uint32_t k = 0; k < o->vertex_count; ++k) {
-    OrigData::Loc& l = o->locations[k];
-    const uint32_t ref = reference[k];
-    const OrigData::Loc prev = ref == UINT32_MAX ? OrigData::Loc{false, 0, 0, 0} : o->locations[ref];
-    uint64_t zi;
-    if (!DecodeExpGolomb(rc, m.index_unary, &zi)) return r.Error("ORIG.locations.index", "bad index delta");
-    const int64_t index = (ref == UINT32_MAX ? 0 : int64_t(o->input_index[ref]) + 1) + UnZigZag(zi);
-    if (index < 0 || index >= int64_t(o->vertex_count) || seen[size_t(index)])
-      return r.Error("ORIG.locations.index", "vertex indices are not a permutation");
-    seen[size_t(index)] = 1;
-    o->input_index[k] = uint32_t(index);
-    l.located = rc.Decode(m.located);
-    if (!l.located) {
-      ++unlocated;
-      continue;
-    }
-    const bool same = rc.Decode(m.same_face);
-    if (same && !prev.located) return r.Error("ORIG.locations", "same-face flag without a previous vertex");
-    l.face = prev.face;
-    if (!same) {
-      uint64_t z;
-      if (!DecodeExpGolomb(rc, m.face_unary, &z)) return r.Error("ORIG.locations", "bad face delta");
-      const int64_t f = int64_t(prev.face) + UnZigZag(z);
-      if (f < 0 || f >= int64_t(base_faces)) return r.Error("ORIG.locations", "base face out of range");
-      l.face = uint32_t(f);
-    }
-    const int64_t ref_u = same ? prev.u : 0, ref_v = same ? prev.v : 0;
-    uint64_t zu, zv;
-    if (!DecodeExpGolomb(rc, m.coord_unary[same][0], &zu) || !DecodeExpGolomb(rc, m.coord_unary[same][1], &zv))
-      return r.Error("ORIG.locations", "bad coordinate");
-    const int64_t u = ref_u + UnZigZag(zu), v = ref_v + UnZigZag(zv);
-    if (u < 0 || v < 0 || u + v > one) return r.Error("ORIG.locations", "barycentric coordinate out of range");
-    l.u = uint32_t(u);
-    l.v = uint32_t(v);
-  }
-  o->triangles.resize(conn->triangles.size());
-  for (size_t t = 0; t < conn->triangles.size(); ++t)
-    for (int k = 0; k < 3; ++k) o->triangles[t][size_t(k)] = o->input_index[conn->triangles[t][size_t(k)]];
-  const uint64_t raw = uint64_t(unlocated) * frames * 3;
-  if (raw > r.remaining() / 4) return r.Error("ORIG.raw", "shorter than the unlocated vertices need");
-  o->raw.resize(raw);
-  for (float& x : o->raw)
-    if (!r.F32(&x) || !std::isfinite(x)) return r.Error("ORIG.raw", "not a finite number");
-  float cstep;
-  if (!r.F32(&cstep)) return r.Error("ORIG.correction_step", "truncated");
-  if (!(cstep >= 0) || !std::isfinite(cstep)) return r.Error("ORIG.correction_step", "must be 0 or positive");
-  if (cstep > 0) {
-    uint32_t size;
-    if (!r.U32(&size) || size > r.remaining()) return r.Error("ORIG.corrections", "size beyond the chunk");
-    RangeDecoder cr(r.cursor(), size);
-    r.Skip(size);
-    CorrectionModels cm;
-    o->corrections.assign(size_t(o->vertex_count) * 3, 0.f);
-    for (uint32_t k = 0; k < o->vertex_count; ++k)
-      for (int j = 0; j < 3; ++j) {
-        uint64_t z;
-        if (!DecodeExpGolomb(cr, cm.unary[j], &z)) return r.Error("ORIG.corrections", "bad value");
-        o->corrections[size_t(o->input_index[k]) * 3 + size_t(j)] = float(double(UnZigZag(z)) * cstep);
-      }
-    o->correction_neighbor = CorrectionNeighbors(o->vertex_count, o->triangles);
-  }
-  return Status::Ok();
-}
-
-Status ParseUnweld(ByteReader& r, uint32_t prepared_count, uint64_t max_vertices, OrigData* o) {
-  uint32_t n, tris, size;
-  if (!r.U32(&n) || !r.U32(&tris) || !r.U32(&size)) return r.Error("ORIG.unweld", "truncated");
-  if (n == 0 || n > max_vertices) return r.Error("ORIG.unweld.vertex_count", "0 or above the vertex limit");
-  if (tris > 4 * uint64_t(n) + 16) return r.Error("ORIG.unweld.triangle_count", "implausible for the vertex count");
-  if (size != r.remaining()) return r.Error("ORIG.unweld.size", "does not match the chunk");
-  RangeDecoder rc(r.cursor(), size);
-  UnweldModels m;
-  o->input_to_vertex.resize(n);
-  int64_t prev = -1;
-  for (uint32_t& v : o->input_to_vertex) {
-    uint64_t z;
-    if (!DecodeExpGolomb(rc, m.map_unary, &z)) return r.Error("ORIG.unweld.map", "bad delta");
-    const int64_t x = prev + 1 + UnZigZag(z);
-    if (x < 0 || x >= int64_t(prepared_count)) return r.Error("ORIG.unweld.map", "vertex out of range");
-    v = uint32_t(x);
-    prev = x;
-  }
-  o->input_triangles.resize(tris);
-  Triangle last{0, 0, 0};
-  for (Triangle& t : o->input_triangles) {
-    for (int c = 0; c < 3; ++c) {
-      uint64_t z;
-      if (!DecodeExpGolomb(rc, m.corner_unary[c], &z)) return r.Error("ORIG.unweld.triangles", "bad delta");
-      const int64_t x = int64_t(last[size_t(c)]) + UnZigZag(z);
-      if (x < 0 || x >= int64_t(n)) return r.Error("ORIG.unweld.triangles", "index out of range");
-      t[size_t(c)] = uint32_t(x);
-    }
-    last = t;
-  }
-  r.Skip(size);
-  o->has_unweld = true;
-  return Status::Ok();
-}
-
-Status ParseOrig(const ChunkRef& c, const uint8_t* file, uint32_t frames, uint32_t levels, uint32_t base_count,
-                 uint32_t base_faces, bool mode_one, uint64_t max_vertices, OrigData* o) {
-  ByteReader r(file + c.offset, c.size, c.offset);
-  uint8_t flags;
-  if (!r.U8(&flags)) return r.Error("ORIG.flags", "truncated");
-  if (flags & ~3u) return r.Error("ORIG.flags", "reserved bits set");
-  if (mode_one == bool(flags & 1)) return r.Error("ORIG.flags", mode_one ? "no map in mode 1" : "modes 2 and 3 need the map");
-  if (flags & 1) {
-    MESHWAVE_RETURN_IF_ERROR(ParseMap(r, frames, levels, base_faces, max_vertices, o));
-    o->has_map = true;
-  }
-  if (flags & 2) MESHWAVE_RETURN_IF_ERROR(ParseUnweld(r, o->has_map ? o->vertex_count : base_count, max_vertices, o));
-  if (r.remaining() != 0) return r.Error("ORIG", "unexpected bytes at the end");
-  return Status::Ok();
-}
-
-}  // namespace
 
 Result<Animation> Decoder::Decode(const uint8_t* data, size_t size, DecodeInfo* info) const {
   return DecodeImpl(data, size, nullptr, info, false);
@@ -281,7 +99,9 @@ Result<Animation> Decoder::DecodeImpl(const uint8_t* data, size_t size, const Fr
   info.input_vertex_count = head.input_vertex_count;
 
   // BASE.
+  const bool vertex_mode = head.mode == CodecMode::kVertexHierarchy;
   Hierarchy h;
+  VertexHierarchy vh;  // mode 4: the hierarchy's stencils and input order
   std::vector<uint32_t> base_input_index;  // mode (i): Draco vertex k is input vertex base_input_index[k]
   {
     const ChunkRef& c = chunks[1];
@@ -292,23 +112,30 @@ Result<Animation> Decoder::DecodeImpl(const uint8_t* data, size_t size, const Fr
     if (bflags & ~1u) return br.Error("BASE.flags", "reserved bits set");
     if (vcount == 0 || vcount > opt.limits.max_vertices) return br.Error("BASE.vertex_count", "0 or above the vertex limit");
     if (tcount == 0 || tcount > 4 * uint64_t(vcount) + 16) return br.Error("BASE.triangle_count", "implausible for the vertex count");
-    if ((bflags & 1) && head.mode != CodecMode::kTemporal) return br.Error("BASE.flags", "vertex indices only in mode 1");
+    if (bool(bflags & 1) != (head.mode == CodecMode::kTemporal ? bool(bflags & 1) : vertex_mode))
+      return br.Error("BASE.flags", vertex_mode ? "mode 4 needs vertex indices" : "vertex indices only in modes 1 and 4");
     Result<DecodedConnectivity> conn = DecodeConnectivity(br.cursor(), br.remaining(), vcount, tcount, bflags & 1, "BASE.draco");
     if (!conn.ok()) return conn.status();
+    if (vertex_mode) {
+      MESHWAVE_RETURN_IF_ERROR(BuildVertexHierarchy(vcount, conn->triangles, head.spatial_levels, 0, &vh));
+      h = std::move(vh.h);
+    }
     std::unordered_map<uint64_t, int> edges;
     for (const Triangle& t : conn->triangles)
       for (int k = 0; k < 3; ++k) edges[EdgeKey(t[size_t(k)], t[size_t((k + 1) % 3)])] = 1;
     std::vector<uint64_t> counts;
-    if (!LevelCounts(vcount, edges.size(), tcount, head.spatial_levels, opt.limits.max_vertices, &counts))
+    if (!vertex_mode && !LevelCounts(vcount, edges.size(), tcount, head.spatial_levels, opt.limits.max_vertices, &counts))
       return Status(StatusCode::kLimitExceeded, "BASE: the finest level has more vertices than the limit");
-    h = BuildHierarchy(vcount, conn->triangles, head.spatial_levels);
+    if (!vertex_mode) h = BuildHierarchy(vcount, conn->triangles, head.spatial_levels);
     base_input_index = std::move(conn->original_index);
   }
   info.base_vertices = h.base_count();
   info.levels = h.levels;
   info.level_vertices = h.level_vertices;
 
-  // ORIG and the GOPs.
+  // ORIG and the GOPs. Modes 1 and 4 code the input mesh itself (BASE), 2 and 3 a remesh.
+  const bool remeshed = head.mode != CodecMode::kTemporal && !vertex_mode;
+  const uint32_t mesh_vertices = vertex_mode ? h.vertex_count() : h.base_count();
   OrigData orig;
   bool has_orig = false, has_toc = false;
   std::vector<uint64_t> toc;
@@ -317,8 +144,8 @@ Result<Animation> Decoder::DecodeImpl(const uint8_t* data, size_t size, const Fr
     const ChunkRef& c = chunks[i];
     if (c.type == kChunkOrig && c.complete && !has_orig && !has_toc && gop_chunks.empty()) {
       if (opt.original_connectivity) {
-        MESHWAVE_RETURN_IF_ERROR(ParseOrig(c, data, head.frame_count, h.levels, h.base_count(),
-                                           uint32_t(h.level_triangles[0].size()), head.mode == CodecMode::kTemporal,
+        MESHWAVE_RETURN_IF_ERROR(ParseOrig(c, data, head.frame_count, h.levels, mesh_vertices,
+                                           uint32_t(h.level_triangles[0].size()), !remeshed,
                                            opt.limits.max_vertices, &orig));
       }
       has_orig = true;
@@ -341,11 +168,11 @@ Result<Animation> Decoder::DecodeImpl(const uint8_t* data, size_t size, const Fr
                                                  ": out of place or repeated");
     }
   }
-  info.has_original_connectivity = head.mode == CodecMode::kTemporal ? !base_input_index.empty() : has_orig;
+  info.has_original_connectivity = !remeshed ? !base_input_index.empty() : has_orig;
   if (opt.original_connectivity && !info.has_original_connectivity)
     return Status(StatusCode::kInvalidArgument, "decode: the stream has no original connectivity (encoded without it)");
   // Vertices of the prepared mesh, and of the output on the input's connectivity.
-  const uint32_t prepared_count = orig.has_map ? orig.vertex_count : h.base_count();
+  const uint32_t prepared_count = orig.has_map ? orig.vertex_count : mesh_vertices;
   if (opt.original_connectivity) {
     const uint32_t n = orig.has_unweld ? uint32_t(orig.input_to_vertex.size()) : prepared_count;
     if (n != head.input_vertex_count)
@@ -364,7 +191,22 @@ Result<Animation> Decoder::DecodeImpl(const uint8_t* data, size_t size, const Fr
   const uint32_t nv_lod = h.level_vertices[lod];
   const uint32_t nv = h.vertex_count();
   const size_t width = size_t(nv) * 3;
-  const uint32_t out_vertices = opt.original_connectivity ? head.input_vertex_count : nv_lod;
+  // Modes 1 and 4 on the input's connectivity: hierarchy vertex -> output
+  // vertex. Below mode 4's finest level: that level's vertices, in input order.
+  std::vector<uint32_t> out_index;
+  const bool partial_mesh = vertex_mode && lod < h.levels;
+  if (opt.original_connectivity && !base_input_index.empty()) {
+    out_index.resize(nv_lod);
+    for (uint32_t v = 0; v < nv_lod; ++v) out_index[v] = base_input_index[vertex_mode ? vh.vertex_of[v] : v];
+    if (partial_mesh) {
+      std::vector<std::pair<uint32_t, uint32_t>> by_input;
+      for (uint32_t v = 0; v < nv_lod; ++v) by_input.emplace_back(out_index[v], v);
+      std::sort(by_input.begin(), by_input.end());
+      for (uint32_t r = 0; r < nv_lod; ++r) out_index[by_input[r].second] = r;
+    }
+  }
+  const bool unweld = opt.original_connectivity && orig.has_unweld && !partial_mesh;
+  const uint32_t out_vertices = opt.original_connectivity && !partial_mesh ? head.input_vertex_count : nv_lod;
   info.output_vertices = out_vertices;
   // Output frames: every stride-th frame of [first, last) measured from each GOP's start.
   struct GopJob {
@@ -434,12 +276,12 @@ Result<Animation> Decoder::DecodeImpl(const uint8_t* data, size_t size, const Fr
   if (!on_frame) out.positions.assign(out_frame_count * out_vertices * 3, 0.f);
   std::atomic<bool> stopped{false};
   if (opt.original_connectivity) {
-    if (orig.has_unweld) {
+    if (unweld) {
       out.triangles = orig.input_triangles;
-    } else if (!base_input_index.empty()) {
-      out.triangles = h.level_triangles[0];
+    } else if (!out_index.empty()) {
+      out.triangles = h.level_triangles[lod];
       for (Triangle& t : out.triangles)
-        for (uint32_t& x : t) x = base_input_index[x];
+        for (uint32_t& x : t) x = out_index[x];
     } else {
       out.triangles = orig.triangles;
     }
@@ -464,8 +306,9 @@ Result<Animation> Decoder::DecodeImpl(const uint8_t* data, size_t size, const Fr
       for (int d = 0; d < 3; ++d) placed[k].b[d] = float(b[d]);
     }
   }
-  const bool spatial = head.mode == CodecMode::kSpatioTemporal;
-  const SpatialTransform low_t = MakeSpatialTransform(h, head.spatial_filter, !head.global_frame_low_band);
+  const bool spatial = head.mode == CodecMode::kSpatioTemporal || vertex_mode;
+  const SpatialTransform low_t = vertex_mode ? SpatialTransform{&h, vh.stencils, !head.global_frame_low_band}
+                                             : MakeSpatialTransform(h, head.spatial_filter, !head.global_frame_low_band);
   const SpatialTransform high_t = MakeSpatialTransform(h, head.spatial_filter, false);
   std::atomic<uint64_t> bytes_used{0};
   std::mutex error_mutex;
@@ -507,7 +350,7 @@ Result<Animation> Decoder::DecodeImpl(const uint8_t* data, size_t size, const Fr
       const bool high = band > 0;
       if (high && bands.depth[band] <= stop) continue;
       float* dst = rows.data() + size_t(row) * width;
-      float scale[kContextLevels * 4];
+      float scale[kMaxVertexLevels + 1];
       for (uint32_t j2 = 0; j2 <= h.levels; ++j2) scale[j2] = head.step / head.weights[head.WeightIndex(high, bands.depth[band], j2)];
       for (int comp = 0; comp < 3; ++comp) {
         for (uint32_t g = 0; g < groups; ++g) {
@@ -524,26 +367,27 @@ Result<Animation> Decoder::DecodeImpl(const uint8_t* data, size_t size, const Fr
           for (size_t i = 0; i < sig.size(); ++i) dst[size_t(sig[i]) * 3 + size_t(comp)] = val[i] * scale[levels[sig[i]]];
         }
       }
-      if (spatial && !high) InverseSpatial(low_t, dst, lod);
-      if (spatial && high && head.spatial_high_bands) InverseSpatial(high_t, dst, lod);
+      if (spatial && !vertex_mode && !high) InverseSpatial(low_t, dst, lod);
+      if (spatial && !vertex_mode && high && head.spatial_high_bands) InverseSpatial(high_t, dst, lod);
     }
     InverseTemporal(rows.data(), n, width, head.temporal_filter, head.temporal_levels, stop);
     // Row i of the result is frame gf + i * 2^stop; keep every 2^(tlevel - stop)-th.
     const uint32_t sub = 1u << (tlevel - stop);
-    std::vector<float> prep(opt.original_connectivity && orig.has_unweld ? size_t(prepared_count) * 3 : 0);
+    std::vector<float> prep(unweld ? size_t(prepared_count) * 3 : 0);
     uint32_t k = 0;
     for (uint32_t i = 0; i * (1u << stop) < n; i += sub, ++k) {
       if (k >= j.out_frames.size() || j.out_frames[k] == UINT32_MAX) continue;
-      const float* src = rows.data() + size_t(i) * width;
+      float* src = rows.data() + size_t(i) * width;
+      if (vertex_mode) InverseSpatial(low_t, src, lod);  // mode 4 was spatial first
       thread_local std::vector<float> frame_buffer;
       if (on_frame) frame_buffer.resize(size_t(out_vertices) * 3);
       float* frame_out = on_frame ? frame_buffer.data() : out.positions.data() + size_t(j.out_frames[k]) * out_vertices * 3;
-      float* o = orig.has_unweld && opt.original_connectivity ? prep.data() : frame_out;
+      float* o = unweld ? prep.data() : frame_out;
       if (!opt.original_connectivity) {
         for (size_t x = 0; x < size_t(nv_lod) * 3; ++x) o[x] = src[x] + head.center[x % 3];
-      } else if (!base_input_index.empty()) {
-        for (uint32_t v = 0; v < nv; ++v)
-          for (int d = 0; d < 3; ++d) o[size_t(base_input_index[v]) * 3 + size_t(d)] = src[size_t(v) * 3 + size_t(d)] + head.center[size_t(d)];
+      } else if (!out_index.empty()) {
+        for (uint32_t v = 0; v < nv_lod; ++v)
+          for (int d = 0; d < 3; ++d) o[size_t(out_index[v]) * 3 + size_t(d)] = src[size_t(v) * 3 + size_t(d)] + head.center[size_t(d)];
       } else {
         const std::vector<Triangle>& faces = h.level_triangles[lod];
         size_t raw_i = 0;
@@ -573,7 +417,7 @@ Result<Animation> Decoder::DecodeImpl(const uint8_t* data, size_t size, const Fr
           for (int d = 0; d < 3; ++d) o[size_t(v) * 3 + size_t(d)] += cv[0] * f[d] + cv[1] * f[3 + d] + cv[2] * f[6 + d];
         }
       }
-      if (opt.original_connectivity && orig.has_unweld)
+      if (unweld)
         for (size_t v = 0; v < orig.input_to_vertex.size(); ++v)
           std::memcpy(frame_out + v * 3, prep.data() + size_t(orig.input_to_vertex[v]) * 3, 12);
       if (on_frame && !(*on_frame)(j.out_frames[k], frame_out)) {

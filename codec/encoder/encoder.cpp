@@ -19,6 +19,8 @@
 #include "draco_connectivity_encoder.h"
 #include "forward_transform.h"
 #include "location_coder.h"
+#include "orig_chunk.h"
+#include "vertex_mode.h"
 #include "../common/location_model.h"
 #include "meshwave/decoder.h"
 #include "meshwave/metrics.h"
@@ -156,141 +158,6 @@ double RemainingDistortion(const GopCode& g, const std::vector<uint32_t>& keep) 
   return std::max(d, 0.0);
 }
 
-// Base face and barycentric coordinates (of corners 1, 2) of a point of finest
-// face `face` at barycentric `bary`, through the hierarchical face numbering.
-void ToBaseBary(uint32_t levels, uint32_t face, const std::array<float, 3>& bary, uint32_t* base_face, double out[3]) {
-  using B = std::array<double, 3>;
-  std::array<B, 3> c = {B{1, 0, 0}, B{0, 1, 0}, B{0, 0, 1}};
-  auto mid = [](const B& a, const B& b) { return B{(a[0] + b[0]) / 2, (a[1] + b[1]) / 2, (a[2] + b[2]) / 2}; };
-  for (uint32_t j = levels; j >= 1; --j) {
-    const uint32_t child = (face >> (2 * (j - 1))) & 3;
-    const B ab = mid(c[0], c[1]), bc = mid(c[1], c[2]), ca = mid(c[2], c[0]);
-    if (child == 0) c = {c[0], ab, ca};
-    else if (child == 1) c = {ab, c[1], bc};
-    else if (child == 2) c = {ca, bc, c[2]};
-    else c = {ab, bc, ca};
-  }
-  *base_face = face >> (2 * levels);
-  for (int d = 0; d < 3; ++d) out[d] = bary[0] * c[0][d] + bary[1] * c[1][d] + bary[2] * c[2][d];
-}
-
-Status BuildOrigChunk(const Animation& prepared, const SemiregularMesh& old_mesh, const Hierarchy& old_h,
-                      const std::vector<uint32_t>& new_of_old, const Hierarchy& new_h, uint32_t location_bits,
-                      const std::vector<float>& centred_input, const std::vector<float>& positions, float correction_step,
-                      ByteWriter* out) {
-  Result<EncodedConnectivity> conn = EncodeConnectivity(prepared.vertex_count, prepared.triangles, false);
-  if (!conn.ok()) return conn.status();
-  const uint32_t levels = new_h.levels;
-  const uint32_t bits = levels + location_bits;
-  const double scale = double(1u << bits);
-  // New base faces by corner set.
-  std::map<std::array<uint32_t, 3>, uint32_t> face_of;
-  for (uint32_t f = 0; f < new_h.level_triangles[0].size(); ++f) {
-    std::array<uint32_t, 3> k = new_h.level_triangles[0][f];
-    std::sort(k.begin(), k.end());
-    face_of[k] = f;
-  }
-  std::vector<SurfaceLocation> locations(prepared.vertex_count);
-  std::vector<uint32_t> unlocated;
-  for (uint32_t k = 0; k < prepared.vertex_count; ++k) {
-    const uint32_t i = conn->input_vertex[k];
-    const uint32_t face = old_mesh.original_face[i];
-    if (face == UINT32_MAX) {
-      unlocated.push_back(i);
-      continue;
-    }
-    uint32_t old_base;
-    double b[3];
-    ToBaseBary(old_h.levels, face, old_mesh.original_bary[i], &old_base, b);
-    const Triangle& ot = old_h.level_triangles[0][old_base];
-    std::array<uint32_t, 3> nt = {new_of_old[ot[0]], new_of_old[ot[1]], new_of_old[ot[2]]};
-    std::array<uint32_t, 3> key = nt;
-    std::sort(key.begin(), key.end());
-    auto it = face_of.find(key);
-    if (it == face_of.end()) return Status(StatusCode::kInvalidData, "ORIG: base face lost in reordering");
-    const Triangle& t = new_h.level_triangles[0][it->second];
-    double nb[3] = {0, 0, 0};
-    for (int c = 0; c < 3; ++c)
-      for (int d = 0; d < 3; ++d)
-        if (t[size_t(d)] == nt[size_t(c)]) nb[d] = b[c];
-    SurfaceLocation& l = locations[k];
-    l.located = true;
-    l.base_face = it->second;
-    const double u = std::clamp(nb[1], 0.0, 1.0), v = std::clamp(nb[2], 0.0, 1.0);
-    l.u = uint32_t(std::lround(u * scale));
-    l.v = uint32_t(std::lround(v * scale));
-    if (l.u + l.v > (1u << bits)) l.v = (1u << bits) - l.u;
-  }
-  ByteWriter& w = *out;
-  w.U32(prepared.vertex_count);
-  w.U32(uint32_t(prepared.triangles.size()));
-  w.U32(uint32_t(conn->bytes.size()));
-  w.Bytes(conn->bytes);
-  w.U8(uint8_t(location_bits));
-  const std::vector<uint8_t> loc = EncodeLocations(conn->input_vertex, locations,
-                                                   LocationReferences(prepared.vertex_count, conn->decoded.triangles));
-  w.U32(uint32_t(loc.size()));
-  w.Bytes(loc);
-  // Vertices the map does not reach: their trajectories, raw (as centred float32).
-  const size_t frames = prepared.frame_count();
-  for (uint32_t i : unlocated)
-    for (size_t f = 0; f < frames; ++f)
-      for (int c = 0; c < 3; ++c) w.F32(centred_input[(f * prepared.vertex_count + i) * 3 + size_t(c)]);
-  // Static corrections: the mean offset of every input vertex from the
-  // resampled surface, in the frame the decoder computes from its own output
-  // (here from the unquantized resampling), quantized to correction_step.
-  w.F32(correction_step);
-  if (correction_step > 0) {
-    const uint32_t n = prepared.vertex_count;
-    std::vector<Triangle> tris = conn->decoded.triangles;  // the decoder's list, in prepared numbering
-    for (Triangle& t : tris)
-      for (uint32_t& x : t) x = conn->input_vertex[x];
-    const std::vector<uint32_t> nb = CorrectionNeighbors(n, tris);
-    const uint32_t nsr = old_mesh.vertex_count();
-    const std::vector<Triangle>& finest = old_mesh.finest();
-    std::vector<double> sum(size_t(n) * 3, 0.0);
-    std::vector<float> res(size_t(n) * 3), fr;
-    for (size_t f = 0; f < frames; ++f) {
-      for (uint32_t i = 0; i < n; ++i) {
-        const uint32_t face = old_mesh.original_face[i];
-        for (int d = 0; d < 3; ++d) {
-          double x = centred_input[(f * n + i) * 3 + size_t(d)];
-          if (face != UINT32_MAX) {
-            x = 0;
-            for (int c = 0; c < 3; ++c)
-              x += double(old_mesh.original_bary[i][size_t(c)]) *
-                   positions[(f * nsr + new_of_old[finest[face][size_t(c)]]) * 3 + size_t(d)];
-          }
-          res[size_t(i) * 3 + size_t(d)] = float(x);
-        }
-      }
-      CorrectionFrames(n, tris, nb, res.data(), &fr);
-      for (uint32_t i = 0; i < n; ++i) {
-        if (old_mesh.original_face[i] == UINT32_MAX) continue;
-        float e[3];
-        for (int d = 0; d < 3; ++d) e[d] = centred_input[(f * n + i) * 3 + size_t(d)] - res[size_t(i) * 3 + size_t(d)];
-        for (int j = 0; j < 3; ++j)
-          sum[size_t(i) * 3 + size_t(j)] += e[0] * fr[size_t(i) * 9 + size_t(j) * 3] + e[1] * fr[size_t(i) * 9 + size_t(j) * 3 + 1] +
-                                            e[2] * fr[size_t(i) * 9 + size_t(j) * 3 + 2];
-      }
-    }
-    CorrectionModels m;
-    RangeEncoder rc;
-    for (uint32_t k = 0; k < n; ++k) {  // in Draco order, like the locations
-      const uint32_t i = conn->input_vertex[k];
-      for (int j = 0; j < 3; ++j) {
-        const double c = sum[size_t(i) * 3 + size_t(j)] / double(frames) / correction_step;
-        const int64_t q = std::isfinite(c) ? std::llround(std::clamp(c, -1e9, 1e9)) : 0;
-        EncodeExpGolomb(rc, m.unary[j], ZigZag(q));
-      }
-    }
-    const std::vector<uint8_t> bytes = rc.Finish();
-    w.U32(uint32_t(bytes.size()));
-    w.Bytes(bytes);
-  }
-  return Status::Ok();
-}
-
 }  // namespace
 
 Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(const Animation& input, const std::vector<double>& targets,
@@ -325,7 +192,8 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(const Animation& i
   SemiregularMesh old_mesh;
   std::vector<float> old_positions;
   uint32_t levels = 0;
-  const bool remeshed = s.mode != EncodeMode::kTemporal;
+  const bool vertex_mode = s.mode == EncodeMode::kVertexHierarchy;
+  const bool remeshed = s.mode != EncodeMode::kTemporal && !vertex_mode;
   auto t0 = std::chrono::steady_clock::now();
   if (remeshed) {
     RemeshOptions ro = s.remesh;
@@ -349,14 +217,21 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(const Animation& i
 
   // Base connectivity through Draco; its decoded order is canonical. In mode
   // (i) with the original connectivity, the base stream carries the input's indices.
-  const bool base_with_index = !remeshed && s.original_connectivity;
+  // Mode (iv) always carries them: its hierarchy is built on Draco's order.
+  const bool base_with_index = !remeshed && (s.original_connectivity || vertex_mode);
   Result<EncodedConnectivity> base = EncodeConnectivity(base_count, old_mesh.level_triangles[0], base_with_index);
   if (!base.ok()) return base.status();
-  const Hierarchy h = BuildHierarchy(base_count, base->decoded.triangles, levels);
-  if (h.level_vertices != old_h.level_vertices) return Status(StatusCode::kInvalidData, "encode: reordered hierarchy differs");
+  VertexModeSetup vm;
+  if (vertex_mode) MESHWAVE_RETURN_IF_ERROR(BuildVertexMode(*base, s.vertex_base_vertices, s.vertex_level_blocks, &vm));
+  const Hierarchy h = vertex_mode ? std::move(vm.vh.h) : BuildHierarchy(base_count, base->decoded.triangles, levels);
+  if (!vertex_mode && h.level_vertices != old_h.level_vertices)
+    return Status(StatusCode::kInvalidData, "encode: reordered hierarchy differs");
+  levels = h.levels;
   // Canonical vertex -> encoder vertex, through parent edges.
   std::vector<uint32_t> old_of_new(h.vertex_count()), new_of_old(h.vertex_count());
-  {
+  if (vertex_mode) {
+    old_of_new = vm.old_of_new;
+  } else {
     std::unordered_map<uint64_t, uint32_t> old_mid;
     for (uint32_t v = base_count; v < old_h.vertex_count(); ++v) {
       const auto e = old_h.parent_edge[v - base_count];
@@ -384,15 +259,16 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(const Animation& i
   head.mode = s.mode;
   head.temporal_filter = TemporalFilter(s.temporal_filter);
   head.spatial_filter = SpatialFilter(s.spatial_filter);
-  head.spatial_high_bands = s.mode == EncodeMode::kSpatioTemporal && s.spatial_high_bands;
+  head.spatial_high_bands = (s.mode == EncodeMode::kSpatioTemporal && s.spatial_high_bands) || vertex_mode;
   head.frame_rate_known = prepared.frame_rate_known;
-  head.global_frame_low_band = s.mode == EncodeMode::kSpatioTemporal && !s.local_frames;
+  head.global_frame_low_band = vertex_mode ? !s.vertex_local_frames : s.mode == EncodeMode::kSpatioTemporal && !s.local_frames;
   uint32_t tl = s.temporal_levels;
   if (tl == 0)
     while ((2u << tl) <= s.gop) ++tl;
   head.temporal_levels = uint8_t(std::min<uint32_t>(tl, 10));
   head.spatial_levels = uint8_t(levels);
-  head.level_split = uint8_t(s.level_split < 0 ? levels : std::min<uint32_t>(uint32_t(s.level_split), levels));
+  head.level_split = uint8_t(vertex_mode ? vm.level_split
+                                         : s.level_split < 0 ? levels : std::min<uint32_t>(uint32_t(s.level_split), levels));
   head.gop_size = uint16_t(s.gop);
   head.frame_count = uint32_t(frames);
   head.input_vertex_count = input.vertex_count;
@@ -404,8 +280,12 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(const Animation& i
 
   // Weights: square roots of the synthesis gains, so that equal steps in every
   // block mean equal output error.
-  const bool spatial = s.mode == EncodeMode::kSpatioTemporal;
-  const std::vector<double> sgain = spatial ? SpatialLevelGains(h, head.spatial_filter) : std::vector<double>(levels + 1, 1.0);
+  const bool spatial = s.mode == EncodeMode::kSpatioTemporal || vertex_mode;
+  const SpatialTransform low_transform = vertex_mode ? VertexSpatialTransform(h, vm, !head.global_frame_low_band)
+                                                     : MakeSpatialTransform(h, head.spatial_filter, !head.global_frame_low_band);
+  const std::vector<double> sgain = vertex_mode ? SpatialLevelGains(low_transform)
+                                    : spatial   ? SpatialLevelGains(h, head.spatial_filter)
+                                                : std::vector<double>(levels + 1, 1.0);
   head.weights.assign(head.weight_count(), 1.f);
   {
     std::vector<uint32_t> lengths{std::min<uint32_t>(s.gop, uint32_t(frames))};
@@ -478,7 +358,6 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(const Animation& i
   const uint32_t gop_count = uint32_t((frames + s.gop - 1) / s.gop);
   std::vector<GopCode> gops(gop_count);
   const std::vector<uint8_t> vertex_levels = VertexLevels(h);
-  const SpatialTransform low_transform = MakeSpatialTransform(h, head.spatial_filter, !head.global_frame_low_band);
   const SpatialTransform high_transform = MakeSpatialTransform(h, head.spatial_filter, false);
   const size_t width = size_t(nv) * 3;
   std::atomic<size_t> done{0};
@@ -490,6 +369,8 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(const Animation& i
     g.frame_count = uint32_t(std::min<size_t>(s.gop, frames - g.first_frame));
     std::vector<float> rows(positions.begin() + ptrdiff_t(size_t(g.first_frame) * width),
                             positions.begin() + ptrdiff_t(size_t(g.first_frame + g.frame_count) * width));
+    // Mode (iv): spatial first, in each frame's local frames, then temporal.
+    for (uint32_t r = 0; vertex_mode && r < g.frame_count; ++r) ForwardSpatial(low_transform, rows.data() + size_t(r) * width);
     ForwardTemporal(rows.data(), g.frame_count, width, head.temporal_filter, head.temporal_levels);
     const TemporalBands bands = MakeTemporalBands(g.frame_count, head.temporal_levels);
     std::vector<float> block(nv);
@@ -497,8 +378,8 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(const Animation& i
       const uint32_t band = bands.band_of_row[r];
       const bool high = band > 0;
       float* row = rows.data() + size_t(r) * width;
-      if (spatial && !high) ForwardSpatial(low_transform, row);
-      if (spatial && high && head.spatial_high_bands) ForwardSpatial(high_transform, row);
+      if (spatial && !vertex_mode && !high) ForwardSpatial(low_transform, row);
+      if (spatial && !vertex_mode && high && head.spatial_high_bands) ForwardSpatial(high_transform, row);
       for (int c = 0; c < 3; ++c) {
         for (uint32_t v = 0; v < nv; ++v)
           block[v] = row[size_t(v) * 3 + size_t(c)] * head.weights[head.WeightIndex(high, bands.depth[band], vertex_levels[v])] / head.step;
@@ -754,50 +635,6 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeRates(const Animation& 
   for (double r : rates)
     if (!(r > 0)) return Status(StatusCode::kInvalidArgument, "encode: every rate must be positive");
   return settings_.auto_mode ? EncodeAuto(input, rates, reports) : EncodeImpl(input, rates, reports);
-}
-
-Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeAuto(const Animation& input, const std::vector<double>& targets,
-                                                              std::vector<EncodeReport>* reports) const {
-  const auto start = std::chrono::steady_clock::now();
-  if (!settings_.original_connectivity || settings_.max_error > 0 || settings_.mode == EncodeMode::kTemporal)
-    return EncodeImpl(input, targets, reports);
-  EncoderSettings other = settings_;
-  other.auto_mode = false;
-  other.mode = EncodeMode::kTemporal;
-  std::vector<EncodeReport> ra, rb;
-  Result<std::vector<std::vector<uint8_t>>> a = EncodeImpl(input, targets, &ra);
-  Result<std::vector<std::vector<uint8_t>>> b = Encoder(other).EncodeImpl(input, targets, &rb);
-  if (!a.ok() && !b.ok()) return a.status();
-  if (!a.ok() || !b.ok()) {  // e.g. a rate only one of them reaches
-    if (reports) *reports = a.ok() ? ra : rb;
-    return a.ok() ? a : b;
-  }
-  DecodeOptions o;
-  o.original_connectivity = true;
-  o.threads = settings_.threads;
-  std::vector<std::vector<uint8_t>> out;
-  if (reports) reports->clear();
-  for (size_t i = 0; i < targets.size(); ++i) {
-    double kg[2] = {INFINITY, INFINITY};
-    const std::vector<uint8_t>* streams[2] = {&(*a)[i], &(*b)[i]};
-    const EncodeReport* reps[2] = {&ra[i], &rb[i]};
-    for (int k = 0; k < 2; ++k) {
-      if (reps[k]->below_minimum) continue;
-      Result<Animation> dec = Decoder(o).Decode(*streams[k]);
-      if (!dec.ok()) return dec.status();
-      Result<double> e = KarniGotsmanError(input, *dec);
-      if (e.ok()) kg[k] = *e;
-    }
-    const int pick = kg[1] < kg[0] ? 1 : 0;
-    out.push_back(*streams[pick]);
-    if (reports) {
-      EncodeReport r = *reps[pick];
-      r.kg_percent = kg[pick];
-      r.seconds = SecondsSince(start);
-      reports->push_back(r);
-    }
-  }
-  return out;
 }
 
 Status Encoder::Encode(const Animation& input, std::ostream& out, EncodeReport* report) const {

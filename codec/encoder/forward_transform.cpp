@@ -29,7 +29,47 @@ void ForwardTemporal(float* rows, uint32_t n, size_t width, TemporalFilter filte
   }
 }
 
+namespace {
+
+// The inverse of InverseSpatialWithUpdate, finest level first: details from
+// the prediction, the coarser level updated, then the details turned into the
+// frames of the updated coarser level.
+void ForwardSpatialWithUpdate(const SpatialTransform& t, float* p) {
+  const Hierarchy& h = *t.hierarchy;
+  const Stencils& s = t.stencils;
+  const uint32_t base = h.base_count();
+  std::vector<float> normals;
+  for (uint32_t level = h.levels; level >= 1; --level) {
+    for (uint32_t v = h.level_vertices[level - 1]; v < h.level_vertices[level]; ++v) {
+      float* x = p + size_t(v) * 3;
+      float pred[3];
+      wavelet_detail::Predict(s, v - base, p, pred);
+      for (int k = 0; k < 3; ++k) x[k] -= pred[k];
+    }
+    for (uint32_t v = h.level_vertices[level]; v-- > h.level_vertices[level - 1];) {
+      const float* x = p + size_t(v) * 3;
+      for (uint32_t k = s.begin[v - base + 1]; k-- > s.begin[v - base];) {
+        float* y = p + size_t(s.index[k]) * 3;
+        for (int d = 0; d < 3; ++d) y[d] += s.update[k] * x[d];
+      }
+    }
+    if (!t.local_frames) continue;
+    wavelet_detail::VertexNormals(h.level_vertices[level - 1], h.level_triangles[level - 1], p, &normals);
+    for (uint32_t v = h.level_vertices[level - 1]; v < h.level_vertices[level]; ++v) {
+      float* x = p + size_t(v) * 3;
+      const auto [a, b] = h.parent_edge[v - base];
+      float f[9];
+      wavelet_detail::LocalFrame(normals.data(), p, a, b, f);
+      const float d[3] = {x[0], x[1], x[2]};
+      for (int k = 0; k < 3; ++k) x[k] = d[0] * f[3 * k] + d[1] * f[3 * k + 1] + d[2] * f[3 * k + 2];
+    }
+  }
+}
+
+}  // namespace
+
 void ForwardSpatial(const SpatialTransform& t, float* p) {
+  if (!t.stencils.update.empty()) return ForwardSpatialWithUpdate(t, p);
   const Hierarchy& h = *t.hierarchy;
   const uint32_t base = h.base_count();
   std::vector<float> normals;
@@ -71,7 +111,13 @@ std::vector<double> TemporalBandGains(uint32_t n, TemporalFilter filter, uint32_
 }
 
 std::vector<double> SpatialLevelGains(const Hierarchy& h, SpatialFilter filter) {
-  SpatialTransform t = MakeSpatialTransform(h, filter, false);
+  return SpatialLevelGains(MakeSpatialTransform(h, filter, false));
+}
+
+std::vector<double> SpatialLevelGains(const SpatialTransform& local) {
+  SpatialTransform t = local;
+  t.local_frames = false;
+  const Hierarchy& h = *t.hierarchy;
   std::vector<double> gains(h.levels + 1, 1.0);
   std::mt19937 rng(12345);
   std::vector<float> p(size_t(h.vertex_count()) * 3);

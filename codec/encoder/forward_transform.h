@@ -15,5 +15,7 @@ void ForwardSpatial(const SpatialTransform& t, float* positions);
 // and for the spatial levels 0..L of a hierarchy (random-sign fields, fixed seed).
 std::vector<double> TemporalBandGains(uint32_t n, TemporalFilter filter, uint32_t levels);
 std::vector<double> SpatialLevelGains(const Hierarchy& h, SpatialFilter filter);
+// The same for any transform, measured in the global frame (t.local_frames is ignored).
+std::vector<double> SpatialLevelGains(const SpatialTransform& t);
 
 }  // namespace meshwave

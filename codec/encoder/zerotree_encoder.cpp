@@ -58,7 +58,7 @@ CodedBlock EncodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& l
     size_t keep = 0;
     for (size_t i = 0; i < lip.size(); ++i) {
       const uint32_t v = lip[i];
-      const int cl = ContextLevel(levels[v]);
+      const int cl = ContextLevel(h, levels[v]);
       const int s = (mag[v] & ~(bit - 1)) != 0;
       rc.Encode(m.significance[cl][parent_state(v)][SignificantSiblings(h, significant.data(), v)], s);
       if (s)
@@ -70,7 +70,7 @@ CodedBlock EncodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& l
     keep = 0;
     for (size_t i = 0; i < lis.size(); ++i) {
       const uint32_t v = lis[i];
-      const int cl = ContextLevel(levels[v]);
+      const int cl = ContextLevel(h, levels[v]);
       const int open = below[v] >= bit;
       rc.Encode(m.descendants[cl][significant[v]], open);
       if (!open) {
@@ -81,7 +81,7 @@ CodedBlock EncodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& l
       for (uint32_t k = h.child_begin[v]; k < h.child_begin[v + 1]; ++k) {
         const uint32_t child = h.child_list[k];
         if (levels[child] >= band.lo) {
-          const int ccl = ContextLevel(levels[child]);
+          const int ccl = ContextLevel(h, levels[child]);
           const int s = (mag[child] & ~(bit - 1)) != 0;
           rc.Encode(m.child_significance[ccl][significant[v]][found < 2 ? found : 2], s);
           if (s)

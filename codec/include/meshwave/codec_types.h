@@ -10,6 +10,7 @@ enum class EncodeMode : uint8_t {
   kTemporal = 1,           // (i) temporal wavelet on the input connectivity
   kRemeshedTemporal = 2,   // (ii) temporal wavelet after remeshing
   kSpatioTemporal = 3,     // (iii) spatio-temporal wavelet after remeshing
+  kVertexHierarchy = 4,    // (iv) spatial lifting over a vertex hierarchy of the input mesh, then temporal
 };
 enum class TemporalWavelet : uint8_t { kHaar = 0, kLeGall53 = 1, kCdf97 = 2 };
 enum class SpatialWavelet : uint8_t { kLinear = 0, kButterfly = 1, kLoop = 2 };

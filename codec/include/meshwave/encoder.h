@@ -18,11 +18,12 @@ namespace meshwave {
 
 struct EncoderSettings {
   EncodeMode mode = EncodeMode::kSpatioTemporal;
-  // Encode with `mode` and with mode (i), keep the stream with the lower KG
-  // error on the input's connectivity at each target (needs original_connectivity).
+  // Encode with `mode`, with mode (i) and with mode (iv), keep the stream with
+  // the lowest KG error on the input's connectivity at each target (needs original_connectivity).
   // Measured: remeshing wins at low rates, mode (i) once the rate buys errors
   // below the remeshing's own (bench/RESULTS.md).
   bool auto_mode = true;
+  bool auto_vertex_mode = true;  // auto mode also tries mode (iv)
   // Exactly one target, or neither (every plane down to the finest step is kept).
   double rate_bpvf = 0;  // bits per input vertex per frame, everything counted
   double max_error = 0;  // RMS surface distance to the input, % of frame 0's bounding-box diagonal
@@ -57,6 +58,17 @@ struct EncoderSettings {
     r.max_simplification_error = 0;
     return r;
   }();
+  // Mode (iv): simplification of the input's connectivity stops at this many
+  // vertices; the finest vertex_level_blocks levels get zerotree blocks of
+  // their own (--lod can skip them), the coarser ones share one.
+  // Measured on horse at 4 bpvf (KG %): one block 0.163, 1 finest level apart
+  // 0.169, 4 apart 0.215, 8 apart 0.281 (every block pays its pass table and
+  // learns its contexts anew), so one block is the default.
+  uint32_t vertex_base_vertices = 64;
+  uint32_t vertex_level_blocks = 0;
+  // Mode (iv) details in x, y, z: local frames measured worse with the
+  // embedded (open-loop) coder, horse at 4 bpvf KG 0.234 % against 0.163 %.
+  bool vertex_local_frames = false;
   int threads = 0;
   ProgressCallback progress;
 };

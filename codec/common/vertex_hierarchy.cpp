@@ -1,0 +1,292 @@
+#include "vertex_hierarchy.h"
+
+#include <algorithm>
+#include <string>
+
+namespace meshwave {
+namespace {
+
+// The mesh being simplified: faces with their corners, and each vertex's faces.
+struct CollapseMesh {
+  std::vector<Triangle> faces;
+  std::vector<uint8_t> face_alive;
+  std::vector<std::vector<uint32_t>> faces_of;
+
+  CollapseMesh(uint32_t n, const std::vector<Triangle>& t) : faces(t), face_alive(t.size(), 1), faces_of(n) {
+    for (uint32_t f = 0; f < t.size(); ++f) {
+      const Triangle& x = t[f];
+      if (x[0] >= n || x[1] >= n || x[2] >= n) {
+        face_alive[f] = 0;
+        continue;
+      }
+      for (int k = 0; k < 3; ++k) faces_of[x[size_t(k)]].push_back(f);
+    }
+  }
+
+  void Neighbours(uint32_t v, std::vector<uint32_t>* out) const {
+    out->clear();
+    for (uint32_t f : faces_of[v])
+      for (uint32_t x : faces[f])
+        if (x != v) out->push_back(x);
+    std::sort(out->begin(), out->end());
+    out->erase(std::unique(out->begin(), out->end()), out->end());
+  }
+
+  // v's ring in fan order; false unless v's faces form one manifold fan
+  // (a cycle, or a chain when v is on a boundary).
+  bool Fan(uint32_t v, std::vector<uint32_t>* ring, bool* boundary) const {
+    ring->clear();
+    const std::vector<uint32_t>& fs = faces_of[v];
+    if (fs.empty()) return false;
+    std::vector<std::pair<uint32_t, uint32_t>> edges;  // (a, b): face (v, a, b) in rotation order
+    for (uint32_t f : fs) {
+      const Triangle& t = faces[f];
+      int at = -1, count = 0;
+      for (int k = 0; k < 3; ++k)
+        if (t[size_t(k)] == v) at = k, ++count;
+      if (count != 1) return false;
+      const uint32_t a = t[size_t((at + 1) % 3)], b = t[size_t((at + 2) % 3)];
+      if (a == b) return false;
+      edges.emplace_back(a, b);
+    }
+    std::sort(edges.begin(), edges.end());
+    for (size_t i = 1; i < edges.size(); ++i)
+      if (edges[i].first == edges[i - 1].first) return false;  // two faces leave v through the same edge
+    auto next_of = [&](uint32_t a) -> int64_t {
+      auto it = std::lower_bound(edges.begin(), edges.end(), std::make_pair(a, uint32_t(0)));
+      return it != edges.end() && it->first == a ? int64_t(it->second) : -1;
+    };
+    std::vector<uint32_t> targets;
+    for (const auto& e : edges) targets.push_back(e.second);
+    std::sort(targets.begin(), targets.end());
+    for (size_t i = 1; i < targets.size(); ++i)
+      if (targets[i] == targets[i - 1]) return false;
+    // A chain starts at a source that is no edge's target.
+    uint32_t start = edges[0].first;
+    int starts = 0;
+    for (const auto& e : edges)
+      if (!std::binary_search(targets.begin(), targets.end(), e.first)) start = e.first, ++starts;
+    if (starts > 1) return false;
+    *boundary = starts == 1;
+    uint32_t x = start;
+    for (size_t steps = 0; steps <= edges.size(); ++steps) {
+      ring->push_back(x);
+      const int64_t y = next_of(x);
+      if (y < 0) break;
+      x = uint32_t(y);
+      if (!*boundary && x == start) break;
+    }
+    const size_t expect = edges.size() + (*boundary ? 1 : 0);
+    if (ring->size() != expect) return false;  // more than one fan
+    return true;
+  }
+
+  bool HasFace(uint32_t u, uint32_t a, uint32_t b) const {
+    for (uint32_t f : faces_of[u]) {
+      const Triangle& t = faces[f];
+      const bool ha = t[0] == a || t[1] == a || t[2] == a, hb = t[0] == b || t[1] == b || t[2] == b;
+      if (ha && hb) return true;
+    }
+    return false;
+  }
+
+  void Collapse(uint32_t v, uint32_t u) {
+    for (uint32_t f : faces_of[v]) {
+      Triangle& t = faces[f];
+      const bool has_u = t[0] == u || t[1] == u || t[2] == u;
+      if (has_u) {
+        face_alive[f] = 0;
+        for (uint32_t x : t) {
+          if (x == v) continue;
+          std::vector<uint32_t>& l = faces_of[x];
+          l.erase(std::find(l.begin(), l.end(), f));
+        }
+      } else {
+        for (uint32_t& x : t)
+          if (x == v) x = u;
+        faces_of[u].push_back(f);
+      }
+    }
+    faces_of[v].clear();
+  }
+};
+
+// Bounds that keep a round linear on any input: a vertex with more faces is
+// never removed, a neighbour with more is never a target.
+constexpr uint32_t kMaxRemovalFaces = 24;
+constexpr size_t kMaxTargetFaces = 48;
+
+struct Removal {
+  uint32_t v, u, w;            // removed vertex, target, next ring vertex after the target
+  std::vector<uint32_t> ring;  // prediction stencil (input numbering)
+};
+
+// The collapse target of v, or UINT32_MAX.
+uint32_t ChooseTarget(const CollapseMesh& m, uint32_t v, const std::vector<uint32_t>& ring, bool boundary,
+                      std::vector<uint32_t>* scratch, uint32_t* after) {
+  const size_t k = ring.size();
+  uint32_t best = UINT32_MAX;
+  size_t best_valence = SIZE_MAX;
+  for (size_t i = 0; i < k; ++i) {
+    if (boundary && i != 0 && i != k - 1) continue;
+    const uint32_t u = ring[i];
+    if (m.faces_of[u].size() > kMaxTargetFaces) continue;
+    // Fan neighbours of u in v's ring: they must be the only vertices common to both rings.
+    const uint32_t prev = i > 0 ? ring[i - 1] : (boundary ? UINT32_MAX : ring[k - 1]);
+    const uint32_t next = i + 1 < k ? ring[i + 1] : (boundary ? UINT32_MAX : ring[0]);
+    m.Neighbours(u, scratch);
+    size_t common = 0;
+    bool ok = true;
+    for (uint32_t x : ring) {
+      if (x == u || !std::binary_search(scratch->begin(), scratch->end(), x)) continue;
+      ++common;
+      if (x != prev && x != next) ok = false;
+    }
+    const size_t expected = (prev != UINT32_MAX) + (next != UINT32_MAX);
+    if (!ok || common != expected) continue;
+    // No face after the collapse may exist already (a tetrahedron's last vertex).
+    for (size_t j = 0; j + 1 < k + (boundary ? 0 : 1) && ok; ++j) {
+      const uint32_t a = ring[j], b = ring[(j + 1) % k];
+      if (a != u && b != u && m.HasFace(u, a, b)) ok = false;
+    }
+    if (!ok) continue;
+    if (scratch->size() < best_valence) {
+      best_valence = scratch->size();
+      best = u;
+      *after = next != UINT32_MAX ? next : prev;
+    }
+  }
+  (void)v;
+  return best;
+}
+
+// One round: the independent set removed, in removal order.
+std::vector<Removal> RemovalRound(CollapseMesh* m, const std::vector<uint8_t>& alive) {
+  const uint32_t n = uint32_t(m->faces_of.size());
+  std::vector<std::pair<uint32_t, uint32_t>> order;  // (valence measure, vertex)
+  for (uint32_t v = 0; v < n; ++v)
+    if (alive[v] && !m->faces_of[v].empty()) order.emplace_back(uint32_t(m->faces_of[v].size()), v);
+  std::sort(order.begin(), order.end());
+  std::vector<uint8_t> locked(n, 0);
+  std::vector<Removal> out;
+  std::vector<uint32_t> ring, scratch;
+  for (const auto& [valence, v] : order) {
+    if (locked[v] || valence > kMaxRemovalFaces) continue;
+    bool boundary = false;
+    if (!m->Fan(v, &ring, &boundary)) continue;
+    if (ring.size() < 3) continue;  // a lone triangle stays
+    uint32_t after = UINT32_MAX;
+    const uint32_t u = ChooseTarget(*m, v, ring, boundary, &scratch, &after);
+    if (u == UINT32_MAX) continue;
+    Removal r{v, u, after, {}};
+    if (boundary) r.ring = {ring.front(), ring.back()};
+    else r.ring = ring;
+    locked[v] = 1;
+    for (uint32_t x : ring) locked[x] = 1;
+    m->Collapse(v, u);
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+}  // namespace
+
+Status BuildVertexHierarchy(uint32_t n, const std::vector<Triangle>& triangles, uint32_t levels, uint32_t max_base,
+                            VertexHierarchy* out, const char* element) {
+  CollapseMesh m(n, triangles);
+  std::vector<uint8_t> alive(n, 1);
+  std::vector<std::vector<Removal>> rounds;
+  std::vector<std::vector<Triangle>> meshes;  // mesh before each round, then the base mesh
+  auto alive_faces = [&] {
+    std::vector<Triangle> t;
+    for (size_t f = 0; f < m.faces.size(); ++f)
+      if (m.face_alive[f]) t.push_back(m.faces[f]);
+    return t;
+  };
+  uint32_t left = n;
+  const uint32_t limit = levels ? levels : kMaxVertexLevels;
+  while (rounds.size() < limit) {
+    if (!levels && left <= max_base) break;
+    std::vector<Triangle> before = alive_faces();
+    std::vector<Removal> r = RemovalRound(&m, alive);
+    if (r.empty() || (!levels && r.size() * 100 < left)) {
+      if (levels) return Status(StatusCode::kParseError, std::string(element) + ": the connectivity allows only " +
+                                                             std::to_string(rounds.size()) + " levels");
+      // Undo is not needed: a round this small is still valid; keep it only if it removed anything.
+      if (!r.empty()) {
+        for (const Removal& x : r) alive[x.v] = 0;
+        left -= uint32_t(r.size());
+        meshes.push_back(std::move(before));
+        rounds.push_back(std::move(r));
+      }
+      break;
+    }
+    for (const Removal& x : r) alive[x.v] = 0;
+    left -= uint32_t(r.size());
+    meshes.push_back(std::move(before));
+    rounds.push_back(std::move(r));
+  }
+  meshes.push_back(alive_faces());
+  const uint32_t L = uint32_t(rounds.size());
+
+  // Coarse-to-fine numbering.
+  VertexHierarchy& vh = *out;
+  vh = VertexHierarchy();
+  Hierarchy& h = vh.h;
+  h.levels = L;
+  h.context_base = L > kVertexContextLevels ? L - kVertexContextLevels : 0;
+  std::vector<uint32_t> index_of(n, UINT32_MAX);
+  vh.vertex_of.reserve(n);
+  for (uint32_t v = 0; v < n; ++v)
+    if (alive[v]) index_of[v] = uint32_t(vh.vertex_of.size()), vh.vertex_of.push_back(v);
+  h.level_vertices.push_back(uint32_t(vh.vertex_of.size()));
+  for (uint32_t j = 1; j <= L; ++j) {
+    for (const Removal& r : rounds[L - j]) index_of[r.v] = uint32_t(vh.vertex_of.size()), vh.vertex_of.push_back(r.v);
+    h.level_vertices.push_back(uint32_t(vh.vertex_of.size()));
+  }
+  // Level j's mesh is the one before round L - j + 1 (index L - j); the base is the last.
+  h.level_triangles.resize(L + 1);
+  for (uint32_t j = 0; j <= L; ++j) {
+    std::vector<Triangle>& t = h.level_triangles[j];
+    t = std::move(meshes[L - j]);
+    for (Triangle& x : t)
+      for (uint32_t& c : x) c = index_of[c];
+  }
+  const uint32_t base = h.base_count();
+  h.parent_edge.resize(n - base);
+  h.tree_parent.assign(n, UINT32_MAX);
+  vh.stencils.begin.assign(1, 0);
+  for (uint32_t j = 1; j <= L; ++j)
+    for (const Removal& r : rounds[L - j]) {
+      const uint32_t v = index_of[r.v];
+      h.parent_edge[v - base] = {index_of[r.u], index_of[r.w]};
+      if (j >= 2) h.tree_parent[v] = index_of[r.u];
+      const float w = 1.f / float(r.ring.size());
+      for (uint32_t x : r.ring) {
+        vh.stencils.index.push_back(index_of[x]);
+        vh.stencils.weight.push_back(w);
+      }
+      vh.stencils.begin.push_back(uint32_t(vh.stencils.index.size()));
+    }
+  // Update step: the wavelet of each removed vertex gets a zero integral, with
+  // the least-norm update of its stencil's vertices (integrals start at 1 on
+  // the input and move to the coarser level through the prediction weights).
+  std::vector<double> integral(n, 1.0);
+  Stencils& st = vh.stencils;
+  st.update.assign(st.weight.size(), 0.f);
+  for (uint32_t j = L; j >= 1; --j) {
+    const uint32_t lo = h.level_vertices[j - 1] - base, hi = h.level_vertices[j] - base;
+    for (uint32_t i = lo; i < hi; ++i)
+      for (uint32_t k = st.begin[i]; k < st.begin[i + 1]; ++k) integral[st.index[k]] += st.weight[k] * integral[base + i];
+    for (uint32_t i = lo; i < hi; ++i) {
+      double norm = 0;
+      for (uint32_t k = st.begin[i]; k < st.begin[i + 1]; ++k) norm += integral[st.index[k]] * integral[st.index[k]];
+      for (uint32_t k = st.begin[i]; k < st.begin[i + 1]; ++k)
+        st.update[k] = float(integral[base + i] * integral[st.index[k]] / norm);
+    }
+  }
+  BuildChildLists(&h);
+  return Status::Ok();
+}
+
+}  // namespace meshwave

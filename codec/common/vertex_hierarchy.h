@@ -1,0 +1,52 @@
+// Mode 4: a vertex hierarchy over the input's own connectivity, derived from
+// the triangles alone so that the decoder rebuilds it from BASE and it costs
+// no bits (DESIGN.md 1b, format-spec/README.md section 8).
+//
+// Each round removes an independent set of vertices by half-edge collapses
+// (v into a neighbour u), in a fixed order: vertices by (valence, index), each
+// removable when its faces form one manifold fan, it is not next to a vertex
+// removed in this round, and some neighbour passes the link condition (only
+// the two fan neighbours of u, one on a boundary edge, are common to both
+// rings; no face would be duplicated). A boundary vertex collapses only along
+// the boundary. The target is the valid neighbour of least valence (then least
+// index). Rings of removed vertices hold only vertices that survive the round,
+// so every level is a triangle mesh of input vertices and the decoder can
+// predict each removed vertex from the decoded coarser level.
+//
+// The result fills a Hierarchy in coarse-to-fine vertex order: the base
+// (vertices left after the last round, by index), then level 1 (removed in the
+// last round) ... level L (removed in the first round), each in removal order.
+// Per removed vertex: its prediction stencil (mean of its 1-ring; on a
+// boundary, mean of its two boundary neighbours), parent_edge = (u, next ring
+// vertex after u) for the local frame, and tree_parent = u (zerotree; level-1
+// vertices are roots like the base). Standard library only.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "hierarchy.h"
+#include "meshwave/status.h"
+
+namespace meshwave {
+
+struct VertexHierarchy {
+  Hierarchy h;
+  Stencils stencils;                // prediction of vertex V_0 + i from level-(j-1) vertices
+  std::vector<uint32_t> vertex_of;  // hierarchy index -> index in the input triangles' numbering
+};
+
+// Finest levels that keep zerotree contexts of their own; coarser ones share
+// one (Hierarchy::context_base, set by BuildVertexHierarchy).
+constexpr uint32_t kVertexContextLevels = 6;
+
+// Highest number of levels a stream may ask for (HEAD.spatial_levels in mode 4).
+constexpr uint32_t kMaxVertexLevels = 32;
+
+// Runs rounds until `levels` rounds are done (exact: fewer possible rounds is
+// an error naming `element`), or, with levels == 0, until at most `max_base`
+// vertices are left, a round removes under 1 % of them, or kMaxVertexLevels.
+Status BuildVertexHierarchy(uint32_t vertex_count, const std::vector<Triangle>& triangles, uint32_t levels,
+                            uint32_t max_base, VertexHierarchy* out, const char* element = "HEAD.spatial_levels");
+
+}  // namespace meshwave

@@ -1,0 +1,192 @@
+// Mode (iv): the vertex hierarchy over the input mesh, its lifting transform,
+// and the codec on it (DESIGN.md 1b).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "../codec/common/vertex_hierarchy.h"
+#include "../codec/common/wavelet.h"
+#include "../codec/encoder/forward_transform.h"
+#include "meshwave/decoder.h"
+#include "meshwave/encoder.h"
+#include "meshwave/io.h"
+#include "meshwave/metrics.h"
+#include "meshwave/prepare.h"
+#include "meshwave/procedural.h"
+#include "meshwave/topology.h"
+#include "test_support.h"
+
+namespace meshwave {
+namespace {
+
+Animation HorseOrTorus() {
+  if (test::HaveData()) {
+    Result<Animation> a = ReadAnimation(test::DataPath("horse-gallop.pc2"));
+    if (a.ok()) return std::move(*a);
+  }
+  return MakeWavingTorus(48, 24, 12);
+}
+
+// Every level: triangles over that level's vertices only, manifold, with the
+// input's Euler characteristic, boundary loops and components; every stencil
+// and tree parent on a coarser level.
+void ExpectValidHierarchy(const VertexHierarchy& vh, const std::vector<Triangle>& input, uint32_t n) {
+  const Hierarchy& h = vh.h;
+  ASSERT_EQ(h.vertex_count(), n);
+  ASSERT_EQ(vh.vertex_of.size(), n);
+  EXPECT_EQ(std::set<uint32_t>(vh.vertex_of.begin(), vh.vertex_of.end()).size(), n) << "not a permutation";
+  const TopologyStats in = ComputeTopology(n, input);
+  for (uint32_t j = 0; j <= h.levels; ++j) {
+    for (const Triangle& t : h.level_triangles[j])
+      for (uint32_t x : t) ASSERT_LT(x, h.level_vertices[j]) << "level " << j;
+    const TopologyStats s = ComputeTopology(h.level_vertices[j], h.level_triangles[j]);
+    EXPECT_EQ(s.non_manifold_edges, 0u) << "level " << j;
+    EXPECT_EQ(s.euler_characteristic, in.euler_characteristic) << "level " << j;
+    EXPECT_EQ(s.boundary_loops, in.boundary_loops) << "level " << j;
+    EXPECT_EQ(s.components, in.components) << "level " << j;
+  }
+  // The finest level is the input, renumbered.
+  std::vector<Triangle> finest = h.level_triangles[h.levels];
+  for (Triangle& t : finest)
+    for (uint32_t& x : t) x = vh.vertex_of[x];
+  EXPECT_TRUE(SameTriangleSet(finest, input));
+  const uint32_t base = h.base_count();
+  for (uint32_t j = 1; j <= h.levels; ++j)
+    for (uint32_t v = h.level_vertices[j - 1]; v < h.level_vertices[j]; ++v) {
+      const uint32_t i = v - base;
+      ASSERT_GT(vh.stencils.begin[i + 1], vh.stencils.begin[i]);
+      float sum = 0;
+      for (uint32_t k = vh.stencils.begin[i]; k < vh.stencils.begin[i + 1]; ++k) {
+        ASSERT_LT(vh.stencils.index[k], h.level_vertices[j - 1]);
+        sum += vh.stencils.weight[k];
+      }
+      EXPECT_NEAR(sum, 1.f, 1e-5f);
+      if (h.tree_parent[v] != UINT32_MAX) EXPECT_LT(h.tree_parent[v], h.level_vertices[j - 1]);
+    }
+}
+
+TEST(VertexHierarchy, EveryLevelIsAValidMeshOfInputVertices) {
+  const Animation a = HorseOrTorus();
+  VertexHierarchy vh;
+  ASSERT_TRUE(BuildVertexHierarchy(a.vertex_count, a.triangles, 0, 64, &vh).ok());
+  EXPECT_GE(vh.h.levels, 5u);
+  EXPECT_LT(vh.h.base_count(), a.vertex_count / 20);
+  ExpectValidHierarchy(vh, a.triangles, a.vertex_count);
+}
+
+TEST(VertexHierarchy, TheDecoderRebuildsTheSameHierarchyFromTheLevelCount) {
+  const Animation a = HorseOrTorus();
+  VertexHierarchy enc, dec;
+  ASSERT_TRUE(BuildVertexHierarchy(a.vertex_count, a.triangles, 0, 64, &enc).ok());
+  ASSERT_TRUE(BuildVertexHierarchy(a.vertex_count, a.triangles, enc.h.levels, 0, &dec).ok());
+  EXPECT_EQ(enc.vertex_of, dec.vertex_of);
+  EXPECT_EQ(enc.h.level_vertices, dec.h.level_vertices);
+  EXPECT_EQ(enc.h.level_triangles, dec.h.level_triangles);
+  EXPECT_EQ(enc.stencils.index, dec.stencils.index);
+  EXPECT_EQ(enc.stencils.update, dec.stencils.update);
+  // More levels than the connectivity allows is an error that names the field.
+  VertexHierarchy too_deep;
+  Status st = BuildVertexHierarchy(a.vertex_count, a.triangles, kMaxVertexLevels, 0, &too_deep);
+  if (!st.ok()) EXPECT_NE(st.ToString().find("HEAD.spatial_levels"), std::string::npos) << st.ToString();
+}
+
+TEST(VertexHierarchy, MultipleComponentsBoundariesAndDegenerateInputStayValid) {
+  if (!test::HaveData()) GTEST_SKIP() << "shared data absent";
+  Result<Animation> chicken = ReadAnimation(test::DataPath("chickenCrossing.pc2"));
+  ASSERT_TRUE(chicken.ok());
+  VertexHierarchy vh;
+  ASSERT_TRUE(BuildVertexHierarchy(chicken->vertex_count, chicken->triangles, 0, 64, &vh).ok());
+  ExpectValidHierarchy(vh, chicken->triangles, chicken->vertex_count);
+  // A tetrahedron cannot be simplified; repeated and out-of-range corners do not crash.
+  const std::vector<Triangle> tet = {{0, 1, 2}, {0, 2, 3}, {0, 3, 1}, {1, 3, 2}};
+  VertexHierarchy t;
+  EXPECT_TRUE(BuildVertexHierarchy(4, tet, 0, 1, &t).ok());
+  EXPECT_EQ(t.h.levels, 0u);
+  EXPECT_FALSE(BuildVertexHierarchy(4, tet, 1, 0, &t).ok());
+  const std::vector<Triangle> junk = {{0, 0, 1}, {1, 2, 9}, {2, 3, 4}, {2, 4, 5}, {2, 5, 3}, {2, 3, 4}};
+  EXPECT_TRUE(BuildVertexHierarchy(6, junk, 0, 1, &t).ok());
+}
+
+class VertexLifting : public ::testing::TestWithParam<bool> {};
+
+TEST_P(VertexLifting, PerfectReconstruction) {
+  const Animation a = HorseOrTorus();
+  VertexHierarchy vh;
+  ASSERT_TRUE(BuildVertexHierarchy(a.vertex_count, a.triangles, 0, 64, &vh).ok());
+  const SpatialTransform t{&vh.h, vh.stencils, GetParam()};
+  std::vector<float> p(size_t(a.vertex_count) * 3);
+  for (uint32_t k = 0; k < a.vertex_count; ++k)
+    for (int d = 0; d < 3; ++d) p[size_t(k) * 3 + d] = a.positions[size_t(vh.vertex_of[k]) * 3 + d];
+  std::vector<float> x = p;
+  ForwardSpatial(t, x.data());
+  // Details are far smaller than positions: the prediction works.
+  double detail = 0, position = 0;
+  for (uint32_t v = vh.h.base_count(); v < a.vertex_count; ++v)
+    for (int d = 0; d < 3; ++d) detail += double(x[size_t(v) * 3 + d]) * x[size_t(v) * 3 + d], position += double(p[size_t(v) * 3 + d]) * p[size_t(v) * 3 + d];
+  EXPECT_LT(detail, 0.01 * position);
+  InverseSpatial(t, x.data(), vh.h.levels);
+  for (size_t i = 0; i < x.size(); ++i) ASSERT_NEAR(x[i], p[i], 1e-4f) << i;
+}
+
+INSTANTIATE_TEST_SUITE_P(Frames, VertexLifting, ::testing::Bool(),
+                         [](const auto& info) { return info.param ? "LocalFrames" : "GlobalFrame"; });
+
+TEST(VertexMode, RoundTripRateAndLevelsOfDetailOnTheInputMesh) {
+  MESHWAVE_REQUIRE_DATA();
+  Result<Animation> input = ReadAnimation(test::DataPath("horse-gallop.pc2"));
+  ASSERT_TRUE(input.ok());
+  EncoderSettings s;
+  s.mode = EncodeMode::kVertexHierarchy;
+  s.auto_mode = false;
+  s.rate_bpvf = 4;
+  EncodeReport rep;
+  Result<std::vector<uint8_t>> bytes = Encoder(s).Encode(*input, &rep);
+  ASSERT_TRUE(bytes.ok()) << bytes.status().ToString();
+  EXPECT_EQ(rep.mode, 4);
+  EXPECT_EQ(rep.bytes_original, 0u);  // no map: the hierarchy is the input mesh
+  const double bpvf = double(bytes->size()) * 8 / (double(input->vertex_count) * double(input->frame_count()));
+  EXPECT_LE(bpvf, 4.0);
+  EXPECT_GE(bpvf, 0.97 * 4.0);
+  DecodeOptions o;
+  o.original_connectivity = true;
+  DecodeInfo info;
+  Result<Animation> dec = Decoder(o).Decode(*bytes, &info);
+  ASSERT_TRUE(dec.ok()) << dec.status().ToString();
+  ASSERT_EQ(dec->vertex_count, input->vertex_count);
+  EXPECT_TRUE(SameTriangleSet(dec->triangles, input->triangles));
+  // Measured 0.163 % when this test was written.
+  EXPECT_LT(*KarniGotsmanError(*input, *dec), 0.2);
+  // Each coarser level: that level's vertices (input positions, in input
+  // order) and a valid mesh with the input's topology.
+  ASSERT_GE(info.levels, 3u);
+  for (int lod : {int(info.levels) - 1, int(info.levels) - 3, 0}) {
+    o.lod = lod;
+    DecodeInfo li;
+    Result<Animation> coarse = Decoder(o).Decode(*bytes, &li);
+    ASSERT_TRUE(coarse.ok()) << coarse.status().ToString();
+    ASSERT_EQ(coarse->vertex_count, info.level_vertices[size_t(lod)]);
+    EXPECT_EQ(ComputeTopology(coarse->vertex_count, coarse->triangles).non_manifold_edges, 0u);
+    EXPECT_EQ(ComputeTopology(coarse->vertex_count, coarse->triangles).euler_characteristic,
+              ComputeTopology(input->vertex_count, input->triangles).euler_characteristic);
+    // Every output vertex is an input vertex, near its input position.
+    const BoundingBox box = FrameBoundingBox(*input, 0);
+    double worst = 0;
+    for (uint32_t v = 0; v < coarse->vertex_count; ++v) {
+      double best = INFINITY;
+      const float* c = coarse->positions.data() + size_t(v) * 3;
+      for (uint32_t k = 0; k < input->vertex_count; ++k) {
+        const float* q = input->positions.data() + size_t(k) * 3;
+        best = std::min(best, double(std::hypot(c[0] - q[0], c[1] - q[1], c[2] - q[2])));
+      }
+      worst = std::max(worst, best);
+    }
+    // The update step smooths coarse levels: the base (about 50 vertices) sits
+    // further from the input's vertices than a level near the finest.
+    EXPECT_LT(worst, (lod == 0 ? 0.1 : 0.02) * box.diagonal()) << "lod " << lod;
+  }
+}
+
+}  // namespace
+}  // namespace meshwave
