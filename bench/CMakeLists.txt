@@ -5,9 +5,12 @@ target_link_libraries(meshwave_bench PRIVATE meshwave_io meshwave_metrics Eigen3
 target_compile_definitions(meshwave_bench PRIVATE MESHWAVE_DATA_DIR="${MESHWAVE_DATA_DIR}")
 
 # Rate-distortion and speed harness (bench/rd.sh runs it and draws the plots).
-add_executable(meshwave_rd rd.cpp)
+# Peers: quantize + delta + zstd -19 (libzstd) and meshoptimizer's codecs (Debian's 0.18).
+find_package(zstd REQUIRED)
+find_package(meshoptimizer REQUIRED)
+add_executable(meshwave_rd rd.cpp peers.cpp)
 target_link_libraries(meshwave_rd PRIVATE meshwave_io meshwave_metrics meshwave_encoder meshwave_decoder draco::draco
-  meshwave_build_flags)
+  zstd::libzstd_shared meshoptimizer::meshoptimizer meshwave_build_flags)
 target_compile_definitions(meshwave_rd PRIVATE MESHWAVE_DATA_DIR="${MESHWAVE_DATA_DIR}")
 
 # Decoder kernels: range and zerotree decoding, inverse lifting, a full GOP.

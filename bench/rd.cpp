@@ -27,6 +27,7 @@
 #include "meshwave/io.h"
 #include "meshwave/metrics.h"
 #include "meshwave/topology.h"
+#include "peers.h"
 
 namespace mw = meshwave;
 
@@ -217,6 +218,9 @@ int main(int argc, char** argv) {
   std::vector<std::string> sequences = {"horse-gallop", "samba", "pcow", "chickenCrossing"};
   std::vector<double> rates = {0.5, 1, 2, 4, 8, 16};
   std::vector<int> draco_bits = {8, 9, 10, 11, 12, 13, 14};
+  std::vector<int> peer_bits = {8, 9, 10, 11, 12, 13, 14, 16};
+  const std::vector<peers::DeltaCoder> peer_coders = {peers::DeltaCoder::kZstd, peers::DeltaCoder::kMeshopt,
+                                                      peers::DeltaCoder::kMeshoptZstd};
   size_t frame_step = 8;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string k = argv[i], v = argv[i + 1];
@@ -242,7 +246,9 @@ int main(int argc, char** argv) {
     // meshwave-3d on a remesh with semiregular vertices snapped onto the input's (exact resampling).
     Method m6{"meshwave-3d-snap", s};
     m6.settings.remesh.snap_input_vertices = true;
-    methods = {m1, m2, m3, m4, m5, m6};
+    Method m7{"mode-iv", s};
+    m7.settings.mode = mw::EncodeMode::kVertexHierarchy;
+    methods = {m1, m2, m3, m4, m5, m6, m7};
   }
   const double run_start = Now();
   std::vector<Point> points;
@@ -262,6 +268,7 @@ int main(int argc, char** argv) {
     double encode_s = 0, remesh_s = 0, draco_encode_s = 0, draco_decode_vfps = 0;
     std::vector<double> lod_vfps;  // meshwave default at 2 bpvf, semiregular output, one thread
     double orig_vfps = 0;          // on the original connectivity
+    double iv_encode_s = 0, iv_vfps = 0;  // mode (iv) at 2 bpvf, on the input's connectivity
   };
   std::vector<SpeedRow> speed;
   for (const std::string& seq : sequences) {
@@ -284,6 +291,24 @@ int main(int argc, char** argv) {
       if (bits == 12) sr.draco_encode_s = p.encode_s, sr.draco_decode_vfps = p.decode_vfps;
       emit(p);
     }
+    // The peers on the same frames: quantize + previous-frame delta, then zstd or meshoptimizer.
+    for (peers::DeltaCoder coder : peer_coders)
+      for (int bits : peer_bits) {
+        Point p{seq, peers::Name(coder), double(bits)};
+        peers::PeerResult r;
+        mw::Animation dec;
+        if (!peers::RunDeltaPeer(*input, bits, coder, &r, &dec)) {
+          std::fprintf(stderr, "%s: %s failed at %d bits\n", seq.c_str(), peers::Name(coder).c_str(), bits);
+          return 1;
+        }
+        p.bpvf = double(r.bytes) * 8 / (double(input->vertex_count) * double(input->frame_count()));
+        p.encode_s = r.encode_s;
+        p.decode_s = r.decode_s;
+        p.decode_vfps = double(input->vertex_count) * double(input->frame_count()) / r.decode_s;
+        const Errors e = Measure(*input, dec, frame_step);
+        p.kg = e.kg, p.rms = e.rms, p.hausdorff = e.hausdorff, p.sted = e.sted;
+        emit(p);
+      }
     for (const Method& m : methods) {
       std::vector<mw::EncodeReport> reports;
       const double t = Now();
@@ -325,6 +350,7 @@ int main(int argc, char** argv) {
         const Errors e = Measure(*input, *dec, frame_step);
         p.kg = e.kg, p.rms = e.rms, p.hausdorff = e.hausdorff, p.sted = e.sted;
         emit(p);
+        if (m.name == "mode-iv" && rates[i] == 2) sr.iv_encode_s = encode_s, sr.iv_vfps = p.decode_vfps;
         if (m.name == "meshwave-3d" && rates[i] == 2) {
           sr.encode_s = encode_s;
           sr.remesh_s = reports[i].seconds_remesh;
@@ -348,15 +374,25 @@ int main(int argc, char** argv) {
   // Markdown: per sequence, rate at KG 0.15 % and 0.05 %, BD-rate against Draco.
   std::ofstream md(out_dir + "/results.md");
   md << "## Rate at equal KG error (bpvf, interpolated log-log; n/a: outside the measured range)\n\n";
-  md << "| sequence | method | bpvf at KG 0.15 % | bpvf at KG 0.05 % | BD-rate vs Draco (KG) |\n|---|---|---|---|---|\n";
+  md << "| sequence | method | bpvf at KG 0.15 % | bpvf at KG 0.05 % | BD-rate vs Draco (KG) | vs best peer at 0.15 / 0.05 % |\n"
+        "|---|---|---|---|---|---|\n";
   std::vector<std::string> names = {"draco"};
+  for (peers::DeltaCoder c : peer_coders) names.push_back(peers::Name(c));
+  const size_t peer_names = names.size();
   for (const Method& m : methods) names.push_back(m.name);
   for (const std::string& seq : sequences) {
     std::map<std::string, std::vector<std::pair<double, double>>> curves;
     for (const Point& p : points)
       if (p.sequence == seq) curves[p.method].push_back({p.bpvf, p.kg});
+    // The best peer at each error: the least rate among Draco and the delta coders.
+    double best15 = INFINITY, best05 = INFINITY;
+    for (size_t k = 0; k < peer_names; ++k) {
+      const double a = RateAt(curves[names[k]], 0.15), b = RateAt(curves[names[k]], 0.05);
+      if (std::isfinite(a)) best15 = std::min(best15, a);
+      if (std::isfinite(b)) best05 = std::min(best05, b);
+    }
     for (const std::string& n : names) {
-      char row[256];
+      char row[320];
       const double r15 = RateAt(curves[n], 0.15), r05 = RateAt(curves[n], 0.05);
       const double bd = n == "draco" ? 0.0 : BdRate(curves["draco"], curves[n]);
       auto fmt = [](double x, const char* f) {
@@ -365,8 +401,9 @@ int main(int argc, char** argv) {
         std::snprintf(b, sizeof(b), f, x);
         return std::string(b);
       };
-      std::snprintf(row, sizeof(row), "| %s | %s | %s | %s | %s |\n", seq.c_str(), n.c_str(), fmt(r15, "%.2f").c_str(),
-                    fmt(r05, "%.2f").c_str(), n == "draco" ? "0 %" : (fmt(bd, "%+.1f") + " %").c_str());
+      std::snprintf(row, sizeof(row), "| %s | %s | %s | %s | %s | %s / %s |\n", seq.c_str(), n.c_str(), fmt(r15, "%.2f").c_str(),
+                    fmt(r05, "%.2f").c_str(), n == "draco" ? "0 %" : (fmt(bd, "%+.1f") + " %").c_str(),
+                    fmt(r15 / best15, "%.2fx").c_str(), fmt(r05 / best05, "%.2fx").c_str());
       md << row;
     }
   }
@@ -391,6 +428,15 @@ int main(int argc, char** argv) {
     std::snprintf(row, sizeof(row), "| %s | %.1f (%.1f) | %.2f | %.2f | %s | %.2f | %.2f | %.2f |\n", s.sequence.c_str(), s.encode_s,
                   s.remesh_s, s.draco_encode_s, s.orig_vfps / 1e6, lods.c_str(), s.draco_decode_vfps / 1e6,
                   s.orig_vfps / s.draco_decode_vfps, s.lod_vfps.empty() ? NAN : s.lod_vfps.back() / s.draco_decode_vfps);
+    md << row;
+  }
+  md << "\n## Mode (iv) on the input's connectivity (2 bpvf, one thread)\n\n"
+        "| sequence | encode s | Draco encode s | ratio | decode Mvf/s | Draco decode Mvf/s | ratio |\n|---|---|---|---|---|---|---|\n";
+  for (const SpeedRow& s : speed) {
+    char row[256];
+    std::snprintf(row, sizeof(row), "| %s | %.2f | %.2f | %.1fx | %.2f | %.2f | %.2fx |\n", s.sequence.c_str(), s.iv_encode_s,
+                  s.draco_encode_s, s.iv_encode_s / s.draco_encode_s, s.iv_vfps / 1e6, s.draco_decode_vfps / 1e6,
+                  s.iv_vfps / s.draco_decode_vfps);
     md << row;
   }
   // gnuplot data: one block per method.
