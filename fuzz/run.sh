@@ -21,7 +21,7 @@ seeds="build-fuzz/seeds-decoder"
 mkdir -p "$seeds"
 mw=build-fuzz/codec/meshwave
 "$mw" generate "$seeds/torus.pc2" --frames 12 --major 24 --minor 8 > /dev/null
-for mode in i ii iii; do
+for mode in i ii iii iv; do
   "$mw" encode "$seeds/torus.pc2" -o "$seeds/$mode.mwv" --mode "$mode" --rate 6 --levels 1 --gop 4 > /dev/null
   for opt in 00 01 03 41; do
     { printf "\\x$opt"; cat "$seeds/$mode.mwv"; } > "$seeds/$mode-$opt.seed"

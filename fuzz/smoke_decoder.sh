@@ -8,7 +8,7 @@ mw="$1"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 "$mw" generate "$work/torus.pc2" --frames 12 --major 24 --minor 8 > /dev/null
-for mode in i ii iii auto; do
+for mode in i ii iii iv auto; do
   "$mw" encode "$work/torus.pc2" -o "$work/$mode.mwv" --mode "$mode" --rate 6 --levels 1 --gop 4 > /dev/null
   for opt in 00 01 03 41; do
     { printf "\\x$opt"; cat "$work/$mode.mwv"; } > "$work/$mode-$opt.seed"

@@ -15,6 +15,8 @@ enc mode2 --mode ii --rate 6 --gop 4 --levels 1
 enc mode3 --mode iii --rate 6 --gop 8 --levels 2 --temporal-filter 53 --spatial-filter butterfly
 enc mode3-haar-loop-lowband --mode iii --rate 6 --gop 4 --levels 1 --temporal-filter haar --spatial-filter loop --no-spatial-high-bands
 enc mode3-no-orig --mode iii --rate 4 --gop 12 --levels 2 --no-original-connectivity
+enc mode4 --mode iv --rate 6 --gop 4
+enc mode4-local-53 --mode iv --rate 6 --gop 8 --temporal-filter 53 --vertex-local-frames --vertex-blocks 2 --vertex-base 32
 # name, stream, decode options (space-separated, "-" for none)
 {
   echo -e "mode1-original\tmode1\t--original-connectivity"
@@ -28,6 +30,13 @@ enc mode3-no-orig --mode iii --rate 4 --gop 12 --levels 2 --no-original-connecti
   echo -e "mode3-prefix\tmode3\t--bytes 2000"
   echo -e "mode3-haar-loop-lowband\tmode3-haar-loop-lowband\t-"
   echo -e "mode3-no-orig\tmode3-no-orig\t-"
+  echo -e "mode4\tmode4\t-"
+  echo -e "mode4-original\tmode4\t--original-connectivity"
+  echo -e "mode4-original-lod1\tmode4\t--original-connectivity --lod 1"
+  echo -e "mode4-temporal1\tmode4\t--original-connectivity --temporal-level 1"
+  echo -e "mode4-prefix\tmode4\t--original-connectivity --bytes 1200"
+  echo -e "mode4-local-53\tmode4-local-53\t--original-connectivity"
+  echo -e "mode4-local-53-lod2\tmode4-local-53\t--lod 2"
 } > "$work/cases.tsv"
 {
   echo -e "# name\tstream\toptions\tframes\tvertices\ttriangles\tpositions_fnv1a64\ttriangles_fnv1a64"
@@ -101,6 +110,18 @@ _, p2 = read_varint(payload, p1)
 _, p3 = read_varint(payload, p2)
 cases.append(("forged-table-size", with_gop(payload[:p2] + varint(len(payload) + 100) + payload[p3:]), "GOP_.table_size"))
 cases.append(("gop-extra-byte", with_gop(payload + b"\0"), "the segments take"))
+# Mode 4: a hierarchy deeper than the connectivity allows (HEAD rewritten with
+# its weights), and BASE without the vertex indices mode 4 needs.
+src4 = open(f"{here}/valid/mode4.mwv", "rb").read()
+cs4 = chunks(src4)
+hpos, _, hlen = cs4[0]
+head = bytearray(src4[hpos + 8:hpos + 8 + hlen])
+tl, sl = head[4], head[5]
+head[5] = 31
+head += struct.pack("<f", 1.0) * (2 * (tl + 1) * (31 + 1) - 2 * (tl + 1) * (sl + 1))
+b = bytearray(src4[:hpos]) + b"HEAD" + struct.pack("<I", len(head)) + head + b"\0\0\0\0" + src4[hpos + 12 + hlen:]
+cases.append(("mode4-too-many-levels", repair(b), "HEAD.spatial_levels"))
+b = bytearray(src4); b[cs4[1][0] + 16] = 0; cases.append(("mode4-base-without-indices", repair(b), "mode 4 needs vertex indices"))
 with open(f"{here}/invalid.tsv", "w") as f:
     f.write("# name\texpected error text\n")
     for name, data, text in cases:
