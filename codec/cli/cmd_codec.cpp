@@ -165,8 +165,8 @@ void RegisterCodec(CLI::App& app, int* exit_code) {
                   "Mode iv: simplify the input mesh down to this many vertices")->capture_default_str();
   enc->add_option("--vertex-blocks", ea->settings.vertex_level_blocks,
                   "Mode iv: finest levels with zerotree blocks of their own (--lod reads less)")->capture_default_str();
-  enc->add_flag("--vertex-local-frames", ea->settings.vertex_local_frames,
-               "Mode iv: details in the local frame of the coarser level (measured worse)");
+  enc->add_flag("--vertex-local-frames,!--no-vertex-local-frames", ea->settings.vertex_local_frames,
+               "Mode iv: details in the local frame of their coarser fan (default) or in x, y, z");
   enc->add_option("--level-split", ea->settings.level_split,
                   "Levels 0..K share one block, finer levels get their own (--lod reads less); -1: one block for all")
       ->check(CLI::Range(-1, 8))->capture_default_str();

@@ -60,6 +60,11 @@ struct Stencils {
   // Optional update step (empty: prediction only): coarse vertex index[k]
   // gets update[k] times the detail of the new vertex, in x, y, z.
   std::vector<float> update;
+  // Optional fans (empty: frames from the parent edge): the 1-ring of new
+  // vertex i in fan order, fan[fan_begin[i] .. fan_begin[i + 1]), whose
+  // polygon gives its local frame (wavelet_detail::FanFrame).
+  std::vector<uint32_t> fan_begin, fan;
+  uint32_t fan_first = 0;  // new vertices before it keep x, y, z
 };
 
 // Butterfly: 1/2 (a + b) + 1/8 (c + d) - 1/16 (e + f + g + h), a missing wing

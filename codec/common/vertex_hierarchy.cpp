@@ -119,6 +119,7 @@ constexpr size_t kMaxTargetFaces = 48;
 struct Removal {
   uint32_t v, u, w;            // removed vertex, target, next ring vertex after the target
   std::vector<uint32_t> ring;  // prediction stencil (input numbering)
+  std::vector<uint32_t> fan;   // the whole ring in fan order (local frame)
 };
 
 // The collapse target of v, or UINT32_MAX.
@@ -178,7 +179,7 @@ std::vector<Removal> RemovalRound(CollapseMesh* m, const std::vector<uint8_t>& a
     uint32_t after = UINT32_MAX;
     const uint32_t u = ChooseTarget(*m, v, ring, boundary, &scratch, &after);
     if (u == UINT32_MAX) continue;
-    Removal r{v, u, after, {}};
+    Removal r{v, u, after, {}, ring};
     if (boundary) r.ring = {ring.front(), ring.back()};
     else r.ring = ring;
     locked[v] = 1;
@@ -256,18 +257,28 @@ Status BuildVertexHierarchy(uint32_t n, const std::vector<Triangle>& triangles, 
   h.parent_edge.resize(n - base);
   h.tree_parent.assign(n, UINT32_MAX);
   vh.stencils.begin.assign(1, 0);
+  vh.stencils.fan_begin.assign(1, 0);
   for (uint32_t j = 1; j <= L; ++j)
     for (const Removal& r : rounds[L - j]) {
       const uint32_t v = index_of[r.v];
       h.parent_edge[v - base] = {index_of[r.u], index_of[r.w]};
-      if (j >= 2) h.tree_parent[v] = index_of[r.u];
+      // Zerotree parent: the finest vertex of the fan (measured against the
+      // collapse target, horse at 2 / 4 bpvf KG 0.279 / 0.101 % against 0.286 / 0.104 %).
+      if (j >= 2) {
+        uint32_t finest = 0;
+        for (uint32_t x : r.fan) finest = std::max(finest, index_of[x]);
+        h.tree_parent[v] = finest;
+      }
       const float w = 1.f / float(r.ring.size());
       for (uint32_t x : r.ring) {
         vh.stencils.index.push_back(index_of[x]);
         vh.stencils.weight.push_back(w);
       }
       vh.stencils.begin.push_back(uint32_t(vh.stencils.index.size()));
+      for (uint32_t x : r.fan) vh.stencils.fan.push_back(index_of[x]);
+      vh.stencils.fan_begin.push_back(uint32_t(vh.stencils.fan.size()));
     }
+  vh.stencils.fan_first = h.level_vertices[std::min(kVertexGlobalFrameLevels, L)] - base;
   // Update step: the wavelet of each removed vertex gets a zero integral, with
   // the least-norm update of its stencil's vertices (integrals start at 1 on
   // the input and move to the coarser level through the prediction weights).

@@ -37,8 +37,18 @@ struct VertexHierarchy {
 };
 
 // Finest levels that keep zerotree contexts of their own; coarser ones share
-// one (Hierarchy::context_base, set by BuildVertexHierarchy).
-constexpr uint32_t kVertexContextLevels = 6;
+// one (Hierarchy::context_base, set by BuildVertexHierarchy). Measured on
+// horse at 2 / 4 bpvf, KG %: 6 levels 0.290 / 0.107, 3: 0.289 / 0.105,
+// 1: 0.2865 / 0.1037, 0 (every level shares one): 0.2862 / 0.1036. Each block
+// learns its models from nothing, so fewer contexts learn faster.
+constexpr uint32_t kVertexContextLevels = 0;
+
+// Details of levels 1 .. kVertexGlobalFrameLevels stay in x, y, z: their fans
+// span the coarse base, whose decoded geometry turns a local frame too much
+// (horse at 4 bpvf, KG %: local frames everywhere 0.1007, x, y, z on levels
+// 1-2 0.0948, 1-3 0.0954, 1-4 0.0963, 1-6 0.1065; samba at 2: 0.1246 against
+// 0.1237 for levels 1-3; pcow at 6: 0.1574 against 0.1567).
+constexpr uint32_t kVertexGlobalFrameLevels = 2;
 
 // Highest number of levels a stream may ask for (HEAD.spatial_levels in mode 4).
 constexpr uint32_t kMaxVertexLevels = 32;

@@ -114,6 +114,25 @@ void OrthonormalFrame(const float normal[3], const float e[3], float f[9]) {
   for (int d = 0; d < 3; ++d) f[d] = n[d], f[3 + d] = t[d], f[6 + d] = u[d];
 }
 
+void FanFrame(const Stencils& s, uint32_t i, const float* p, float frame[9]) {
+  const uint32_t b = s.fan_begin[i], e = s.fan_begin[i + 1];
+  float c[3] = {0, 0, 0};
+  for (uint32_t k = b; k < e; ++k)
+    for (int d = 0; d < 3; ++d) c[d] += p[size_t(s.fan[k]) * 3 + size_t(d)];
+  const float inv = 1.f / float(e - b);
+  for (float& x : c) x *= inv;
+  float n[3] = {0, 0, 0};
+  for (uint32_t k = b; k < e; ++k) {
+    const float* x = p + size_t(s.fan[k]) * 3;
+    const float* y = p + size_t(s.fan[k + 1 < e ? k + 1 : b]) * 3;
+    const float a[3] = {x[0] - c[0], x[1] - c[1], x[2] - c[2]}, q[3] = {y[0] - c[0], y[1] - c[1], y[2] - c[2]};
+    n[0] += a[1] * q[2] - a[2] * q[1], n[1] += a[2] * q[0] - a[0] * q[2], n[2] += a[0] * q[1] - a[1] * q[0];
+  }
+  const float* r0 = p + size_t(s.fan[b]) * 3;
+  const float edge[3] = {r0[0] - c[0], r0[1] - c[1], r0[2] - c[2]};
+  OrthonormalFrame(n, edge, frame);
+}
+
 }  // namespace wavelet_detail
 
 void InverseTemporal(float* rows, uint32_t n, size_t width, TemporalFilter filter, uint32_t levels, uint32_t stop_level) {
@@ -164,13 +183,13 @@ void InverseSpatialWithUpdate(const SpatialTransform& t, float* p, uint32_t max_
   const uint32_t base = h.base_count();
   std::vector<float> normals;
   for (uint32_t level = 1; level <= std::min(max_level, h.levels); ++level) {
-    if (t.local_frames) wavelet_detail::VertexNormals(h.level_vertices[level - 1], h.level_triangles[level - 1], p, &normals);
+    if (t.local_frames && s.fan_begin.empty())
+      wavelet_detail::VertexNormals(h.level_vertices[level - 1], h.level_triangles[level - 1], p, &normals);
     for (uint32_t v = h.level_vertices[level - 1]; v < h.level_vertices[level]; ++v) {
       float* x = p + size_t(v) * 3;
       if (t.local_frames) {
-        const auto [a, b] = h.parent_edge[v - base];
         float f[9];
-        wavelet_detail::LocalFrame(normals.data(), p, a, b, f);
+        wavelet_detail::DetailFrame(h, s, normals.data(), p, v - base, f);
         const float c[3] = {x[0], x[1], x[2]};
         for (int k = 0; k < 3; ++k) x[k] = c[0] * f[k] + c[1] * f[3 + k] + c[2] * f[6 + k];
       }

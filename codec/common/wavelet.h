@@ -72,6 +72,22 @@ void VertexNormals(uint32_t vertex_count, const std::vector<Triangle>& triangles
 void OrthonormalFrame(const float normal[3], const float edge[3], float frame[9]);
 // The frame of the vertex splitting (a, b): normal N_a + N_b, edge a -> b.
 void LocalFrame(const float* normals, const float* positions, uint32_t a, uint32_t b, float frame[9]);
+// The frame of new vertex i from its fan r_0 .. r_{k-1} (closed polygon): normal
+// = sum of (r_j - c) x (r_{j+1} - c) around the centroid c, tangent towards r_0.
+void FanFrame(const Stencils& s, uint32_t i, const float* positions, float frame[9]);
+// The local frame of new vertex v = V_0 + i: from its fan when the stencils
+// have fans (x, y, z below fan_first), else from its parent edge (a, b) and
+// the vertex normals.
+inline void DetailFrame(const Hierarchy& h, const Stencils& s, const float* normals, const float* positions, uint32_t i,
+                        float frame[9]) {
+  if (!s.fan_begin.empty()) {
+    if (i >= s.fan_first) return FanFrame(s, i, positions, frame);
+    for (int k = 0; k < 9; ++k) frame[k] = (k % 4 == 0) ? 1.f : 0.f;
+    return;
+  }
+  const auto [a, b] = h.parent_edge[i];
+  LocalFrame(normals, positions, a, b, frame);
+}
 // Prediction of new vertex v (index i = v - V_0) from its stencil.
 inline void Predict(const Stencils& s, uint32_t i, const float* positions, float pred[3]) {
   pred[0] = pred[1] = pred[2] = 0;

@@ -64,11 +64,16 @@ struct EncoderSettings {
   // Measured on horse at 4 bpvf (KG %): one block 0.163, 1 finest level apart
   // 0.169, 4 apart 0.215, 8 apart 0.281 (every block pays its pass table and
   // learns its contexts anew), so one block is the default.
-  uint32_t vertex_base_vertices = 64;
+  // Base size, measured with local frames (KG % at horse 4, samba 2, pcow 6,
+  // chickenCrossing 4 bpvf): 64 vertices 0.132 / 0.138 / 0.181 / 0.057,
+  // 300: 0.107 / 0.132 / 0.159 / 0.037, 600: 0.108 / 0.131 / 0.164 / 0.047.
+  uint32_t vertex_base_vertices = 300;
   uint32_t vertex_level_blocks = 0;
-  // Mode (iv) details in x, y, z: local frames measured worse with the
-  // embedded (open-loop) coder, horse at 4 bpvf KG 0.234 % against 0.163 %.
-  bool vertex_local_frames = false;
+  // Details in the local frame of their coarser fan (normal of the fan
+  // polygon, tangent towards its first vertex): horse at 4 bpvf KG 0.132 %
+  // against 0.163 % in x, y, z. (Frames from the parent edge's vertex normals
+  // measured worse than x, y, z: 0.234 %.)
+  bool vertex_local_frames = true;
   int threads = 0;
   ProgressCallback progress;
 };
