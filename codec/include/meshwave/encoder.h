@@ -28,7 +28,11 @@ struct EncoderSettings {
   double rate_bpvf = 0;  // bits per input vertex per frame, everything counted
   double max_error = 0;  // RMS surface distance to the input, % of frame 0's bounding-box diagonal
   // Measured on samba at 3 bpvf (KG %): GOP 32 0.146, 64 0.135; 9/7 over 5/3 0.123.
-  uint32_t gop = 64;
+  // At 2 bpvf, GOP 64 against 128: mode (iii) 0.154 / 0.142, mode (iv) 0.125 /
+  // 0.115 (256: 0.111; chickenCrossing in mode (iv): 0.264 / 0.223 / 0.196).
+  // 128 frames (4.3 s at 30 fps) is what a streaming segment holds; --gop 256
+  // for smaller files.
+  uint32_t gop = 128;
   uint32_t temporal_levels = 0;  // 0: log2(gop)
   TemporalWavelet temporal_filter = TemporalWavelet::kCdf97;
   // Linear beats butterfly on MAPS remeshes (horse-gallop at 4 bpvf: KG 0.258 % vs 0.310 %):
