@@ -112,6 +112,22 @@ TEST_P(Hostile, BitFlipsBehindARepairedCrc) {
 INSTANTIATE_TEST_SUITE_P(Modes, Hostile, ::testing::Values(EncodeMode::kTemporal, EncodeMode::kSpatioTemporal, EncodeMode::kVertexHierarchy),
                          [](const auto& param_info) { return "Mode" + std::to_string(int(param_info.param)); });
 
+// A prefix that ends inside ORIG says the stream was cut, not that it was
+// encoded without the original connectivity.
+TEST(HostileStream, PrefixInsideOrigNeedsMoreData) {
+  const std::vector<uint8_t> bytes = SmallStream(EncodeMode::kSpatioTemporal);
+  const std::vector<ChunkAt> chunks = Chunks(bytes);
+  ASSERT_GE(chunks.size(), 3u);
+  const ChunkAt orig = chunks[2];
+  ASSERT_EQ(std::memcmp(bytes.data() + orig.offset, "ORIG", 4), 0);
+  const std::vector<uint8_t> cut(bytes.begin(), bytes.begin() + ptrdiff_t(orig.offset + 12 + orig.length / 2));
+  Result<Animation> a = Decoder(Tight(true)).Decode(cut);
+  ASSERT_FALSE(a.ok());
+  EXPECT_EQ(a.status().code(), StatusCode::kParseError);
+  EXPECT_NE(a.status().message().find("needs more data"), std::string::npos) << a.status().ToString();
+  EXPECT_EQ(a.status().message().find("encoded without"), std::string::npos) << a.status().ToString();
+}
+
 TEST(HostileStream, TrailingBytesAfterTheEndAreRejected) {
   std::vector<uint8_t> b = SmallStream(EncodeMode::kSpatioTemporal);
   b.push_back(0x42);

@@ -169,8 +169,14 @@ Result<Animation> Decoder::DecodeImpl(const uint8_t* data, size_t size, const Fr
     }
   }
   info.has_original_connectivity = !remeshed ? !base_input_index.empty() : has_orig;
-  if (opt.original_connectivity && !info.has_original_connectivity)
+  if (opt.original_connectivity && !info.has_original_connectivity) {
+    // A prefix that ends inside ORIG is short, not a stream encoded without it.
+    for (size_t i = 2; i < chunks.size(); ++i)
+      if (chunks[i].type == kChunkOrig && !chunks[i].complete)
+        return Status(StatusCode::kParseError, "ORIG at byte " + std::to_string(chunks[i].offset - 8) +
+                                                   ": the stream was cut inside the original connectivity (needs more data)");
     return Status(StatusCode::kInvalidArgument, "decode: the stream has no original connectivity (encoded without it)");
+  }
   // Vertices of the prepared mesh, and of the output on the input's connectivity.
   const uint32_t prepared_count = orig.has_map ? orig.vertex_count : mesh_vertices;
   if (opt.original_connectivity) {
