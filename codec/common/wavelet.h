@@ -72,8 +72,10 @@ void VertexNormals(uint32_t vertex_count, const std::vector<Triangle>& triangles
 void OrthonormalFrame(const float normal[3], const float edge[3], float frame[9]);
 // The frame of the vertex splitting (a, b): normal N_a + N_b, edge a -> b.
 void LocalFrame(const float* normals, const float* positions, uint32_t a, uint32_t b, float frame[9]);
-// The frame of new vertex i from its fan r_0 .. r_{k-1} (closed polygon): normal
-// = sum of (r_j - c) x (r_{j+1} - c) around the centroid c, tangent towards r_0.
+// The frame of new vertex i from its fan r_0 .. r_{K-1} (closed polygon): normal
+// = sum of (r_j - c) x (r_{j+1} - c) around the centroid c; tangent: in the
+// plane of the frame (n, t0, b0) built towards r_0, the sum over k of r_k's
+// in-plane offset (x_k, y_k) turned by -2 pi k / K.
 void FanFrame(const Stencils& s, uint32_t i, const float* positions, float frame[9]);
 // The local frame of new vertex v = V_0 + i: from its fan when the stencils
 // have fans (x, y, z below fan_first), else from its parent edge (a, b) and
