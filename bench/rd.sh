@@ -46,8 +46,8 @@ set ylabel "KG error (%)"
 set logscale xy
 set grid
 set key top right
-names = "draco mode-i mode-ii mode-iii meshwave-3d meshwave meshwave-3d-snap"
-plot for [i=0:6] "$dat" index i using 1:2 with linespoints title word(names, i + 1)
+names = "draco quantize-delta-zstd meshopt meshopt-zstd mode-i mode-ii mode-iii meshwave-3d meshwave meshwave-3d-snap mode-iv"
+plot for [i=0:10] "$dat" index i using 1:2 with linespoints title word(names, i + 1)
 GP
 done
 echo "rd.sh: $(( $(date +%s) - start )) s; results in $out" >&2

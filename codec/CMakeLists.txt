@@ -49,6 +49,8 @@ target_link_libraries(meshwave_metrics PUBLIC meshwave_common
 add_library(meshwave_decoder STATIC
   decoder/decoder.cpp
   decoder/orig_chunk_parse.cpp
+  decoder/stages.cpp
+  decoder/output_map.cpp
   decoder/draco_connectivity.cpp
   decoder/c_api.cpp)
 set_target_properties(meshwave_decoder PROPERTIES EXPORT_NAME decoder_static POSITION_INDEPENDENT_CODE ON)
@@ -63,6 +65,8 @@ find_library(MESHWAVE_DRACO_ARCHIVE NAMES libdraco.a)
 add_library(meshwave_decoder_shared SHARED
   decoder/decoder.cpp
   decoder/orig_chunk_parse.cpp
+  decoder/stages.cpp
+  decoder/output_map.cpp
   decoder/draco_connectivity.cpp
   decoder/c_api.cpp)
 set_target_properties(meshwave_decoder_shared PROPERTIES OUTPUT_NAME meshwave_decoder EXPORT_NAME decoder

@@ -19,6 +19,8 @@
 #include "../common/edge_map.h"
 #include "draco_connectivity.h"
 #include "orig_chunk_parse.h"
+#include "output_map.h"
+#include "stages.h"
 
 namespace meshwave {
 
@@ -39,49 +41,11 @@ Result<Animation> Decoder::DecodeImpl(const uint8_t* data, size_t size, const Fr
   info = DecodeInfo();
   const DecodeOptions& opt = options_;
   const size_t avail = opt.max_bytes ? std::min<uint64_t>(size, opt.max_bytes) : size;
-  ByteReader r(data, avail);
-  if (avail < 12) return Status(StatusCode::kParseError, "stream: shorter than the file header (needs more data)");
-  if (std::memcmp(data, kMagic.data(), kMagic.size()) != 0) return Status(StatusCode::kParseError, "stream: not a .mwv file (bad magic)");
-  r.Skip(8);
-  uint16_t version, flags;
-  r.U16(&version);
-  r.U16(&flags);
-  if (version != kFormatVersion)
-    return r.Error("file header.version", "version " + std::to_string(version) + " is not supported (this decoder reads " +
-                                              std::to_string(kFormatVersion) + ")");
-  if (flags != 0) return r.Error("file header.flags", "reserved bits set");
-
-  // Chunk directory.
+  // Stages: the container (framing and CRCs), HEAD, BASE (the hierarchy),
+  // the chunks before the GOPs, then each GOP's synthesis and output.
   std::vector<ChunkRef> chunks;
   bool ended = false;
-  while (r.remaining() > 0 && !ended) {
-    const size_t at = r.offset();
-    uint32_t type, length;
-    if (!r.U32(&type) || !r.U32(&length)) break;  // cut inside a chunk header: stop (prefix)
-    const bool complete = uint64_t(length) + 4 <= r.remaining();
-    ChunkRef c{type, r.offset(), complete ? length : std::min<size_t>(length, r.remaining()), complete};
-    if (complete) {
-      uint8_t t[4];
-      for (int i = 0; i < 4; ++i) t[i] = uint8_t(type >> (8 * i));
-      const uint32_t crc = Crc32c(r.cursor(), length, Crc32c(t, 4));
-      r.Skip(length);
-      uint32_t stored = 0;
-      r.U32(&stored);
-      if (crc != stored) {
-        ByteReader at_reader(data, avail, 0);
-        at_reader.Skip(at);
-        return at_reader.Error("chunk " + FourCCName(type) + ".crc", "CRC-32C mismatch (corrupt data)");
-      }
-    } else {
-      r.Skip(r.remaining());
-    }
-    if (type == kChunkEnd && complete) {
-      if (length != 0) return r.Error("chunk END_.length", "must be 0");
-      ended = true;
-    }
-    chunks.push_back(c);
-  }
-  if (ended && r.remaining() > 0) return r.Error("stream", std::to_string(r.remaining()) + " bytes after END_");
+  MESHWAVE_RETURN_IF_ERROR(ReadContainer(data, avail, &chunks, &ended));
   info.complete = ended;
   if (chunks.empty() || chunks[0].type != kChunkHead || !chunks[0].complete)
     return Status(StatusCode::kParseError, "stream: the first chunk must be a complete HEAD (needs more data?)");
@@ -100,35 +64,11 @@ Result<Animation> Decoder::DecodeImpl(const uint8_t* data, size_t size, const Fr
 
   // BASE.
   const bool vertex_mode = head.mode == CodecMode::kVertexHierarchy;
-  Hierarchy h;
-  VertexHierarchy vh;  // mode 4: the hierarchy's stencils and input order
-  std::vector<uint32_t> base_input_index;  // mode (i): Draco vertex k is input vertex base_input_index[k]
-  {
-    const ChunkRef& c = chunks[1];
-    ByteReader br(data + c.offset, c.size, c.offset);
-    uint32_t vcount, tcount;
-    uint8_t bflags;
-    if (!br.U32(&vcount) || !br.U32(&tcount) || !br.U8(&bflags)) return br.Error("BASE", "truncated");
-    if (bflags & ~1u) return br.Error("BASE.flags", "reserved bits set");
-    if (vcount == 0 || vcount > opt.limits.max_vertices) return br.Error("BASE.vertex_count", "0 or above the vertex limit");
-    if (tcount == 0 || tcount > 4 * uint64_t(vcount) + 16) return br.Error("BASE.triangle_count", "implausible for the vertex count");
-    if (bool(bflags & 1) != (head.mode == CodecMode::kTemporal ? bool(bflags & 1) : vertex_mode))
-      return br.Error("BASE.flags", vertex_mode ? "mode 4 needs vertex indices" : "vertex indices only in modes 1 and 4");
-    Result<DecodedConnectivity> conn = DecodeConnectivity(br.cursor(), br.remaining(), vcount, tcount, bflags & 1, "BASE.draco");
-    if (!conn.ok()) return conn.status();
-    if (vertex_mode) {
-      MESHWAVE_RETURN_IF_ERROR(BuildVertexHierarchy(vcount, conn->triangles, head.spatial_levels, 0, &vh));
-      h = std::move(vh.h);
-    }
-    std::unordered_map<uint64_t, int> edges;
-    for (const Triangle& t : conn->triangles)
-      for (int k = 0; k < 3; ++k) edges[EdgeKey(t[size_t(k)], t[size_t((k + 1) % 3)])] = 1;
-    std::vector<uint64_t> counts;
-    if (!vertex_mode && !LevelCounts(vcount, edges.size(), tcount, head.spatial_levels, opt.limits.max_vertices, &counts))
-      return Status(StatusCode::kLimitExceeded, "BASE: the finest level has more vertices than the limit");
-    if (!vertex_mode) h = BuildHierarchy(vcount, conn->triangles, head.spatial_levels);
-    base_input_index = std::move(conn->original_index);
-  }
+  BaseMesh base;
+  MESHWAVE_RETURN_IF_ERROR(ParseBase(chunks[1], data, head, opt.limits, &base));
+  const Hierarchy& h = base.h;
+  const VertexHierarchy& vh = base.vh;
+  const std::vector<uint32_t>& base_input_index = base.input_index;  // modes 1, 4: Draco vertex k is input vertex base_input_index[k]
   info.base_vertices = h.base_count();
   info.levels = h.levels;
   info.level_vertices = h.level_vertices;
@@ -136,38 +76,11 @@ Result<Animation> Decoder::DecodeImpl(const uint8_t* data, size_t size, const Fr
   // ORIG and the GOPs. Modes 1 and 4 code the input mesh itself (BASE), 2 and 3 a remesh.
   const bool remeshed = head.mode != CodecMode::kTemporal && !vertex_mode;
   const uint32_t mesh_vertices = vertex_mode ? h.vertex_count() : h.base_count();
-  OrigData orig;
-  bool has_orig = false, has_toc = false;
-  std::vector<uint64_t> toc;
-  std::vector<const ChunkRef*> gop_chunks;
-  for (size_t i = 2; i < chunks.size(); ++i) {
-    const ChunkRef& c = chunks[i];
-    if (c.type == kChunkOrig && c.complete && !has_orig && !has_toc && gop_chunks.empty()) {
-      if (opt.original_connectivity) {
-        MESHWAVE_RETURN_IF_ERROR(ParseOrig(c, data, head.frame_count, h.levels, mesh_vertices,
-                                           uint32_t(h.level_triangles[0].size()), !remeshed,
-                                           opt.limits.max_vertices, &orig));
-      }
-      has_orig = true;
-    } else if (c.type == kChunkToc && c.complete && gop_chunks.empty() && !has_toc) {
-      ByteReader tr(data + c.offset, c.size, c.offset);
-      const uint32_t expected = uint32_t((uint64_t(head.frame_count) + head.gop_size - 1) / head.gop_size);
-      MESHWAVE_RETURN_IF_ERROR(ReadToc(&tr, expected, &toc));
-      has_toc = true;
-    } else if (c.type == kChunkGop) {
-      // With a TOC, every GOP must sit where it says.
-      if (has_toc) {
-        const size_t k = gop_chunks.size();
-        if (k >= toc.size() || (c.complete && toc[k] != c.size + 12))
-          return Status(StatusCode::kParseError, "TOC_ at GOP " + std::to_string(k) + ": size does not match the GOP_ chunk at byte " +
-                                                     std::to_string(c.offset - 8));
-      }
-      gop_chunks.push_back(&c);
-    } else if (c.complete && (c.type == kChunkToc || c.type == kChunkOrig || c.type == kChunkHead || c.type == kChunkBase)) {
-      return Status(StatusCode::kParseError, "chunk " + FourCCName(c.type) + " at byte " + std::to_string(c.offset - 8) +
-                                                 ": out of place or repeated");
-    }
-  }
+  StreamChunks parts;
+  MESHWAVE_RETURN_IF_ERROR(ReadChunksBeforeGops(chunks, data, head, h, remeshed, opt, &parts));
+  const OrigData& orig = parts.orig;
+  const bool has_orig = parts.has_orig;
+  const std::vector<const ChunkRef*>& gop_chunks = parts.gops;
   info.has_original_connectivity = !remeshed ? !base_input_index.empty() : has_orig;
   if (opt.original_connectivity && !info.has_original_connectivity) {
     // A prefix that ends inside ORIG is short, not a stream encoded without it.
@@ -296,22 +209,7 @@ Result<Animation> Decoder::DecodeImpl(const uint8_t* data, size_t size, const Fr
   }
 
   const std::vector<uint8_t> levels = VertexLevels(h);
-  // Where each input vertex lies on the decoded level (once, not per frame).
-  struct Placed {
-    uint32_t face;
-    float b[3];
-  };
-  std::vector<Placed> placed;
-  if (opt.original_connectivity && orig.has_map) {
-    placed.resize(orig.vertex_count);
-    for (uint32_t k = 0; k < orig.vertex_count; ++k) {
-      const OrigData::Loc& l = orig.locations[k];
-      if (!l.located) continue;
-      double b[3];
-      placed[k].face = Locate(l.face, l.u, l.v, orig.location_bits, lod, b);
-      for (int d = 0; d < 3; ++d) placed[k].b[d] = float(b[d]);
-    }
-  }
+  const OutputMap output(head, h, lod, opt.original_connectivity, orig, out_index, unweld, prepared_count);
   const bool spatial = head.mode == CodecMode::kSpatioTemporal || vertex_mode;
   const SpatialTransform low_t = vertex_mode ? SpatialTransform{&h, vh.stencils, !head.global_frame_low_band}
                                              : MakeSpatialTransform(h, head.spatial_filter, !head.global_frame_low_band);
@@ -379,7 +277,6 @@ Result<Animation> Decoder::DecodeImpl(const uint8_t* data, size_t size, const Fr
     InverseTemporal(rows.data(), n, width, head.temporal_filter, head.temporal_levels, stop);
     // Row i of the result is frame gf + i * 2^stop; keep every 2^(tlevel - stop)-th.
     const uint32_t sub = 1u << (tlevel - stop);
-    std::vector<float> prep(unweld ? size_t(prepared_count) * 3 : 0);
     uint32_t k = 0;
     for (uint32_t i = 0; i * (1u << stop) < n; i += sub, ++k) {
       if (k >= j.out_frames.size() || j.out_frames[k] == UINT32_MAX) continue;
@@ -388,44 +285,7 @@ Result<Animation> Decoder::DecodeImpl(const uint8_t* data, size_t size, const Fr
       thread_local std::vector<float> frame_buffer;
       if (on_frame) frame_buffer.resize(size_t(out_vertices) * 3);
       float* frame_out = on_frame ? frame_buffer.data() : out.positions.data() + size_t(j.out_frames[k]) * out_vertices * 3;
-      float* o = unweld ? prep.data() : frame_out;
-      if (!opt.original_connectivity) {
-        for (size_t x = 0; x < size_t(nv_lod) * 3; ++x) o[x] = src[x] + head.center[x % 3];
-      } else if (!out_index.empty()) {
-        for (uint32_t v = 0; v < nv_lod; ++v)
-          for (int d = 0; d < 3; ++d) o[size_t(out_index[v]) * 3 + size_t(d)] = src[size_t(v) * 3 + size_t(d)] + head.center[size_t(d)];
-      } else {
-        const std::vector<Triangle>& faces = h.level_triangles[lod];
-        size_t raw_i = 0;
-        const uint32_t frame_in_stream = j.header.first_frame + i * (1u << stop);
-        for (uint32_t kk = 0; kk < orig.vertex_count; ++kk) {
-          const OrigData::Loc& l = orig.locations[kk];
-          float* dv = o + size_t(orig.input_index[kk]) * 3;
-          if (!l.located) {
-            const float* rv = orig.raw.data() + (raw_i++ * head.frame_count + frame_in_stream) * 3;
-            for (int d = 0; d < 3; ++d) dv[d] = rv[d] + head.center[size_t(d)];
-            continue;
-          }
-          const Placed& pl = placed[kk];
-          const Triangle& t = faces[pl.face];
-          const float* p0 = src + size_t(t[0]) * 3;
-          const float* p1 = src + size_t(t[1]) * 3;
-          const float* p2 = src + size_t(t[2]) * 3;
-          for (int d = 0; d < 3; ++d) dv[d] = pl.b[0] * p0[d] + pl.b[1] * p1[d] + pl.b[2] * p2[d] + head.center[size_t(d)];
-        }
-      }
-      if (opt.original_connectivity && orig.has_map && !orig.corrections.empty()) {
-        thread_local std::vector<float> fr;
-        CorrectionFrames(orig.vertex_count, orig.triangles, orig.correction_neighbor, o, &fr);
-        for (uint32_t v = 0; v < orig.vertex_count; ++v) {
-          const float* cv = orig.corrections.data() + size_t(v) * 3;
-          const float* f = fr.data() + size_t(v) * 9;
-          for (int d = 0; d < 3; ++d) o[size_t(v) * 3 + size_t(d)] += cv[0] * f[d] + cv[1] * f[3 + d] + cv[2] * f[6 + d];
-        }
-      }
-      if (unweld)
-        for (size_t v = 0; v < orig.input_to_vertex.size(); ++v)
-          std::memcpy(frame_out + v * 3, prep.data() + size_t(orig.input_to_vertex[v]) * 3, 12);
+      output.Write(src, j.header.first_frame + i * (1u << stop), frame_out);
       if (on_frame && !(*on_frame)(j.out_frames[k], frame_out)) {
         stopped = true;
         return;

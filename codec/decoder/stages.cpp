@@ -1,0 +1,137 @@
+#include "stages.h"
+
+#include <cstring>
+#include <string>
+#include <unordered_map>
+
+#include "../common/byte_io.h"
+#include "../common/edge_map.h"
+#include "draco_connectivity.h"
+
+namespace meshwave {
+
+Status ReadContainer(const uint8_t* data, size_t avail, std::vector<ChunkRef>* chunks, bool* ended) {
+  ByteReader r(data, avail);
+  chunks->clear();
+  *ended = false;
+  if (avail < 12) return Status(StatusCode::kParseError, "stream: shorter than the file header (needs more data)");
+  if (std::memcmp(data, kMagic.data(), kMagic.size()) != 0) return Status(StatusCode::kParseError, "stream: not a .mwv file (bad magic)");
+  r.Skip(8);
+  uint16_t version, flags;
+  r.U16(&version);
+  r.U16(&flags);
+  if (version != kFormatVersion)
+    return r.Error("file header.version", "version " + std::to_string(version) + " is not supported (this decoder reads " +
+                                              std::to_string(kFormatVersion) + ")");
+  if (flags != 0) return r.Error("file header.flags", "reserved bits set");
+
+  // Chunk directory.
+  while (r.remaining() > 0 && !*ended) {
+    const size_t at = r.offset();
+    uint32_t type, length;
+    if (!r.U32(&type) || !r.U32(&length)) break;  // cut inside a chunk header: stop (prefix)
+    const bool complete = uint64_t(length) + 4 <= r.remaining();
+    ChunkRef c{type, r.offset(), complete ? length : std::min<size_t>(length, r.remaining()), complete};
+    if (complete) {
+      uint8_t t[4];
+      for (int i = 0; i < 4; ++i) t[i] = uint8_t(type >> (8 * i));
+      const uint32_t crc = Crc32c(r.cursor(), length, Crc32c(t, 4));
+      r.Skip(length);
+      uint32_t stored = 0;
+      r.U32(&stored);
+      if (crc != stored) {
+        ByteReader at_reader(data, avail, 0);
+        at_reader.Skip(at);
+        return at_reader.Error("chunk " + FourCCName(type) + ".crc", "CRC-32C mismatch (corrupt data)");
+      }
+    } else {
+      r.Skip(r.remaining());
+    }
+    if (type == kChunkEnd && complete) {
+      if (length != 0) return r.Error("chunk END_.length", "must be 0");
+      *ended = true;
+    }
+    chunks->push_back(c);
+  }
+  if (*ended && r.remaining() > 0) return r.Error("stream", std::to_string(r.remaining()) + " bytes after END_");
+  return Status::Ok();
+}
+
+Status ParseBase(const ChunkRef& c, const uint8_t* data, const SequenceHeader& head, const DecodeLimits& limits, BaseMesh* out) {
+  const bool vertex_mode = head.mode == CodecMode::kVertexHierarchy;
+  Hierarchy& h = out->h;
+  VertexHierarchy& vh = out->vh;
+  {
+    ByteReader br(data + c.offset, c.size, c.offset);
+    uint32_t vcount, tcount;
+    uint8_t bflags;
+    if (!br.U32(&vcount) || !br.U32(&tcount) || !br.U8(&bflags)) return br.Error("BASE", "truncated");
+    if (bflags & ~1u) return br.Error("BASE.flags", "reserved bits set");
+    if (vcount == 0 || vcount > limits.max_vertices) return br.Error("BASE.vertex_count", "0 or above the vertex limit");
+    if (tcount == 0 || tcount > 4 * uint64_t(vcount) + 16) return br.Error("BASE.triangle_count", "implausible for the vertex count");
+    if (bool(bflags & 1) != (head.mode == CodecMode::kTemporal ? bool(bflags & 1) : vertex_mode))
+      return br.Error("BASE.flags", vertex_mode ? "mode 4 needs vertex indices" : "vertex indices only in modes 1 and 4");
+    Result<DecodedConnectivity> conn = DecodeConnectivity(br.cursor(), br.remaining(), vcount, tcount, bflags & 1, "BASE.draco");
+    if (!conn.ok()) return conn.status();
+    if (vertex_mode) {
+      // The simplification holds each vertex's faces and every level's triangles.
+      const uint64_t need = uint64_t(vcount) * 64 + uint64_t(tcount) * 12 * 6;
+      if (need > limits.max_memory_bytes)
+        return Status(StatusCode::kLimitExceeded, "BASE: the vertex hierarchy of " + std::to_string(vcount) +
+                                                      " vertices needs about " + std::to_string(need) +
+                                                      " bytes, above the memory limit");
+      MESHWAVE_RETURN_IF_ERROR(BuildVertexHierarchy(vcount, conn->triangles, head.spatial_levels, 0, &vh));
+      h = std::move(vh.h);
+    }
+    std::unordered_map<uint64_t, int> edges;
+    for (const Triangle& t : conn->triangles)
+      for (int k = 0; k < 3; ++k) edges[EdgeKey(t[size_t(k)], t[size_t((k + 1) % 3)])] = 1;
+    std::vector<uint64_t> counts;
+    if (!vertex_mode && !LevelCounts(vcount, edges.size(), tcount, head.spatial_levels, limits.max_vertices, &counts))
+      return Status(StatusCode::kLimitExceeded, "BASE: the finest level has more vertices than the limit");
+    if (!vertex_mode) h = BuildHierarchy(vcount, conn->triangles, head.spatial_levels);
+    out->input_index = std::move(conn->original_index);
+  }
+  return Status::Ok();
+}
+
+Status ReadChunksBeforeGops(const std::vector<ChunkRef>& chunks, const uint8_t* data, const SequenceHeader& head,
+                            const Hierarchy& h, bool remeshed, const DecodeOptions& opt, StreamChunks* out) {
+  OrigData& orig = out->orig;
+  bool& has_orig = out->has_orig;
+  bool has_toc = false;
+  std::vector<uint64_t> toc;
+  std::vector<const ChunkRef*>& gop_chunks = out->gops;
+  const uint32_t mesh_vertices = head.mode == CodecMode::kVertexHierarchy ? h.vertex_count() : h.base_count();
+  for (size_t i = 2; i < chunks.size(); ++i) {
+    const ChunkRef& c = chunks[i];
+    if (c.type == kChunkOrig && c.complete && !has_orig && !has_toc && gop_chunks.empty()) {
+      if (opt.original_connectivity) {
+        MESHWAVE_RETURN_IF_ERROR(ParseOrig(c, data, head.frame_count, h.levels, mesh_vertices,
+                                           uint32_t(h.level_triangles[0].size()), !remeshed,
+                                           opt.limits.max_vertices, &orig));
+      }
+      has_orig = true;
+    } else if (c.type == kChunkToc && c.complete && gop_chunks.empty() && !has_toc) {
+      ByteReader tr(data + c.offset, c.size, c.offset);
+      const uint32_t expected = uint32_t((uint64_t(head.frame_count) + head.gop_size - 1) / head.gop_size);
+      MESHWAVE_RETURN_IF_ERROR(ReadToc(&tr, expected, &toc));
+      has_toc = true;
+    } else if (c.type == kChunkGop) {
+      // With a TOC, every GOP must sit where it says.
+      if (has_toc) {
+        const size_t k = gop_chunks.size();
+        if (k >= toc.size() || (c.complete && toc[k] != c.size + 12))
+          return Status(StatusCode::kParseError, "TOC_ at GOP " + std::to_string(k) + ": size does not match the GOP_ chunk at byte " +
+                                                     std::to_string(c.offset - 8));
+      }
+      gop_chunks.push_back(&c);
+    } else if (c.complete && (c.type == kChunkToc || c.type == kChunkOrig || c.type == kChunkHead || c.type == kChunkBase)) {
+      return Status(StatusCode::kParseError, "chunk " + FourCCName(c.type) + " at byte " + std::to_string(c.offset - 8) +
+                                                 ": out of place or repeated");
+    }
+  }
+  return Status::Ok();
+}
+
+}  // namespace meshwave
