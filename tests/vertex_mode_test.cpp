@@ -63,7 +63,9 @@ void ExpectValidHierarchy(const VertexHierarchy& vh, const std::vector<Triangle>
         sum += vh.stencils.weight[k];
       }
       EXPECT_NEAR(sum, 1.f, 1e-5f);
-      if (h.tree_parent[v] != UINT32_MAX) EXPECT_LT(h.tree_parent[v], h.level_vertices[j - 1]);
+      if (h.tree_parent[v] != UINT32_MAX) {
+        EXPECT_LT(h.tree_parent[v], h.level_vertices[j - 1]);
+      }
     }
 }
 
@@ -89,7 +91,9 @@ TEST(VertexHierarchy, TheDecoderRebuildsTheSameHierarchyFromTheLevelCount) {
   // More levels than the connectivity allows is an error that names the field.
   VertexHierarchy too_deep;
   Status st = BuildVertexHierarchy(a.vertex_count, a.triangles, kMaxVertexLevels, 0, &too_deep);
-  if (!st.ok()) EXPECT_NE(st.ToString().find("HEAD.spatial_levels"), std::string::npos) << st.ToString();
+  if (!st.ok()) {
+    EXPECT_NE(st.ToString().find("HEAD.spatial_levels"), std::string::npos) << st.ToString();
+  }
 }
 
 TEST(VertexHierarchy, MultipleComponentsBoundariesAndDegenerateInputStayValid) {
@@ -131,7 +135,7 @@ TEST_P(VertexLifting, PerfectReconstruction) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Frames, VertexLifting, ::testing::Bool(),
-                         [](const auto& info) { return info.param ? "LocalFrames" : "GlobalFrame"; });
+                         [](const auto& param_info) { return param_info.param ? "LocalFrames" : "GlobalFrame"; });
 
 TEST(VertexMode, RoundTripRateAndLevelsOfDetailOnTheInputMesh) {
   MESHWAVE_REQUIRE_DATA();

@@ -114,6 +114,34 @@ void OrthonormalFrame(const float normal[3], const float e[3], float f[9]) {
   for (int d = 0; d < 3; ++d) f[d] = n[d], f[3 + d] = t[d], f[6 + d] = u[d];
 }
 
+namespace {
+
+// cos and sin of 2 pi k / n, from a table for the fan sizes a vertex hierarchy
+// has (the same values std::cos and std::sin give, computed once).
+constexpr uint32_t kFanTable = 64;
+struct FanTurnTable {
+  double c[kFanTable][kFanTable], s[kFanTable][kFanTable];
+  FanTurnTable() {
+    for (uint32_t n = 1; n < kFanTable; ++n)
+      for (uint32_t k = 0; k < n; ++k) {
+        const double a = 6.283185307179586 * double(k) / double(n);
+        c[n][k] = std::cos(a), s[n][k] = std::sin(a);
+      }
+  }
+};
+
+}  // namespace
+
+void FanTurn(uint32_t k, uint32_t n, double* c, double* s) {
+  static const FanTurnTable table;
+  if (n < kFanTable) {
+    *c = table.c[n][k], *s = table.s[n][k];
+    return;
+  }
+  const double a = 6.283185307179586 * double(k) / double(n);
+  *c = std::cos(a), *s = std::sin(a);
+}
+
 void FanFrame(const Stencils& s, uint32_t i, const float* p, float frame[9]) {
   const uint32_t b = s.fan_begin[i], e = s.fan_begin[i + 1];
   float c[3] = {0, 0, 0};
@@ -142,9 +170,10 @@ void FanFrame(const Stencils& s, uint32_t i, const float* p, float frame[9]) {
     const float d[3] = {x[0] - c[0], x[1] - c[1], x[2] - c[2]};
     const double u = d[0] * frame[3] + d[1] * frame[4] + d[2] * frame[5];
     const double w = d[0] * frame[6] + d[1] * frame[7] + d[2] * frame[8];
-    const double a = 6.283185307179586 * double(k) / double(k_count);
-    zx += u * std::cos(a) + w * std::sin(a);
-    zy += w * std::cos(a) - u * std::sin(a);
+    double cs, sn;
+    FanTurn(k, k_count, &cs, &sn);
+    zx += u * cs + w * sn;
+    zy += w * cs - u * sn;
   }
   const double zl = std::sqrt(zx * zx + zy * zy);
   if (!(zl > 0)) return;

@@ -77,6 +77,8 @@ void LocalFrame(const float* normals, const float* positions, uint32_t a, uint32
 // plane of the frame (n, t0, b0) built towards r_0, the sum over k of r_k's
 // in-plane offset (x_k, y_k) turned by -2 pi k / K.
 void FanFrame(const Stencils& s, uint32_t i, const float* positions, float frame[9]);
+// cos and sin of 2 pi k / n.
+void FanTurn(uint32_t k, uint32_t n, double* c, double* s);
 // The local frame of new vertex v = V_0 + i: from its fan when the stencils
 // have fans (x, y, z below fan_first), else from its parent edge (a, b) and
 // the vertex normals.
