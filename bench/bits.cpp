@@ -21,7 +21,8 @@ namespace {
 
 struct Breakdown {
   uint64_t total = 0, head = 0, base = 0, table = 0, other = 0;
-  std::map<std::string, uint64_t> by_band, by_level;
+  std::map<std::string, uint64_t> by_band;
+  std::map<uint32_t, std::pair<std::string, uint64_t>> by_level;  // by first level: name, bytes
   uint32_t levels = 0;
 };
 
@@ -56,8 +57,9 @@ bool Analyze(const std::vector<uint8_t>& b, Breakdown* out) {
         static const char* const kComp[] = {"normal", "tangent", "bitangent"};
         out->by_band[name + " " + kComp[comp]] += p.size;
         const mw::LevelBand lb = head.GroupBand(group);
-        out->by_level[lb.lo == lb.hi ? "level " + std::to_string(lb.lo)
-                                     : "levels " + std::to_string(lb.lo) + "-" + std::to_string(lb.hi)] += p.size;
+        auto& lv = out->by_level[lb.lo];
+        lv.first = lb.lo == lb.hi ? "level " + std::to_string(lb.lo) : "levels " + std::to_string(lb.lo) + "-" + std::to_string(lb.hi);
+        lv.second += p.size;
       }
     } else {
       out->other += length + 12;
@@ -113,7 +115,10 @@ int main(int argc, char** argv) {
       row("BASE (the input's connectivity, Draco with vertex indices)", br.base);
       row("GOP headers and pass tables", br.table);
       row("file header, TOC_, END_", br.other);
-      for (const auto& [k, v] : (per_level ? br.by_level : br.by_band)) row(k, v);
+      if (per_level)
+        for (const auto& [lo, named] : br.by_level) row(named.first, named.second);
+      else
+        for (const auto& [k, v] : br.by_band) row(k, v);
     }
   }
   return 0;
