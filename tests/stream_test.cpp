@@ -60,6 +60,39 @@ TEST(StreamDecoder, AnyChunkingGivesTheOneShotFrames) {
   }
 }
 
+// Mode (iv): the streaming decoder rebuilds the vertex hierarchy from BASE and
+// gives the one-shot frames, on the input mesh and at a coarser level.
+TEST(StreamDecoder, ModeFourGivesTheOneShotFrames) {
+  EncoderSettings s;
+  s.mode = EncodeMode::kVertexHierarchy;
+  s.auto_mode = false;
+  s.gop = 8;
+  s.rate_bpvf = 8;
+  s.vertex_base_vertices = 64;
+  Result<std::vector<uint8_t>> bytes = Encoder(s).Encode(MakeWavingTorus(32, 12, 30));
+  ASSERT_TRUE(bytes.ok()) << bytes.status().ToString();
+  for (int lod : {-1, 1}) {
+    DecodeOptions o;
+    o.original_connectivity = true;
+    o.lod = lod;
+    Result<Animation> whole = Decoder(o).Decode(*bytes);
+    ASSERT_TRUE(whole.ok()) << whole.status().ToString();
+    StreamDecoder dec(o);
+    std::vector<float> got;
+    for (size_t pos = 0; pos < bytes->size(); pos += 97) {
+      const Status st = dec.Push(bytes->data() + pos, std::min<size_t>(97, bytes->size() - pos), [&](uint32_t, const float* p) {
+        got.insert(got.end(), p, p + size_t(whole->vertex_count) * 3);
+        return true;
+      });
+      ASSERT_TRUE(st.ok()) << st.ToString();
+    }
+    ASSERT_TRUE(dec.Finish().ok());
+    EXPECT_EQ(got, whole->positions) << "lod " << lod;
+    ASSERT_NE(dec.shape(), nullptr);
+    EXPECT_EQ(dec.shape()->triangles, whole->triangles);
+  }
+}
+
 TEST(StreamDecoder, FramesArriveBeforeTheEnd) {
   const std::vector<uint8_t> bytes = Stream(false);
   StreamDecoder dec;
