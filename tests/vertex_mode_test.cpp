@@ -72,7 +72,7 @@ void ExpectValidHierarchy(const VertexHierarchy& vh, const std::vector<Triangle>
 TEST(VertexHierarchy, EveryLevelIsAValidMeshOfInputVertices) {
   const Animation a = HorseOrTorus();
   VertexHierarchy vh;
-  ASSERT_TRUE(BuildVertexHierarchy(a.vertex_count, a.triangles, 0, 64, &vh).ok());
+  ASSERT_TRUE(BuildVertexHierarchy(a.vertex_count, a.triangles, kChooseVertexLevels, 64, &vh).ok());
   EXPECT_GE(vh.h.levels, 5u);
   EXPECT_LT(vh.h.base_count(), a.vertex_count / 20);
   ExpectValidHierarchy(vh, a.triangles, a.vertex_count);
@@ -81,7 +81,7 @@ TEST(VertexHierarchy, EveryLevelIsAValidMeshOfInputVertices) {
 TEST(VertexHierarchy, TheDecoderRebuildsTheSameHierarchyFromTheLevelCount) {
   const Animation a = HorseOrTorus();
   VertexHierarchy enc, dec;
-  ASSERT_TRUE(BuildVertexHierarchy(a.vertex_count, a.triangles, 0, 64, &enc).ok());
+  ASSERT_TRUE(BuildVertexHierarchy(a.vertex_count, a.triangles, kChooseVertexLevels, 64, &enc).ok());
   ASSERT_TRUE(BuildVertexHierarchy(a.vertex_count, a.triangles, enc.h.levels, 0, &dec).ok());
   EXPECT_EQ(enc.vertex_of, dec.vertex_of);
   EXPECT_EQ(enc.h.level_vertices, dec.h.level_vertices);
@@ -101,16 +101,44 @@ TEST(VertexHierarchy, MultipleComponentsBoundariesAndDegenerateInputStayValid) {
   Result<Animation> chicken = ReadAnimation(test::DataPath("chickenCrossing.pc2"));
   ASSERT_TRUE(chicken.ok());
   VertexHierarchy vh;
-  ASSERT_TRUE(BuildVertexHierarchy(chicken->vertex_count, chicken->triangles, 0, 64, &vh).ok());
+  ASSERT_TRUE(BuildVertexHierarchy(chicken->vertex_count, chicken->triangles, kChooseVertexLevels, 64, &vh).ok());
   ExpectValidHierarchy(vh, chicken->triangles, chicken->vertex_count);
   // A tetrahedron cannot be simplified; repeated and out-of-range corners do not crash.
   const std::vector<Triangle> tet = {{0, 1, 2}, {0, 2, 3}, {0, 3, 1}, {1, 3, 2}};
   VertexHierarchy t;
-  EXPECT_TRUE(BuildVertexHierarchy(4, tet, 0, 1, &t).ok());
+  EXPECT_TRUE(BuildVertexHierarchy(4, tet, kChooseVertexLevels, 1, &t).ok());
   EXPECT_EQ(t.h.levels, 0u);
   EXPECT_FALSE(BuildVertexHierarchy(4, tet, 1, 0, &t).ok());
   const std::vector<Triangle> junk = {{0, 0, 1}, {1, 2, 9}, {2, 3, 4}, {2, 4, 5}, {2, 5, 3}, {2, 3, 4}};
-  EXPECT_TRUE(BuildVertexHierarchy(6, junk, 0, 1, &t).ok());
+  EXPECT_TRUE(BuildVertexHierarchy(6, junk, kChooseVertexLevels, 1, &t).ok());
+}
+
+// Zero levels is zero rounds, not "choose": the decoder must not build levels
+// the encoder did not code (a mesh with fewer vertices than the base size).
+TEST(VertexHierarchy, ZeroLevelsMeansNoRound) {
+  const Animation torus = MakeWavingTorus(24, 8, 4);
+  VertexHierarchy vh;
+  ASSERT_TRUE(BuildVertexHierarchy(torus.vertex_count, torus.triangles, 0, 0, &vh).ok());
+  EXPECT_EQ(vh.h.levels, 0u);
+  EXPECT_EQ(vh.h.base_count(), torus.vertex_count);
+}
+
+TEST(VertexMode, MeshSmallerThanTheBaseRoundTrips) {
+  const Animation torus = MakeWavingTorus(24, 8, 12);  // 192 vertices, below the default base of 300
+  for (uint32_t base : {300u, 32u}) {
+    EncoderSettings s;
+    s.mode = EncodeMode::kVertexHierarchy;
+    s.auto_mode = false;
+    s.gop = 4;
+    s.vertex_base_vertices = base;
+    Result<std::vector<uint8_t>> bytes = Encoder(s).Encode(torus);  // every plane kept
+    ASSERT_TRUE(bytes.ok()) << bytes.status().ToString();
+    DecodeOptions o;
+    o.original_connectivity = true;
+    Result<Animation> dec = Decoder(o).Decode(*bytes);
+    ASSERT_TRUE(dec.ok()) << dec.status().ToString();
+    EXPECT_LT(*KarniGotsmanError(torus, *dec), 0.05) << "base " << base;
+  }
 }
 
 class VertexLifting : public ::testing::TestWithParam<bool> {};
@@ -118,7 +146,7 @@ class VertexLifting : public ::testing::TestWithParam<bool> {};
 TEST_P(VertexLifting, PerfectReconstruction) {
   const Animation a = HorseOrTorus();
   VertexHierarchy vh;
-  ASSERT_TRUE(BuildVertexHierarchy(a.vertex_count, a.triangles, 0, 64, &vh).ok());
+  ASSERT_TRUE(BuildVertexHierarchy(a.vertex_count, a.triangles, kChooseVertexLevels, 64, &vh).ok());
   const SpatialTransform t{&vh.h, vh.stencils, GetParam()};
   std::vector<float> p(size_t(a.vertex_count) * 3);
   for (uint32_t k = 0; k < a.vertex_count; ++k)

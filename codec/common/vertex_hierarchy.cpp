@@ -205,13 +205,14 @@ Status BuildVertexHierarchy(uint32_t n, const std::vector<Triangle>& triangles, 
     return t;
   };
   uint32_t left = n;
-  const uint32_t limit = levels ? levels : kMaxVertexLevels;
+  const bool choose = levels == kChooseVertexLevels;
+  const uint32_t limit = choose ? kMaxVertexLevels : levels;
   while (rounds.size() < limit) {
-    if (!levels && left <= max_base) break;
+    if (choose && left <= max_base) break;
     std::vector<Triangle> before = alive_faces();
     std::vector<Removal> r = RemovalRound(&m, alive);
-    if (r.empty() || (!levels && r.size() * 100 < left)) {
-      if (levels) return Status(StatusCode::kParseError, std::string(element) + ": the connectivity allows only " +
+    if (r.empty() || (choose && r.size() * 100 < left)) {
+      if (!choose) return Status(StatusCode::kParseError, std::string(element) + ": the connectivity allows only " +
                                                              std::to_string(rounds.size()) + " levels");
       // Undo is not needed: a round this small is still valid; keep it only if it removed anything.
       if (!r.empty()) {

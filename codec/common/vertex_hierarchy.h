@@ -53,9 +53,13 @@ constexpr uint32_t kVertexGlobalFrameLevels = 2;
 // Highest number of levels a stream may ask for (HEAD.spatial_levels in mode 4).
 constexpr uint32_t kMaxVertexLevels = 32;
 
-// Runs rounds until `levels` rounds are done (exact: fewer possible rounds is
-// an error naming `element`), or, with levels == 0, until at most `max_base`
-// vertices are left, a round removes under 1 % of them, or kMaxVertexLevels.
+// `levels` for BuildVertexHierarchy: let the simplification choose (the encoder).
+constexpr uint32_t kChooseVertexLevels = UINT32_MAX;
+
+// Runs exactly `levels` rounds (0 is none; fewer possible rounds is an error
+// naming `element`), or, with kChooseVertexLevels, rounds until at most
+// `max_base` vertices are left, a round removes under 1 % of them, or
+// kMaxVertexLevels rounds are done.
 Status BuildVertexHierarchy(uint32_t vertex_count, const std::vector<Triangle>& triangles, uint32_t levels,
                             uint32_t max_base, VertexHierarchy* out, const char* element = "HEAD.spatial_levels");
 

@@ -15,7 +15,8 @@ enc mode2 --mode ii --rate 6 --gop 4 --levels 1
 enc mode3 --mode iii --rate 6 --gop 8 --levels 2 --temporal-filter 53 --spatial-filter butterfly
 enc mode3-haar-loop-lowband --mode iii --rate 6 --gop 4 --levels 1 --temporal-filter haar --spatial-filter loop --no-spatial-high-bands
 enc mode3-no-orig --mode iii --rate 4 --gop 12 --levels 2 --no-original-connectivity
-enc mode4 --mode iv --rate 6 --gop 4
+enc mode4 --mode iv --rate 6 --gop 4 --vertex-base 24
+enc mode4-flat --mode iv --rate 6 --gop 4
 enc mode4-local-53 --mode iv --rate 6 --gop 8 --temporal-filter 53 --vertex-local-frames --vertex-blocks 2 --vertex-base 32
 # name, stream, decode options (space-separated, "-" for none)
 {
@@ -35,6 +36,7 @@ enc mode4-local-53 --mode iv --rate 6 --gop 8 --temporal-filter 53 --vertex-loca
   echo -e "mode4-original-lod1\tmode4\t--original-connectivity --lod 1"
   echo -e "mode4-temporal1\tmode4\t--original-connectivity --temporal-level 1"
   echo -e "mode4-prefix\tmode4\t--original-connectivity --bytes 1200"
+  echo -e "mode4-flat-original\tmode4-flat\t--original-connectivity"
   echo -e "mode4-local-53\tmode4-local-53\t--original-connectivity"
   echo -e "mode4-local-53-lod2\tmode4-local-53\t--lod 2"
 } > "$work/cases.tsv"
