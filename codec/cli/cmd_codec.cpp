@@ -68,8 +68,9 @@ int RunEncode(EncodeArgs& a) {
   if (a.json) {
     std::printf("%s\n", j.dump(2).c_str());
   } else {
-    std::printf("%s: %llu bytes, %.4f bpvf, %.2f s (remeshing %.2f s)\n", a.output.c_str(),
-                static_cast<unsigned long long>(rep.bytes), rep.bpvf, rep.seconds, rep.seconds_remesh);
+    std::printf("%s: %llu bytes, %.4f bpvf, mode %s, %.2f s (remeshing %.2f s)\n", a.output.c_str(),
+                static_cast<unsigned long long>(rep.bytes), rep.bpvf, j["mode_used"].get<std::string>().c_str(), rep.seconds,
+                rep.seconds_remesh);
   }
   return kExitOk;
 }

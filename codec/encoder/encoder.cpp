@@ -612,7 +612,7 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(const Animation& i
   rep_t.input_vertices = input.vertex_count;
   rep_t.frames = uint32_t(frames);
   rep_t.semiregular_vertices = nv;
-  rep_t.base_vertices = base_count;
+  rep_t.base_vertices = vertex_mode ? h.base_count() : base_count;  // mode (iv): the hierarchy's base
   rep_t.seconds = SecondsSince(start);
   outs.push_back(std::move(out));
   if (reports) reports->push_back(rep_t);
