@@ -143,11 +143,11 @@ void FanTurn(uint32_t k, uint32_t n, double* c, double* s) {
 }
 
 void FanFrame(const Stencils& s, uint32_t i, const float* p, float frame[9]) {
-  const uint32_t b = s.fan_begin[i], e = s.fan_begin[i + 1];
+  const uint32_t b = s.fan_begin[i], e = s.fan_begin[i + 1], k_count = e - b;
   float c[3] = {0, 0, 0};
   for (uint32_t k = b; k < e; ++k)
     for (int d = 0; d < 3; ++d) c[d] += p[size_t(s.fan[k]) * 3 + size_t(d)];
-  const float inv = 1.f / float(e - b);
+  const float inv = 1.f / float(k_count);
   for (float& x : c) x *= inv;
   float n[3] = {0, 0, 0};
   for (uint32_t k = b; k < e; ++k) {
@@ -163,7 +163,6 @@ void FanFrame(const Stencils& s, uint32_t i, const float* p, float frame[9]) {
   // place in the fan (2 pi k / K), summed. Measured against the direction to
   // r_0 alone (horse at 2 / 4 bpvf, KG %): 0.267 / 0.089 against 0.280 / 0.095
   // (unit directions instead of offsets: 0.272 / 0.091).
-  const uint32_t k_count = e - b;
   double zx = 0, zy = 0;
   for (uint32_t k = 0; k < k_count; ++k) {
     const float* x = p + size_t(s.fan[b + k]) * 3;
@@ -177,9 +176,12 @@ void FanFrame(const Stencils& s, uint32_t i, const float* p, float frame[9]) {
   }
   const double zl = std::sqrt(zx * zx + zy * zy);
   if (!(zl > 0)) return;
+  // (t0, u0) are orthonormal and orthogonal to n: so is their turned tangent.
   const float t[3] = {float((zx * frame[3] + zy * frame[6]) / zl), float((zx * frame[4] + zy * frame[7]) / zl),
                       float((zx * frame[5] + zy * frame[8]) / zl)};
-  OrthonormalFrame(n, t, frame);
+  const float* nn = frame;
+  frame[6] = nn[1] * t[2] - nn[2] * t[1], frame[7] = nn[2] * t[0] - nn[0] * t[2], frame[8] = nn[0] * t[1] - nn[1] * t[0];
+  frame[3] = t[0], frame[4] = t[1], frame[5] = t[2];
 }
 
 }  // namespace wavelet_detail
