@@ -23,8 +23,44 @@ struct LocationModels {
 
 struct UnweldModels {
   BitModel map_unary[34];
-  BitModel corner_unary[3][34];
+  BitModel first_unary[34];    // first corner's prepared vertex, delta from the last triangle's
+  BitModel ring_unary[2][34];  // second and third corners: place in the first's sorted neighbours
+  BitModel escape_unary[34];   // a corner that is no neighbour: delta from the first corner
+  BitModel rank_unary[34];     // which input copy of a prepared vertex
 };
+
+// What the unweld table's triangles are coded against: the prepared mesh's
+// sorted neighbour lists, and each prepared vertex's input copies (ascending).
+struct UnweldContext {
+  std::vector<uint32_t> nb_begin, nb;
+  std::vector<uint32_t> copy_begin, copies;
+};
+inline UnweldContext MakeUnweldContext(uint32_t prepared_count, const std::vector<Triangle>& prepared_triangles,
+                                       const std::vector<uint32_t>& input_to_vertex) {
+  UnweldContext c;
+  std::vector<std::pair<uint32_t, uint32_t>> edges;
+  for (const Triangle& t : prepared_triangles)
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t a = t[size_t(k)], b = t[size_t((k + 1) % 3)];
+      if (a == b || a >= prepared_count || b >= prepared_count) continue;
+      edges.emplace_back(a, b);
+      edges.emplace_back(b, a);
+    }
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  c.nb_begin.assign(size_t(prepared_count) + 1, 0);
+  for (const auto& e : edges) ++c.nb_begin[e.first + 1], c.nb.push_back(e.second);
+  for (uint32_t p = 0; p < prepared_count; ++p) c.nb_begin[p + 1] += c.nb_begin[p];
+  c.copy_begin.assign(size_t(prepared_count) + 1, 0);
+  for (uint32_t p : input_to_vertex)
+    if (p < prepared_count) ++c.copy_begin[p + 1];
+  for (uint32_t p = 0; p < prepared_count; ++p) c.copy_begin[p + 1] += c.copy_begin[p];
+  c.copies.resize(c.copy_begin[prepared_count]);
+  std::vector<uint32_t> fill(c.copy_begin.begin(), c.copy_begin.end() - 1);
+  for (uint32_t u = 0; u < input_to_vertex.size(); ++u)
+    if (input_to_vertex[u] < prepared_count) c.copies[fill[input_to_vertex[u]]++] = u;
+  return c;
+}
 
 // The reference of stream vertex k: its latest neighbour before it in stream
 // order (the triangles are in stream numbering), else k - 1; UINT32_MAX for k = 0.

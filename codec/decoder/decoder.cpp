@@ -77,7 +77,7 @@ Result<Animation> Decoder::DecodeImpl(const uint8_t* data, size_t size, const Fr
   const bool remeshed = head.mode != CodecMode::kTemporal && !vertex_mode;
   const uint32_t mesh_vertices = vertex_mode ? h.vertex_count() : h.base_count();
   StreamChunks parts;
-  MESHWAVE_RETURN_IF_ERROR(ReadChunksBeforeGops(chunks, data, head, h, remeshed, opt, &parts));
+  MESHWAVE_RETURN_IF_ERROR(ReadChunksBeforeGops(chunks, data, head, base, remeshed, opt, &parts));
   const OrigData& orig = parts.orig;
   const bool has_orig = parts.has_orig;
   const std::vector<const ChunkRef*>& gop_chunks = parts.gops;

@@ -113,7 +113,8 @@ Status ParseMap(ByteReader& r, uint32_t frames, uint32_t levels, uint32_t base_f
   return Status::Ok();
 }
 
-Status ParseUnweld(ByteReader& r, uint32_t prepared_count, uint64_t max_vertices, OrigData* o) {
+Status ParseUnweld(ByteReader& r, uint32_t prepared_count, const std::vector<Triangle>& prepared_triangles,
+                   uint64_t max_vertices, OrigData* o) {
   uint32_t n, tris, size;
   if (!r.U32(&n) || !r.U32(&tris) || !r.U32(&size)) return r.Error("ORIG.unweld", "truncated");
   if (n == 0 || n > max_vertices) return r.Error("ORIG.unweld.vertex_count", "0 or above the vertex limit");
@@ -131,17 +132,39 @@ Status ParseUnweld(ByteReader& r, uint32_t prepared_count, uint64_t max_vertices
     v = uint32_t(x);
     prev = x;
   }
+  // Triangles, through the prepared mesh (format-spec 4.3).
+  const UnweldContext ctx = MakeUnweldContext(prepared_count, prepared_triangles, o->input_to_vertex);
   o->input_triangles.resize(tris);
-  Triangle last{0, 0, 0};
+  int64_t last = 0;
   for (Triangle& t : o->input_triangles) {
-    for (int c = 0; c < 3; ++c) {
-      uint64_t z;
-      if (!DecodeExpGolomb(rc, m.corner_unary[c], &z)) return r.Error("ORIG.unweld.triangles", "bad delta");
-      const int64_t x = int64_t(last[size_t(c)]) + UnZigZag(z);
-      if (x < 0 || x >= int64_t(n)) return r.Error("ORIG.unweld.triangles", "index out of range");
-      t[size_t(c)] = uint32_t(x);
+    uint64_t z;
+    if (!DecodeExpGolomb(rc, m.first_unary, &z)) return r.Error("ORIG.unweld.triangles", "bad first corner");
+    const int64_t first = last + UnZigZag(z);
+    if (first < 0 || first >= int64_t(prepared_count)) return r.Error("ORIG.unweld.triangles", "first corner out of range");
+    last = first;
+    uint32_t p[3] = {uint32_t(first), 0, 0};
+    const uint32_t degree = ctx.nb_begin[p[0] + 1] - ctx.nb_begin[p[0]];
+    for (int c = 1; c < 3; ++c) {
+      uint64_t at;
+      if (!DecodeExpGolomb(rc, m.ring_unary[c - 1], &at) || at > degree)
+        return r.Error("ORIG.unweld.triangles", "neighbour index out of range");
+      if (at < degree) {
+        p[c] = ctx.nb[ctx.nb_begin[p[0]] + at];
+        continue;
+      }
+      if (!DecodeExpGolomb(rc, m.escape_unary, &z)) return r.Error("ORIG.unweld.triangles", "bad corner");
+      const int64_t x = first + UnZigZag(z);
+      if (x < 0 || x >= int64_t(prepared_count)) return r.Error("ORIG.unweld.triangles", "corner out of range");
+      p[c] = uint32_t(x);
     }
-    last = t;
+    for (int c = 0; c < 3; ++c) {
+      const uint32_t k = ctx.copy_begin[p[c] + 1] - ctx.copy_begin[p[c]];
+      if (k == 0) return r.Error("ORIG.unweld.triangles", "a corner whose prepared vertex no input vertex maps to");
+      uint64_t rank = 0;
+      if (k > 1 && (!DecodeExpGolomb(rc, m.rank_unary, &rank) || rank >= k))
+        return r.Error("ORIG.unweld.triangles", "copy rank out of range");
+      t[size_t(c)] = ctx.copies[ctx.copy_begin[p[c]] + rank];
+    }
   }
   r.Skip(size);
   o->has_unweld = true;
@@ -151,7 +174,8 @@ Status ParseUnweld(ByteReader& r, uint32_t prepared_count, uint64_t max_vertices
 }  // namespace
 
 Status ParseOrig(const ChunkRef& c, const uint8_t* file, uint32_t frames, uint32_t levels, uint32_t base_count,
-                 uint32_t base_faces, bool mode_one, uint64_t max_vertices, OrigData* o) {
+                 uint32_t base_faces, bool mode_one, uint64_t max_vertices, const std::vector<Triangle>& input_mesh,
+                 OrigData* o) {
   ByteReader r(file + c.offset, c.size, c.offset);
   uint8_t flags;
   if (!r.U8(&flags)) return r.Error("ORIG.flags", "truncated");
@@ -161,7 +185,9 @@ Status ParseOrig(const ChunkRef& c, const uint8_t* file, uint32_t frames, uint32
     MESHWAVE_RETURN_IF_ERROR(ParseMap(r, frames, levels, base_faces, max_vertices, o));
     o->has_map = true;
   }
-  if (flags & 2) MESHWAVE_RETURN_IF_ERROR(ParseUnweld(r, o->has_map ? o->vertex_count : base_count, max_vertices, o));
+  if (flags & 2)
+    MESHWAVE_RETURN_IF_ERROR(ParseUnweld(r, o->has_map ? o->vertex_count : base_count, o->has_map ? o->triangles : input_mesh,
+                                         max_vertices, o));
   if (r.remaining() != 0) return r.Error("ORIG", "unexpected bytes at the end");
   return Status::Ok();
 }

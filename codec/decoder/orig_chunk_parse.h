@@ -43,7 +43,10 @@ struct OrigData {
 // vertices, e edges and f faces; false when one passes `limit`.
 bool LevelCounts(uint64_t v, uint64_t e, uint64_t f, uint32_t levels, uint64_t limit, std::vector<uint64_t>* out);
 
+// input_mesh: in modes 1 and 4, the prepared mesh's triangles (BASE, in input
+// numbering), which the unweld table is coded against (modes 2 and 3 use the map's).
 Status ParseOrig(const ChunkRef& c, const uint8_t* file, uint32_t frames, uint32_t levels, uint32_t base_count,
-                 uint32_t base_faces, bool mode_one, uint64_t max_vertices, OrigData* o);
+                 uint32_t base_faces, bool mode_one, uint64_t max_vertices, const std::vector<Triangle>& input_mesh,
+                 OrigData* o);
 
 }  // namespace meshwave

@@ -96,7 +96,8 @@ Status ParseBase(const ChunkRef& c, const uint8_t* data, const SequenceHeader& h
 }
 
 Status ReadChunksBeforeGops(const std::vector<ChunkRef>& chunks, const uint8_t* data, const SequenceHeader& head,
-                            const Hierarchy& h, bool remeshed, const DecodeOptions& opt, StreamChunks* out) {
+                            const BaseMesh& base, bool remeshed, const DecodeOptions& opt, StreamChunks* out) {
+  const Hierarchy& h = base.h;
   OrigData& orig = out->orig;
   bool& has_orig = out->has_orig;
   bool has_toc = false;
@@ -107,9 +108,19 @@ Status ReadChunksBeforeGops(const std::vector<ChunkRef>& chunks, const uint8_t* 
     const ChunkRef& c = chunks[i];
     if (c.type == kChunkOrig && c.complete && !has_orig && !has_toc && gop_chunks.empty()) {
       if (opt.original_connectivity) {
+        // Modes 1 and 4: BASE is the prepared mesh; its triangles in input numbering.
+        std::vector<Triangle> input_mesh;
+        if (!remeshed) {
+          input_mesh = h.level_triangles[h.levels];
+          for (Triangle& t : input_mesh)
+            for (uint32_t& x : t) {
+              const uint32_t draco = base.vh.vertex_of.empty() ? x : base.vh.vertex_of[x];
+              x = draco < base.input_index.size() ? base.input_index[draco] : 0;
+            }
+        }
         MESHWAVE_RETURN_IF_ERROR(ParseOrig(c, data, head.frame_count, h.levels, mesh_vertices,
                                            uint32_t(h.level_triangles[0].size()), !remeshed,
-                                           opt.limits.max_vertices, &orig));
+                                           opt.limits.max_vertices, input_mesh, &orig));
       }
       has_orig = true;
     } else if (c.type == kChunkToc && c.complete && gop_chunks.empty() && !has_toc) {

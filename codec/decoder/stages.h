@@ -38,6 +38,6 @@ struct StreamChunks {
   std::vector<const ChunkRef*> gops;
 };
 Status ReadChunksBeforeGops(const std::vector<ChunkRef>& chunks, const uint8_t* data, const SequenceHeader& head,
-                            const Hierarchy& h, bool remeshed, const DecodeOptions& opt, StreamChunks* out);
+                            const BaseMesh& base, bool remeshed, const DecodeOptions& opt, StreamChunks* out);
 
 }  // namespace meshwave

@@ -332,7 +332,8 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(const Animation& i
                                               s.map_corrections ? float(head.step * 4) : 0.f, &w));
     }
     if (orig_unweld) {
-      const std::vector<uint8_t> table = EncodeUnweld(prepared.input_to_vertex, prepared.input_triangles);
+      const std::vector<uint8_t> table =
+          EncodeUnweld(prepared.input_to_vertex, prepared.input_triangles, prepared.vertex_count, prepared.triangles);
       w.U32(uint32_t(prepared.input_to_vertex.size()));
       w.U32(uint32_t(prepared.input_triangles.size()));
       w.U32(uint32_t(table.size()));

@@ -1,5 +1,7 @@
 #include "location_coder.h"
 
+#include <algorithm>
+
 #include "../common/location_model.h"
 
 
@@ -27,7 +29,8 @@ std::vector<uint8_t> EncodeLocations(const std::vector<uint32_t>& input_index, c
   return rc.Finish();
 }
 
-std::vector<uint8_t> EncodeUnweld(const std::vector<uint32_t>& input_to_vertex, const std::vector<Triangle>& input_triangles) {
+std::vector<uint8_t> EncodeUnweld(const std::vector<uint32_t>& input_to_vertex, const std::vector<Triangle>& input_triangles,
+                                  uint32_t prepared_count, const std::vector<Triangle>& prepared_triangles) {
   UnweldModels m;
   RangeEncoder rc;
   int64_t prev = -1;
@@ -35,10 +38,25 @@ std::vector<uint8_t> EncodeUnweld(const std::vector<uint32_t>& input_to_vertex, 
     EncodeExpGolomb(rc, m.map_unary, ZigZag(int64_t(v) - (prev + 1)));
     prev = v;
   }
-  Triangle last{0, 0, 0};
+  const UnweldContext ctx = MakeUnweldContext(prepared_count, prepared_triangles, input_to_vertex);
+  int64_t last = 0;
   for (const Triangle& t : input_triangles) {
-    for (int c = 0; c < 3; ++c) EncodeExpGolomb(rc, m.corner_unary[c], ZigZag(int64_t(t[size_t(c)]) - int64_t(last[size_t(c)])));
-    last = t;
+    const uint32_t p[3] = {input_to_vertex[t[0]], input_to_vertex[t[1]], input_to_vertex[t[2]]};
+    EncodeExpGolomb(rc, m.first_unary, ZigZag(int64_t(p[0]) - last));
+    last = p[0];
+    const uint32_t* nb = ctx.nb.data() + ctx.nb_begin[p[0]];
+    const uint32_t degree = ctx.nb_begin[p[0] + 1] - ctx.nb_begin[p[0]];
+    for (int c = 1; c < 3; ++c) {
+      const uint32_t at = uint32_t(std::lower_bound(nb, nb + degree, p[c]) - nb);
+      const bool found = at < degree && nb[at] == p[c];
+      EncodeExpGolomb(rc, m.ring_unary[c - 1], found ? at : degree);
+      if (!found) EncodeExpGolomb(rc, m.escape_unary, ZigZag(int64_t(p[c]) - int64_t(p[0])));
+    }
+    for (int c = 0; c < 3; ++c) {
+      const uint32_t* copies = ctx.copies.data() + ctx.copy_begin[p[c]];
+      const uint32_t k = ctx.copy_begin[p[c] + 1] - ctx.copy_begin[p[c]];
+      if (k > 1) EncodeExpGolomb(rc, m.rank_unary, uint64_t(std::lower_bound(copies, copies + k, t[size_t(c)]) - copies));
+    }
   }
   return rc.Finish();
 }

@@ -24,7 +24,10 @@ std::vector<uint8_t> EncodeLocations(const std::vector<uint32_t>& input_index, c
                                      const std::vector<uint32_t>& reference);
 
 // The input's vertex list when preparation changed it: each input vertex's
-// prepared vertex, then the input's triangles (input numbering).
-std::vector<uint8_t> EncodeUnweld(const std::vector<uint32_t>& input_to_vertex, const std::vector<Triangle>& input_triangles);
+// prepared vertex, then the input's triangles (input numbering), each coded
+// through the prepared mesh: its first corner's prepared vertex, the others
+// as neighbours of it, and which input copy each corner is.
+std::vector<uint8_t> EncodeUnweld(const std::vector<uint32_t>& input_to_vertex, const std::vector<Triangle>& input_triangles,
+                                  uint32_t prepared_count, const std::vector<Triangle>& prepared_triangles);
 
 }  // namespace meshwave
