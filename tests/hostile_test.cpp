@@ -9,8 +9,10 @@
 #include "../codec/common/byte_io.h"
 #include "../codec/common/format.h"
 #include "../fuzz/repair_crc.h"
+#include "test_support.h"
 #include "meshwave/decoder.h"
 #include "meshwave/encoder.h"
+#include "meshwave/io.h"
 #include "meshwave/procedural.h"
 
 namespace meshwave {
@@ -111,6 +113,34 @@ TEST_P(Hostile, BitFlipsBehindARepairedCrc) {
 
 INSTANTIATE_TEST_SUITE_P(Modes, Hostile, ::testing::Values(EncodeMode::kTemporal, EncodeMode::kSpatioTemporal, EncodeMode::kVertexHierarchy),
                          [](const auto& param_info) { return "Mode" + std::to_string(int(param_info.param)); });
+
+// The unweld table (a seam-split glTF): flips inside ORIG, behind a repaired
+// CRC, give an error or some animation, never a crash.
+TEST(HostileStream, BitFlipsInTheUnweldTable) {
+  if (!test::HaveData()) GTEST_SKIP() << "shared data absent";
+  Result<Animation> input = ReadAnimation(test::DataPath("gltf/CesiumMan.gltf"));
+  ASSERT_TRUE(input.ok());
+  input->positions.resize(size_t(input->vertex_count) * 3 * 8);  // 8 frames are enough
+  EncoderSettings s;
+  s.mode = EncodeMode::kVertexHierarchy;
+  s.auto_mode = false;
+  s.gop = 8;
+  s.rate_bpvf = 8;
+  Result<std::vector<uint8_t>> full = Encoder(s).Encode(*input);
+  ASSERT_TRUE(full.ok()) << full.status().ToString();
+  const std::vector<ChunkAt> chunks = Chunks(*full);
+  ASSERT_GE(chunks.size(), 3u);
+  const ChunkAt orig = chunks[2];
+  ASSERT_EQ(std::memcmp(full->data() + orig.offset, "ORIG", 4), 0);
+  std::mt19937 rng(29);
+  for (int i = 0; i < 600; ++i) {
+    std::vector<uint8_t> b = *full;
+    for (int k = 0, flips = 1 + int(rng() % 3); k < flips; ++k)
+      b[orig.offset + 8 + rng() % orig.length] ^= uint8_t(1u << (rng() % 8));
+    RepairChunkCrcs(&b);
+    DecodeAnything(b, true);
+  }
+}
 
 // A prefix that ends inside ORIG says the stream was cut, not that it was
 // encoded without the original connectivity.
