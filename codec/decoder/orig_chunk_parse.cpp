@@ -1,5 +1,6 @@
 #include "orig_chunk_parse.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "../common/location_model.h"
@@ -123,14 +124,14 @@ Status ParseUnweld(ByteReader& r, uint32_t prepared_count, const std::vector<Tri
   RangeDecoder rc(r.cursor(), size);
   UnweldModels m;
   o->input_to_vertex.resize(n);
-  int64_t prev = -1;
+  int64_t top = -1;  // the largest prepared vertex so far
   for (uint32_t& v : o->input_to_vertex) {
     uint64_t z;
     if (!DecodeExpGolomb(rc, m.map_unary, &z)) return r.Error("ORIG.unweld.map", "bad delta");
-    const int64_t x = prev + 1 + UnZigZag(z);
+    const int64_t x = top + 1 + UnZigZag(z);
     if (x < 0 || x >= int64_t(prepared_count)) return r.Error("ORIG.unweld.map", "vertex out of range");
     v = uint32_t(x);
-    prev = x;
+    top = std::max(top, x);
   }
   // Triangles, through the prepared mesh (format-spec 4.3).
   const UnweldContext ctx = MakeUnweldContext(prepared_count, prepared_triangles, o->input_to_vertex);

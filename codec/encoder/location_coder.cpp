@@ -33,10 +33,12 @@ std::vector<uint8_t> EncodeUnweld(const std::vector<uint32_t>& input_to_vertex, 
                                   uint32_t prepared_count, const std::vector<Triangle>& prepared_triangles) {
   UnweldModels m;
   RangeEncoder rc;
-  int64_t prev = -1;
+  // Each input vertex's prepared vertex, against the largest so far + 1
+  // (CesiumMan: 11.3 kB for the whole table, 11.6 kB against the previous + 1).
+  int64_t top = -1;
   for (uint32_t v : input_to_vertex) {
-    EncodeExpGolomb(rc, m.map_unary, ZigZag(int64_t(v) - (prev + 1)));
-    prev = v;
+    EncodeExpGolomb(rc, m.map_unary, ZigZag(int64_t(v) - (top + 1)));
+    top = std::max<int64_t>(top, v);
   }
   const UnweldContext ctx = MakeUnweldContext(prepared_count, prepared_triangles, input_to_vertex);
   int64_t last = 0;
