@@ -88,12 +88,6 @@ TEST(VertexHierarchy, TheDecoderRebuildsTheSameHierarchyFromTheLevelCount) {
   EXPECT_EQ(enc.h.level_triangles, dec.h.level_triangles);
   EXPECT_EQ(enc.stencils.index, dec.stencils.index);
   EXPECT_EQ(enc.stencils.update, dec.stencils.update);
-  // More levels than the connectivity allows is an error that names the field.
-  VertexHierarchy too_deep;
-  Status st = BuildVertexHierarchy(a.vertex_count, a.triangles, kMaxVertexLevels, 0, &too_deep);
-  if (!st.ok()) {
-    EXPECT_NE(st.ToString().find("HEAD.spatial_levels"), std::string::npos) << st.ToString();
-  }
 }
 
 TEST(VertexHierarchy, MultipleComponentsBoundariesAndDegenerateInputStayValid) {
@@ -108,7 +102,10 @@ TEST(VertexHierarchy, MultipleComponentsBoundariesAndDegenerateInputStayValid) {
   VertexHierarchy t;
   EXPECT_TRUE(BuildVertexHierarchy(4, tet, kChooseVertexLevels, 1, &t).ok());
   EXPECT_EQ(t.h.levels, 0u);
-  EXPECT_FALSE(BuildVertexHierarchy(4, tet, 1, 0, &t).ok());
+  // More levels than the connectivity allows is an error that names the field.
+  const Status too_deep = BuildVertexHierarchy(4, tet, 1, 0, &t);
+  EXPECT_FALSE(too_deep.ok());
+  EXPECT_NE(too_deep.ToString().find("HEAD.spatial_levels"), std::string::npos) << too_deep.ToString();
   const std::vector<Triangle> junk = {{0, 0, 1}, {1, 2, 9}, {2, 3, 4}, {2, 4, 5}, {2, 5, 3}, {2, 3, 4}};
   EXPECT_TRUE(BuildVertexHierarchy(6, junk, kChooseVertexLevels, 1, &t).ok());
 }

@@ -27,7 +27,8 @@ struct Hierarchy {
   std::vector<uint32_t> child_list;
 
   // Zerotree contexts: levels up to context_base share context level 0, finer
-  // ones count from there (a deep vertex hierarchy keeps its finest levels apart).
+  // ones count from there (0 for the subdivision; mode 4 sets it, see
+  // kVertexContextLevels).
   uint32_t context_base = 0;
 
   uint32_t vertex_count() const { return level_vertices.back(); }

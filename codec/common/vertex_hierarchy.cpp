@@ -117,14 +117,14 @@ constexpr uint32_t kMaxRemovalFaces = 24;
 constexpr size_t kMaxTargetFaces = 48;
 
 struct Removal {
-  uint32_t v, u, w;            // removed vertex, target, next ring vertex after the target
+  uint32_t v, u;               // removed vertex, collapse target
   std::vector<uint32_t> ring;  // prediction stencil (input numbering)
   std::vector<uint32_t> fan;   // the whole ring in fan order (local frame)
 };
 
 // The collapse target of v, or UINT32_MAX.
-uint32_t ChooseTarget(const CollapseMesh& m, uint32_t v, const std::vector<uint32_t>& ring, bool boundary,
-                      std::vector<uint32_t>* scratch, uint32_t* after) {
+uint32_t ChooseTarget(const CollapseMesh& m, const std::vector<uint32_t>& ring, bool boundary,
+                      std::vector<uint32_t>* scratch) {
   const size_t k = ring.size();
   uint32_t best = UINT32_MAX;
   size_t best_valence = SIZE_MAX;
@@ -154,10 +154,8 @@ uint32_t ChooseTarget(const CollapseMesh& m, uint32_t v, const std::vector<uint3
     if (scratch->size() < best_valence) {
       best_valence = scratch->size();
       best = u;
-      *after = next != UINT32_MAX ? next : prev;
     }
   }
-  (void)v;
   return best;
 }
 
@@ -176,10 +174,9 @@ std::vector<Removal> RemovalRound(CollapseMesh* m, const std::vector<uint8_t>& a
     bool boundary = false;
     if (!m->Fan(v, &ring, &boundary)) continue;
     if (ring.size() < 3) continue;  // a lone triangle stays
-    uint32_t after = UINT32_MAX;
-    const uint32_t u = ChooseTarget(*m, v, ring, boundary, &scratch, &after);
+    const uint32_t u = ChooseTarget(*m, ring, boundary, &scratch);
     if (u == UINT32_MAX) continue;
-    Removal r{v, u, after, {}, ring};
+    Removal r{v, u, {}, ring};
     if (boundary) r.ring = {ring.front(), ring.back()};
     else r.ring = ring;
     locked[v] = 1;
@@ -255,14 +252,12 @@ Status BuildVertexHierarchy(uint32_t n, const std::vector<Triangle>& triangles, 
       for (uint32_t& c : x) c = index_of[c];
   }
   const uint32_t base = h.base_count();
-  h.parent_edge.resize(n - base);
   h.tree_parent.assign(n, UINT32_MAX);
   vh.stencils.begin.assign(1, 0);
   vh.stencils.fan_begin.assign(1, 0);
   for (uint32_t j = 1; j <= L; ++j)
     for (const Removal& r : rounds[L - j]) {
       const uint32_t v = index_of[r.v];
-      h.parent_edge[v - base] = {index_of[r.u], index_of[r.w]};
       // Zerotree parent: the finest vertex of the fan (measured against the
       // collapse target, horse at 2 / 4 bpvf KG 0.279 / 0.101 % against 0.286 / 0.104 %).
       if (j >= 2) {

@@ -18,9 +18,9 @@
 // last round) ... level L (removed in the first round), each in removal order.
 // Per removed vertex: its prediction stencil (mean of its 1-ring; on a
 // boundary, mean of its two boundary neighbours) with update weights, its fan
-// (the whole ring, for its local frame), parent_edge = (u, next ring vertex
-// after u), and tree_parent = the fan's finest vertex (zerotree; level-1
-// vertices are roots like the base). Standard library only.
+// (the whole ring, for its local frame) and tree_parent = the fan's finest
+// vertex (zerotree; level-1 vertices are roots like the base). parent_edge
+// stays empty: no edge is split. Standard library only.
 #pragma once
 
 #include <cstdint>

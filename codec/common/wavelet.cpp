@@ -226,21 +226,19 @@ SpatialTransform MakeSpatialTransform(const Hierarchy& h, SpatialFilter filter, 
 
 namespace {
 
-// With an update step: per level, details to x, y, z (frames from the updated
-// coarser level), the update undone, then the prediction added.
+// With an update step (a vertex hierarchy): per level, details to x, y, z
+// (fan frames on the updated coarser level), the update undone, then the
+// prediction added.
 void InverseSpatialWithUpdate(const SpatialTransform& t, float* p, uint32_t max_level) {
   const Hierarchy& h = *t.hierarchy;
   const Stencils& s = t.stencils;
   const uint32_t base = h.base_count();
-  std::vector<float> normals;
   for (uint32_t level = 1; level <= std::min(max_level, h.levels); ++level) {
-    if (t.local_frames && s.fan_begin.empty())
-      wavelet_detail::VertexNormals(h.level_vertices[level - 1], h.level_triangles[level - 1], p, &normals);
     for (uint32_t v = h.level_vertices[level - 1]; v < h.level_vertices[level]; ++v) {
       float* x = p + size_t(v) * 3;
       if (t.local_frames) {
         float f[9];
-        wavelet_detail::DetailFrame(h, s, normals.data(), p, v - base, f);
+        wavelet_detail::DetailFrame(s, p, v - base, f);
         const float c[3] = {x[0], x[1], x[2]};
         for (int k = 0; k < 3; ++k) x[k] = c[0] * f[k] + c[1] * f[3 + k] + c[2] * f[6 + k];
       }

@@ -79,18 +79,11 @@ void LocalFrame(const float* normals, const float* positions, uint32_t a, uint32
 void FanFrame(const Stencils& s, uint32_t i, const float* positions, float frame[9]);
 // cos and sin of 2 pi k / n.
 void FanTurn(uint32_t k, uint32_t n, double* c, double* s);
-// The local frame of new vertex v = V_0 + i: from its fan when the stencils
-// have fans (x, y, z below fan_first), else from its parent edge (a, b) and
-// the vertex normals.
-inline void DetailFrame(const Hierarchy& h, const Stencils& s, const float* normals, const float* positions, uint32_t i,
-                        float frame[9]) {
-  if (!s.fan_begin.empty()) {
-    if (i >= s.fan_first) return FanFrame(s, i, positions, frame);
-    for (int k = 0; k < 9; ++k) frame[k] = (k % 4 == 0) ? 1.f : 0.f;
-    return;
-  }
-  const auto [a, b] = h.parent_edge[i];
-  LocalFrame(normals, positions, a, b, frame);
+// The local frame of new vertex v = V_0 + i of a vertex hierarchy (stencils
+// with fans and an update step): from its fan, x, y, z below fan_first.
+inline void DetailFrame(const Stencils& s, const float* positions, uint32_t i, float frame[9]) {
+  if (i >= s.fan_first) return FanFrame(s, i, positions, frame);
+  for (int k = 0; k < 9; ++k) frame[k] = (k % 4 == 0) ? 1.f : 0.f;
 }
 // Prediction of new vertex v (index i = v - V_0) from its stencil.
 inline void Predict(const Stencils& s, uint32_t i, const float* positions, float pred[3]) {

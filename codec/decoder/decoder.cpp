@@ -209,11 +209,13 @@ Result<Animation> Decoder::DecodeImpl(const uint8_t* data, size_t size, const Fr
   }
 
   const std::vector<uint8_t> levels = VertexLevels(h);
-  const OutputMap output(head, h, lod, opt.original_connectivity, orig, out_index, unweld, prepared_count);
+  const OutputMap output(head, h, lod, opt.original_connectivity, orig, std::move(out_index), unweld, prepared_count);
   const bool spatial = head.mode == CodecMode::kSpatioTemporal || vertex_mode;
   const SpatialTransform low_t = vertex_mode ? SpatialTransform{&h, vh.stencils, !head.global_frame_low_band}
                                              : MakeSpatialTransform(h, head.spatial_filter, !head.global_frame_low_band);
-  const SpatialTransform high_t = MakeSpatialTransform(h, head.spatial_filter, false);
+  // Mode 3's high bands only (mode 4's hierarchy has no parent edges to build stencils from).
+  const bool high_spatial = head.mode == CodecMode::kSpatioTemporal && head.spatial_high_bands;
+  const SpatialTransform high_t = high_spatial ? MakeSpatialTransform(h, head.spatial_filter, false) : SpatialTransform{};
   std::atomic<uint64_t> bytes_used{0};
   std::mutex error_mutex;
   Status first_error;
@@ -272,7 +274,7 @@ Result<Animation> Decoder::DecodeImpl(const uint8_t* data, size_t size, const Fr
         }
       }
       if (spatial && !vertex_mode && !high) InverseSpatial(low_t, dst, lod);
-      if (spatial && !vertex_mode && high && head.spatial_high_bands) InverseSpatial(high_t, dst, lod);
+      if (high && high_spatial) InverseSpatial(high_t, dst, lod);
     }
     InverseTemporal(rows.data(), n, width, head.temporal_filter, head.temporal_levels, stop);
     // Row i of the result is frame gf + i * 2^stop; keep every 2^(tlevel - stop)-th.

@@ -230,7 +230,7 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(const Animation& i
   // Canonical vertex -> encoder vertex, through parent edges.
   std::vector<uint32_t> old_of_new(h.vertex_count()), new_of_old(h.vertex_count());
   if (vertex_mode) {
-    old_of_new = vm.old_of_new;
+    old_of_new = std::move(vm.old_of_new);
   } else {
     std::unordered_map<uint64_t, uint32_t> old_mid;
     for (uint32_t v = base_count; v < old_h.vertex_count(); ++v) {
@@ -281,7 +281,7 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(const Animation& i
   // Weights: square roots of the synthesis gains, so that equal steps in every
   // block mean equal output error.
   const bool spatial = s.mode == EncodeMode::kSpatioTemporal || vertex_mode;
-  const SpatialTransform low_transform = vertex_mode ? VertexSpatialTransform(h, vm, !head.global_frame_low_band)
+  const SpatialTransform low_transform = vertex_mode ? SpatialTransform{&h, vm.vh.stencils, !head.global_frame_low_band}
                                                      : MakeSpatialTransform(h, head.spatial_filter, !head.global_frame_low_band);
   const std::vector<double> sgain = vertex_mode ? SpatialLevelGains(low_transform)
                                     : spatial   ? SpatialLevelGains(h, head.spatial_filter)
@@ -359,7 +359,9 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(const Animation& i
   const uint32_t gop_count = uint32_t((frames + s.gop - 1) / s.gop);
   std::vector<GopCode> gops(gop_count);
   const std::vector<uint8_t> vertex_levels = VertexLevels(h);
-  const SpatialTransform high_transform = MakeSpatialTransform(h, head.spatial_filter, false);
+  // Mode (iii)'s high bands only (mode iv's hierarchy has no parent edges to build stencils from).
+  const bool high_spatial = s.mode == EncodeMode::kSpatioTemporal && head.spatial_high_bands;
+  const SpatialTransform high_transform = high_spatial ? MakeSpatialTransform(h, head.spatial_filter, false) : SpatialTransform{};
   const size_t width = size_t(nv) * 3;
   std::atomic<size_t> done{0};
   std::atomic<bool> cancelled{false};
@@ -380,7 +382,7 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(const Animation& i
       const bool high = band > 0;
       float* row = rows.data() + size_t(r) * width;
       if (spatial && !vertex_mode && !high) ForwardSpatial(low_transform, row);
-      if (spatial && !vertex_mode && high && head.spatial_high_bands) ForwardSpatial(high_transform, row);
+      if (high && high_spatial) ForwardSpatial(high_transform, row);
       for (int c = 0; c < 3; ++c) {
         for (uint32_t v = 0; v < nv; ++v)
           block[v] = row[size_t(v) * 3 + size_t(c)] * head.weights[head.WeightIndex(high, bands.depth[band], vertex_levels[v])] / head.step;

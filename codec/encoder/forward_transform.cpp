@@ -38,7 +38,6 @@ void ForwardSpatialWithUpdate(const SpatialTransform& t, float* p) {
   const Hierarchy& h = *t.hierarchy;
   const Stencils& s = t.stencils;
   const uint32_t base = h.base_count();
-  std::vector<float> normals;
   for (uint32_t level = h.levels; level >= 1; --level) {
     for (uint32_t v = h.level_vertices[level - 1]; v < h.level_vertices[level]; ++v) {
       float* x = p + size_t(v) * 3;
@@ -54,11 +53,10 @@ void ForwardSpatialWithUpdate(const SpatialTransform& t, float* p) {
       }
     }
     if (!t.local_frames) continue;
-    if (s.fan_begin.empty()) wavelet_detail::VertexNormals(h.level_vertices[level - 1], h.level_triangles[level - 1], p, &normals);
     for (uint32_t v = h.level_vertices[level - 1]; v < h.level_vertices[level]; ++v) {
       float* x = p + size_t(v) * 3;
       float f[9];
-      wavelet_detail::DetailFrame(h, s, normals.data(), p, v - base, f);
+      wavelet_detail::DetailFrame(s, p, v - base, f);
       const float d[3] = {x[0], x[1], x[2]};
       for (int k = 0; k < 3; ++k) x[k] = d[0] * f[3 * k] + d[1] * f[3 * k + 1] + d[2] * f[3 * k + 2];
     }

@@ -14,12 +14,4 @@ Status BuildVertexMode(const EncodedConnectivity& base, uint32_t max_base, uint3
   return Status::Ok();
 }
 
-SpatialTransform VertexSpatialTransform(const Hierarchy& h, const VertexModeSetup& setup, bool local_frames) {
-  SpatialTransform t;
-  t.hierarchy = &h;
-  t.stencils = setup.vh.stencils;
-  t.local_frames = local_frames;
-  return t;
-}
-
 }  // namespace meshwave

@@ -22,8 +22,5 @@ struct VertexModeSetup {
 // a zerotree block of their own (the coarser ones share one).
 Status BuildVertexMode(const EncodedConnectivity& base, uint32_t max_base, uint32_t finest_blocks, VertexModeSetup* out);
 
-// The spatial transform of mode 4 over h (the setup's hierarchy, wherever it
-// lives now) with the setup's stencils, in local frames or not.
-SpatialTransform VertexSpatialTransform(const Hierarchy& h, const VertexModeSetup& setup, bool local_frames);
 
 }  // namespace meshwave
