@@ -28,6 +28,7 @@ add_library(meshwave_io STATIC
   io/write_animation.cpp
   io/gltf.cpp
   io/prepare.cpp
+  io/frame_source.cpp
   io/procedural.cpp)
 add_library(meshwave::io ALIAS meshwave_io)
 set_target_properties(meshwave_io PROPERTIES EXPORT_NAME io POSITION_INDEPENDENT_CODE ON)

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <istream>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -29,6 +30,20 @@ Result<MeshFile> ParsePly(std::string_view bytes, const std::string& name, const
 Result<MeshFile> ReadMeshFile(const std::string& path, const ReadLimits& limits);
 
 Result<Animation> ReadPointCache(const std::string& path, const ReadOptions& options);
+// A point cache's header checked against the file's size and its mesh; *shape
+// gets the mesh and timing (no positions). Frames are then read by seeking.
+struct PointCacheLayout {
+  uint64_t data_offset = 0;
+  size_t frames = 0;
+  bool little_endian = true;
+};
+Result<PointCacheLayout> OpenPointCache(const std::string& path, const ReadOptions& options, Animation* shape);
+Status ReadPointCacheFrames(std::istream& in, const std::string& path, const PointCacheLayout& layout, uint32_t points,
+                            size_t first, size_t count, float* out);
+// Frame f of a sequence against frame 0's vertex count and triangles.
+Status CheckSequenceFrame(const std::vector<std::string>& files, size_t f, const MeshFile& mesh, const Animation& shape);
+// The mesh sequence's files, in frame order (a directory or a glob).
+Result<std::vector<std::string>> ListSequence(const std::string& path);
 Result<Animation> ReadMeshSequence(const std::vector<std::string>& files, const ReadOptions& options);
 Result<Animation> ReadGltf(const std::string& path, const ReadOptions& options);
 

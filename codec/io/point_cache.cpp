@@ -2,6 +2,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 
 #include "file_bytes.h"
 
@@ -59,16 +60,6 @@ Status CheckCacheCounts(int64_t points, int64_t frames, uint64_t data_offset, ui
   return Status::Ok();
 }
 
-void LoadPositions(const char* data, size_t count, bool little_endian, std::vector<float>* out) {
-  out->resize(count);
-  if (count == 0) return;  // memcpy from or to an empty vector's null data is undefined
-  if (little_endian == HostIsLittleEndian()) {
-    std::memcpy(out->data(), data, count * 4);
-    return;
-  }
-  for (size_t i = 0; i < count; ++i) (*out)[i] = LoadScalar<float>(data + 4 * i, little_endian);
-}
-
 Result<std::string> SiblingMesh(const std::string& cache_path) {
   std::filesystem::path base(cache_path);
   for (const char* ext : {".obj", ".ply", ".off", ".OBJ", ".PLY", ".OFF"}) {
@@ -82,7 +73,7 @@ Result<std::string> SiblingMesh(const std::string& cache_path) {
 
 }  // namespace
 
-Result<Animation> ReadPointCache(const std::string& path, const ReadOptions& options) {
+Result<PointCacheLayout> OpenPointCache(const std::string& path, const ReadOptions& options, Animation* shape) {
   std::string mesh_path = options.mesh_path;
   if (mesh_path.empty()) {
     Result<std::string> sibling = SiblingMesh(path);
@@ -91,17 +82,25 @@ Result<Animation> ReadPointCache(const std::string& path, const ReadOptions& opt
   }
   Result<MeshFile> mesh = ReadMeshFile(mesh_path, options.limits);
   if (!mesh.ok()) return mesh.status();
-  Result<std::string> bytes = ReadFileBytes(path);
-  if (!bytes.ok()) return bytes.status();
-  const std::string& b = *bytes;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Status(StatusCode::kIoError, path + ": cannot open");
+  std::error_code ec;
+  const uint64_t file_size = std::filesystem::file_size(path, ec);
+  if (ec) return Status(StatusCode::kIoError, path + ": cannot stat: " + ec.message());
+  auto read_at = [&](uint64_t offset, size_t n, std::string* out) {
+    out->assign(n, '\0');
+    in.seekg(std::streamoff(offset));
+    return bool(in.read(out->data(), std::streamsize(n)));
+  };
 
-  Animation anim;
+  Animation& anim = *shape;
+  anim = Animation();
   anim.triangles = std::move(mesh->triangles);
+  PointCacheLayout layout;
   int64_t points = 0, frames = 0;
-  const char* data = nullptr;
-  bool little = true;
+  std::string b;
   if (Extension(path) == ".pc2") {
-    if (b.size() < kPc2HeaderBytes || std::memcmp(b.data(), kPc2Signature, 12) != 0)
+    if (file_size < kPc2HeaderBytes || !read_at(0, kPc2HeaderBytes, &b) || std::memcmp(b.data(), kPc2Signature, 12) != 0)
       return Status(StatusCode::kParseError, path + ": not a PC2 file (missing POINTCACHE2 signature)");
     int32_t version = LoadScalar<int32_t>(b.data() + 12, true);
     if (version != 1)
@@ -110,37 +109,63 @@ Result<Animation> ReadPointCache(const std::string& path, const ReadOptions& opt
     float start_frame = LoadScalar<float>(b.data() + 20, true);
     float sample_rate = LoadScalar<float>(b.data() + 24, true);
     frames = LoadScalar<int32_t>(b.data() + 28, true);
-    MESHWAVE_RETURN_IF_ERROR(CheckCacheCounts(points, frames, kPc2HeaderBytes, b.size(), path, options.limits));
+    MESHWAVE_RETURN_IF_ERROR(CheckCacheCounts(points, frames, kPc2HeaderBytes, file_size, path, options.limits));
     if (!(sample_rate > 0) || !std::isfinite(start_frame))
       return Status(StatusCode::kInvalidData, path + ": bad sample rate " + std::to_string(sample_rate) +
                                                   " or start frame " + std::to_string(start_frame));
     anim.frame_rate = kPc2AssumedFps / sample_rate;
     anim.start_time = start_frame / kPc2AssumedFps;
-    data = b.data() + kPc2HeaderBytes;
+    layout.data_offset = kPc2HeaderBytes;
   } else {  // .mdd
-    little = false;
-    if (b.size() < 8) return Status(StatusCode::kParseError, path + ": too short for an MDD header");
+    layout.little_endian = false;
+    if (file_size < 8 || !read_at(0, 8, &b)) return Status(StatusCode::kParseError, path + ": too short for an MDD header");
     frames = LoadScalar<int32_t>(b.data(), false);
     points = LoadScalar<int32_t>(b.data() + 4, false);
-    if (frames < 0 || uint64_t(frames) > options.limits.max_frames || uint64_t(frames) * 4 > b.size())
+    if (frames < 0 || uint64_t(frames) > options.limits.max_frames || uint64_t(frames) * 4 > file_size)
       return Status(StatusCode::kParseError, path + ": bad frame count " + std::to_string(frames));
-    uint64_t offset = 8 + uint64_t(frames) * 4;
-    MESHWAVE_RETURN_IF_ERROR(CheckCacheCounts(points, frames, offset, b.size(), path, options.limits));
-    if (frames >= 2) {
-      float t0 = LoadScalar<float>(b.data() + 8, false), t1 = LoadScalar<float>(b.data() + 12, false);
+    layout.data_offset = 8 + uint64_t(frames) * 4;
+    MESHWAVE_RETURN_IF_ERROR(CheckCacheCounts(points, frames, layout.data_offset, file_size, path, options.limits));
+    if (frames >= 2 && read_at(8, 8, &b)) {
+      float t0 = LoadScalar<float>(b.data(), false), t1 = LoadScalar<float>(b.data() + 4, false);
       if (t1 > t0 && std::isfinite(t1 - t0)) {
         anim.frame_rate = 1.0 / (double(t1) - double(t0));
         anim.frame_rate_known = true;
       }
       anim.start_time = std::isfinite(t0) ? t0 : 0.0;
     }
-    data = b.data() + offset;
   }
   if (uint64_t(points) != mesh->vertex_count())
     return Status(StatusCode::kInvalidData, path + ": cache has " + std::to_string(points) + " points but the mesh " +
                                                 mesh_path + " has " + std::to_string(mesh->vertex_count()) + " vertices");
   anim.vertex_count = uint32_t(points);
-  LoadPositions(data, size_t(points) * size_t(frames) * 3, little, &anim.positions);
+  layout.frames = size_t(frames);
+  return layout;
+}
+
+Status ReadPointCacheFrames(std::istream& in, const std::string& path, const PointCacheLayout& layout, uint32_t points,
+                            size_t first, size_t count, float* out) {
+  if (first + count > layout.frames || first + count < first)
+    return Status(StatusCode::kInvalidArgument, path + ": frames " + std::to_string(first) + ".." +
+                                                    std::to_string(first + count) + " past the cache's " +
+                                                    std::to_string(layout.frames));
+  const size_t values = count * size_t(points) * 3;
+  in.clear();
+  in.seekg(std::streamoff(layout.data_offset + uint64_t(first) * points * 12));
+  if (!in.read(reinterpret_cast<char*>(out), std::streamsize(values * 4)))
+    return Status(StatusCode::kIoError, path + ": read failed at frame " + std::to_string(first));
+  if (layout.little_endian != HostIsLittleEndian())
+    for (size_t i = 0; i < values; ++i) out[i] = LoadScalar<float>(reinterpret_cast<const char*>(out + i), layout.little_endian);
+  return Status::Ok();
+}
+
+Result<Animation> ReadPointCache(const std::string& path, const ReadOptions& options) {
+  Animation anim;
+  Result<PointCacheLayout> layout = OpenPointCache(path, options, &anim);
+  if (!layout.ok()) return layout.status();
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Status(StatusCode::kIoError, path + ": cannot open");
+  anim.positions.resize(layout->frames * size_t(anim.vertex_count) * 3);
+  MESHWAVE_RETURN_IF_ERROR(ReadPointCacheFrames(in, path, *layout, anim.vertex_count, 0, layout->frames, anim.positions.data()));
   return anim;
 }
 

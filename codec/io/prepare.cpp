@@ -1,12 +1,15 @@
 // Validation, welding and non-manifold repair of input animations.
 #include "meshwave/prepare.h"
 
+#include <memory>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <unordered_map>
 
 #include "../common/edge_map.h"
+#include "meshwave/frame_source.h"
 
 namespace meshwave {
 namespace {
@@ -44,46 +47,6 @@ void FindNonManifold(const Animation& a, size_t max_listed, ValidationReport* r)
   }
   // Sort listed edges so messages are deterministic (the edge map is unordered).
   std::sort(r->non_manifold_edge_list.begin(), r->non_manifold_edge_list.end());
-}
-
-// Groups vertices whose positions are bit-identical in every frame.
-std::vector<uint32_t> WeldMap(const Animation& a, uint32_t* welded_count) {
-  const size_t frames = a.frame_count();
-  std::vector<uint64_t> hash(a.vertex_count, 1469598103934665603ull);
-  for (size_t f = 0; f < frames; ++f) {
-    const float* p = a.frame(f);
-    for (uint32_t v = 0; v < a.vertex_count; ++v) {
-      for (int k = 0; k < 3; ++k) {
-        float value = p[3 * v + k] == 0.0f ? 0.0f : p[3 * v + k];  // -0 and +0 coincide
-        uint32_t bits;
-        std::memcpy(&bits, &value, 4);
-        hash[v] = (hash[v] ^ bits) * 1099511628211ull;
-      }
-    }
-  }
-  auto same = [&](uint32_t u, uint32_t v) {
-    for (size_t f = 0; f < frames; ++f)
-      for (int k = 0; k < 3; ++k)
-        if (a.vertex(f, u)[k] != a.vertex(f, v)[k]) return false;
-    return true;
-  };
-  std::unordered_multimap<uint64_t, uint32_t> by_hash;
-  by_hash.reserve(a.vertex_count);
-  std::vector<uint32_t> map(a.vertex_count);
-  uint32_t next = 0;
-  for (uint32_t v = 0; v < a.vertex_count; ++v) {
-    uint32_t target = UINT32_MAX;
-    auto range = by_hash.equal_range(hash[v]);
-    for (auto it = range.first; it != range.second && target == UINT32_MAX; ++it)
-      if (same(it->second, v)) target = map[it->second];
-    if (target == UINT32_MAX) {
-      target = next++;
-      by_hash.emplace(hash[v], v);
-    }
-    map[v] = target;
-  }
-  *welded_count = next;
-  return map;
 }
 
 // Gives each extra fan of a non-manifold vertex its own copy of the vertex.
@@ -172,11 +135,103 @@ ValidationReport ValidateAnimation(const Animation& a, const ValidateOptions& op
   return r;
 }
 
-Result<Animation> PrepareAnimation(const Animation& input, const PrepareOptions& options, PrepareReport* report) {
+namespace {
+
+// Frames per read in the passes over a source (bounds their memory).
+constexpr size_t kChunkFrames = 16;
+
+uint64_t CoordinateBits(float value) {
+  if (value == 0.0f) value = 0.0f;  // -0 and +0 coincide
+  uint32_t bits;
+  std::memcpy(&bits, &value, 4);
+  return bits;
+}
+
+// Serves the prepared vertex list: every prepared vertex copies its input vertex.
+class PreparedSource : public FrameSource {
+ public:
+  PreparedSource(FrameSource& input, Animation shape, std::vector<uint32_t> origin)
+      : input_(input), shape_(std::move(shape)), origin_(std::move(origin)) {}
+  const Animation& shape() const override { return shape_; }
+  size_t frame_count() const override { return input_.frame_count(); }
+  size_t resident_bytes() const override { return input_.resident_bytes(); }
+  Status Read(size_t first, size_t count, float* out) override {
+    const size_t in_width = size_t(input_.shape().vertex_count) * 3, width = origin_.size() * 3;
+    for (size_t done = 0; done < count;) {
+      const size_t n = std::min(kChunkFrames, count - done);
+      scratch_.resize(n * in_width);
+      MESHWAVE_RETURN_IF_ERROR(input_.Read(first + done, n, scratch_.data()));
+      for (size_t f = 0; f < n; ++f)
+        for (size_t v = 0; v < origin_.size(); ++v)
+          std::memcpy(out + (done + f) * width + 3 * v, scratch_.data() + f * in_width + 3 * size_t(origin_[v]), 12);
+      done += n;
+    }
+    return Status::Ok();
+  }
+
+ private:
+  FrameSource& input_;
+  Animation shape_;
+  std::vector<uint32_t> origin_;
+  std::vector<float> scratch_;
+};
+
+// Calls fn(first_frame, frames, positions) over every frame, a chunk at a time.
+template <typename Fn>
+Status ForEachChunk(FrameSource& source, Fn fn) {
+  const size_t width = size_t(source.shape().vertex_count) * 3;
+  std::vector<float> chunk;
+  for (size_t f = 0; f < source.frame_count(); f += kChunkFrames) {
+    const size_t n = std::min(kChunkFrames, source.frame_count() - f);
+    chunk.resize(n * width);
+    MESHWAVE_RETURN_IF_ERROR(source.Read(f, n, chunk.data()));
+    if (!fn(f, n, chunk.data())) break;
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+Result<std::unique_ptr<FrameSource>> PrepareSource(FrameSource& input, const PrepareOptions& options, PrepareReport* report) {
   PrepareReport local;
   PrepareReport& rep = report ? *report : local;
   rep = PrepareReport();
-  rep.validation = ValidateAnimation(input, options.validate);
+  const Animation& in = input.shape();
+  const size_t frames = input.frame_count();
+  const uint32_t n = in.vertex_count;
+  // Connectivity and frame 0, then every frame for non-finite values and the weld's hashes.
+  Animation probe = EmptyLike(in);
+  probe.vertex_count = n;
+  probe.triangles = in.triangles;
+  if (frames > 0) {
+    probe.positions.resize(size_t(n) * 3);
+    MESHWAVE_RETURN_IF_ERROR(input.Read(0, 1, probe.positions.data()));
+  }
+  ValidateOptions vo = options.validate;
+  vo.min_frames = 0;
+  rep.validation = ValidateAnimation(probe, vo);
+  if (frames < options.validate.min_frames)
+    rep.validation.errors.insert(rep.validation.errors.begin(), std::to_string(frames) + " frame(s); an animation needs at least " +
+                                                                    std::to_string(options.validate.min_frames));
+  bool finite = true;  // no non-finite coordinate found yet
+  for (const std::string& e : rep.validation.errors) finite = finite && e.find("coordinate") == std::string::npos;
+  std::vector<uint64_t> hash(n, 1469598103934665603ull);
+  if (n > 0 && !in.triangles.empty()) {
+    MESHWAVE_RETURN_IF_ERROR(ForEachChunk(input, [&](size_t first, size_t count, const float* p) {
+      for (size_t i = 0; finite && i < count * size_t(n) * 3; ++i) {
+        if (std::isfinite(p[i])) continue;
+        const size_t f = first + i / (size_t(n) * 3), v = (i / 3) % n;
+        rep.validation.errors.push_back("frame " + std::to_string(f) + " vertex " + std::to_string(v) + ": coordinate " +
+                                        "xyz"[i % 3] + " is " + (std::isnan(p[i]) ? "NaN" : "infinite"));
+        finite = false;
+      }
+      if (!finite || !options.weld) return finite;
+      for (size_t f = 0; f < count; ++f)
+        for (uint32_t v = 0; v < n; ++v)
+          for (int k = 0; k < 3; ++k) hash[v] = (hash[v] ^ CoordinateBits(p[(f * n + v) * 3 + size_t(k)])) * 1099511628211ull;
+      return true;
+    }));
+  }
   if (!rep.validation.ok()) {
     std::string msg = rep.validation.errors[0];
     for (size_t i = 1; i < rep.validation.errors.size(); ++i) msg += "; " + rep.validation.errors[i];
@@ -190,17 +245,41 @@ Result<Animation> PrepareAnimation(const Animation& input, const PrepareOptions&
     return Status(StatusCode::kInvalidData, msg);
   }
 
-  // input vertex -> processing vertex, and processing vertex -> a representative input vertex.
-  std::vector<uint32_t> to_welded(input.vertex_count);
-  uint32_t welded_count = input.vertex_count;
-  if (options.weld) to_welded = WeldMap(input, &welded_count);
-  else
-    for (uint32_t v = 0; v < input.vertex_count; ++v) to_welded[v] = v;
-  rep.welded_vertices = input.vertex_count - welded_count;
+  // The weld: vertices whose positions are bit-identical in every frame. Equal
+  // hashes are checked against the first vertex of the hash (a second pass);
+  // a vertex that differs somewhere keeps its own vertex.
+  std::vector<uint32_t> to_welded(n);
+  uint32_t welded_count = n;
+  for (uint32_t v = 0; v < n; ++v) to_welded[v] = v;
+  if (options.weld) {
+    std::unordered_map<uint64_t, uint32_t> leader_of;
+    leader_of.reserve(n);
+    std::vector<uint32_t> leader(n, UINT32_MAX);
+    bool any = false;
+    for (uint32_t v = 0; v < n; ++v) {
+      auto [it, inserted] = leader_of.emplace(hash[v], v);
+      if (!inserted) leader[v] = it->second, any = true;
+    }
+    if (any)
+      MESHWAVE_RETURN_IF_ERROR(ForEachChunk(input, [&](size_t, size_t count, const float* p) {
+        for (size_t f = 0; f < count; ++f)
+          for (uint32_t v = 0; v < n; ++v) {
+            if (leader[v] == UINT32_MAX) continue;
+            for (int k = 0; k < 3; ++k)
+              if (CoordinateBits(p[(f * n + v) * 3 + size_t(k)]) != CoordinateBits(p[(f * n + leader[v]) * 3 + size_t(k)]))
+                leader[v] = UINT32_MAX;
+          }
+        return true;
+      }));
+    uint32_t next = 0;
+    for (uint32_t v = 0; v < n; ++v) to_welded[v] = leader[v] == UINT32_MAX ? next++ : to_welded[leader[v]];
+    welded_count = next;
+  }
+  rep.welded_vertices = n - welded_count;
 
   std::vector<Triangle> triangles;
-  triangles.reserve(input.triangles.size());
-  for (const Triangle& t : input.triangles) {
+  triangles.reserve(in.triangles.size());
+  for (const Triangle& t : in.triangles) {
     Triangle w = {to_welded[t[0]], to_welded[t[1]], to_welded[t[2]]};
     if (HasRepeatedIndex(w)) {
       ++rep.dropped_triangles;
@@ -209,7 +288,7 @@ Result<Animation> PrepareAnimation(const Animation& input, const PrepareOptions&
     triangles.push_back(w);
   }
   std::vector<uint32_t> origin(welded_count);  // processing vertex -> input vertex
-  for (uint32_t v = input.vertex_count; v-- > 0;) origin[to_welded[v]] = v;
+  for (uint32_t v = n; v-- > 0;) origin[to_welded[v]] = v;
 
   // Splitting fans removes non-manifold vertices and cuts non-manifold edges;
   // a second pass catches edges whose triangles were still joined around both ends.
@@ -218,27 +297,29 @@ Result<Animation> PrepareAnimation(const Animation& input, const PrepareOptions&
     rep.split_vertices += copies;
     if (copies == 0) break;
   }
-  Animation probe;
-  probe.vertex_count = uint32_t(origin.size());
-  probe.triangles = triangles;
+  Animation check;
+  check.vertex_count = uint32_t(origin.size());
+  check.triangles = triangles;
   ValidationReport after;
-  FindNonManifold(probe, options.validate.max_listed, &after);
+  FindNonManifold(check, options.validate.max_listed, &after);
   if (after.non_manifold_edges || after.non_manifold_vertices)
     return Status(StatusCode::kInvalidData, "could not repair the non-manifold input: " +
                                                 std::to_string(after.non_manifold_edges) + " edge(s) and " +
                                                 std::to_string(after.non_manifold_vertices) + " vertex(es) remain");
 
-  Animation out = EmptyLike(input);
-  out.vertex_count = uint32_t(origin.size());
-  out.triangles = std::move(triangles);
-  const size_t frames = input.frame_count();
-  out.positions.resize(frames * out.vertex_count * 3);
-  for (size_t f = 0; f < frames; ++f)
-    for (uint32_t v = 0; v < out.vertex_count; ++v)
-      std::memcpy(out.frame(f) + 3 * size_t(v), input.vertex(f, origin[v]), 12);
-  out.input_to_vertex = std::move(to_welded);
-  out.input_triangles = input.triangles;
-  return out;
+  Animation shape = EmptyLike(in);
+  shape.vertex_count = uint32_t(origin.size());
+  shape.triangles = std::move(triangles);
+  shape.input_to_vertex = std::move(to_welded);
+  shape.input_triangles = in.triangles;
+  return std::unique_ptr<FrameSource>(std::make_unique<PreparedSource>(input, std::move(shape), std::move(origin)));
+}
+
+Result<Animation> PrepareAnimation(const Animation& input, const PrepareOptions& options, PrepareReport* report) {
+  std::unique_ptr<FrameSource> source = AnimationSource(input);
+  Result<std::unique_ptr<FrameSource>> prepared = PrepareSource(*source, options, report);
+  if (!prepared.ok()) return prepared.status();
+  return ReadSourceFrames(**prepared, 0, (*prepared)->frame_count());
 }
 
 Animation Unweld(const Animation& prepared) {

@@ -11,6 +11,8 @@ namespace {
 
 bool IsMeshExtension(const std::string& ext) { return ext == ".obj" || ext == ".ply" || ext == ".off"; }
 
+}  // namespace
+
 Result<std::vector<std::string>> ListSequence(const std::string& path) {
   std::vector<std::string> files;
   std::error_code ec;
@@ -36,7 +38,26 @@ Result<std::vector<std::string>> ListSequence(const std::string& path) {
   return files;
 }
 
-}  // namespace
+Status CheckSequenceFrame(const std::vector<std::string>& files, size_t f, const MeshFile& mesh, const Animation& shape) {
+  if (mesh.vertex_count() != shape.vertex_count)
+    return Status(StatusCode::kInvalidData, files[f] + " (frame " + std::to_string(f) + "): " +
+                                                std::to_string(mesh.vertex_count()) + " vertices, frame 0 (" +
+                                                files[0] + ") has " + std::to_string(shape.vertex_count));
+  if (mesh.triangles.size() != shape.triangles.size())
+    return Status(StatusCode::kInvalidData, files[f] + " (frame " + std::to_string(f) + "): " +
+                                                std::to_string(mesh.triangles.size()) + " triangles, frame 0 has " +
+                                                std::to_string(shape.triangles.size()));
+  for (size_t t = 0; t < shape.triangles.size(); ++t) {
+    if (mesh.triangles[t] != shape.triangles[t])
+      return Status(StatusCode::kInvalidData,
+                    files[f] + " (frame " + std::to_string(f) + "): connectivity differs from frame 0 at triangle " +
+                        std::to_string(t) + " (" + std::to_string(mesh.triangles[t][0]) + " " +
+                        std::to_string(mesh.triangles[t][1]) + " " + std::to_string(mesh.triangles[t][2]) +
+                        " vs " + std::to_string(shape.triangles[t][0]) + " " + std::to_string(shape.triangles[t][1]) +
+                        " " + std::to_string(shape.triangles[t][2]) + ")");
+  }
+  return Status::Ok();
+}
 
 Result<Animation> ReadMeshSequence(const std::vector<std::string>& files, const ReadOptions& options) {
   Animation anim;
@@ -54,23 +75,7 @@ Result<Animation> ReadMeshSequence(const std::vector<std::string>& files, const 
                                                       std::to_string(anim.vertex_count) + " vertices exceed the limit");
       anim.positions.reserve(size_t(anim.vertex_count) * 3 * files.size());
     } else {
-      if (mesh->vertex_count() != anim.vertex_count)
-        return Status(StatusCode::kInvalidData, files[f] + " (frame " + std::to_string(f) + "): " +
-                                                    std::to_string(mesh->vertex_count()) + " vertices, frame 0 (" +
-                                                    files[0] + ") has " + std::to_string(anim.vertex_count));
-      if (mesh->triangles.size() != anim.triangles.size())
-        return Status(StatusCode::kInvalidData, files[f] + " (frame " + std::to_string(f) + "): " +
-                                                    std::to_string(mesh->triangles.size()) + " triangles, frame 0 has " +
-                                                    std::to_string(anim.triangles.size()));
-      for (size_t t = 0; t < anim.triangles.size(); ++t) {
-        if (mesh->triangles[t] != anim.triangles[t])
-          return Status(StatusCode::kInvalidData,
-                        files[f] + " (frame " + std::to_string(f) + "): connectivity differs from frame 0 at triangle " +
-                            std::to_string(t) + " (" + std::to_string(mesh->triangles[t][0]) + " " +
-                            std::to_string(mesh->triangles[t][1]) + " " + std::to_string(mesh->triangles[t][2]) +
-                            " vs " + std::to_string(anim.triangles[t][0]) + " " + std::to_string(anim.triangles[t][1]) +
-                            " " + std::to_string(anim.triangles[t][2]) + ")");
-      }
+      MESHWAVE_RETURN_IF_ERROR(CheckSequenceFrame(files, f, *mesh, anim));
     }
     anim.positions.insert(anim.positions.end(), mesh->positions.begin(), mesh->positions.end());
     if (options.progress && !options.progress(double(f + 1) / double(files.size())))
