@@ -107,11 +107,16 @@ add_library(meshwave_encoder STATIC
   encoder/orig_chunk.cpp
   encoder/vertex_mode.cpp
   encoder/auto_mode.cpp
+  encoder/gop_coding.cpp
+  encoder/gop_signal.cpp
+  encoder/allocation.cpp
+  encoder/memory_budget.cpp
+  encoder/stream_setup.cpp
   encoder/encoder.cpp)
 add_library(meshwave::encoder ALIAS meshwave_encoder)
 set_target_properties(meshwave_encoder PROPERTIES EXPORT_NAME encoder POSITION_INDEPENDENT_CODE ON)
-target_link_libraries(meshwave_encoder PUBLIC meshwave_common meshwave_decoder
-  PRIVATE meshwave_io meshwave_metrics draco::draco Eigen3::Eigen OpenMeshCore OpenMeshTools Threads::Threads
+target_link_libraries(meshwave_encoder PUBLIC meshwave_common meshwave_decoder meshwave_io
+  PRIVATE meshwave_metrics draco::draco Eigen3::Eigen OpenMeshCore OpenMeshTools Threads::Threads
   $<BUILD_INTERFACE:meshwave_build_flags>)
 
 install(TARGETS meshwave_common meshwave_io meshwave_metrics meshwave_decoder meshwave_decoder_shared meshwave_encoder
@@ -127,7 +132,9 @@ if(MESHWAVE_BUILD_CLI)
     cli/cmd_eval.cpp
     cli/cmd_generate.cpp
     cli/cmd_remesh.cpp
-    cli/cmd_codec.cpp)
+    cli/cmd_codec.cpp
+    cli/cmd_concat.cpp
+    cli/file_output.cpp)
   target_link_libraries(meshwave PRIVATE meshwave_io meshwave_metrics meshwave_encoder meshwave_decoder CLI11::CLI11
     nlohmann_json::nlohmann_json meshwave_build_flags)
   install(TARGETS meshwave RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -8,22 +8,33 @@
 #include "commands.h"
 #include "meshwave/decoder.h"
 #include "meshwave/encoder.h"
+#include "meshwave/frame_source.h"
+#include "file_output.h"
 #include "progress_bar.h"
 
 namespace meshwave::cli {
 namespace {
 
 struct EncodeArgs {
-  std::string input, output, mode = "auto", temporal = "97", spatial = "linear", tracking = "surface";
+  std::string input, output, mode = "auto", temporal = "97", spatial = "linear", tracking = "surface", frames, max_memory;
   ReadOptions read;
   EncoderSettings settings;
   bool json = false, no_original = false;
 };
 
 int RunEncode(EncodeArgs& a) {
-  Result<Animation> input = ReadAnimation(a.input, a.read);
-  if (!input.ok()) return ReportError(input.status());
   EncoderSettings& s = a.settings;
+  if (!a.frames.empty()) {
+    Status st = ParseFrameRange(a.frames, &s.segment_first, &s.segment_end);
+    if (!st.ok()) return ReportError(st);
+  }
+  if (!a.max_memory.empty()) {
+    Result<uint64_t> m = ParseByteSize(a.max_memory);
+    if (!m.ok()) return ReportError(Status(m.status().code(), "--max-memory: " + m.status().message()));
+    s.max_memory = *m;
+  }
+  Result<std::unique_ptr<FrameSource>> input = OpenFrameSource(a.input, a.read);
+  if (!input.ok()) return ReportError(input.status());
   s.mode = a.mode == "i"    ? EncodeMode::kTemporal
            : a.mode == "ii" ? EncodeMode::kRemeshedTemporal
            : a.mode == "iv" ? EncodeMode::kVertexHierarchy
@@ -33,15 +44,16 @@ int RunEncode(EncodeArgs& a) {
   s.spatial_filter = a.spatial == "loop" ? SpatialWavelet::kLoop : a.spatial == "linear" ? SpatialWavelet::kLinear : SpatialWavelet::kButterfly;
   s.remesh.tracking = a.tracking == "affine" ? Tracking::kAffine : Tracking::kSurface;
   s.original_connectivity = !a.no_original;
-  if (s.rate_bpvf > 0 && s.max_error > 0) return ReportError(Status(StatusCode::kInvalidArgument, "give --rate or --max-error, not both"));
   ProgressBar bar("encoding");
+  const uint32_t segment_frames =
+      uint32_t((s.segment_end ? std::min<size_t>(s.segment_end, (*input)->frame_count()) : (*input)->frame_count()) - s.segment_first);
+  bar.SetTotal(segment_frames, "frames");
   s.progress = bar.callback();
   EncodeReport rep;
-  Result<std::vector<uint8_t>> bytes = Encoder(s).Encode(*input, &rep);
+  Result<std::vector<uint8_t>> bytes = Encoder(s).Encode(**input, &rep);
   if (!bytes.ok()) return ReportError(Status(bytes.status().code(), a.input + ": " + bytes.status().message()));
-  std::ofstream out(a.output, std::ios::binary);
-  out.write(reinterpret_cast<const char*>(bytes->data()), std::streamsize(bytes->size()));
-  if (!out) return ReportError(Status(StatusCode::kIoError, a.output + ": cannot write"));
+  Status written = WriteFileAtomically(a.output, *bytes);
+  if (!written.ok()) return ReportError(written);
   nlohmann::ordered_json j;
   j["input"] = a.input;
   j["output"] = a.output;
@@ -65,6 +77,12 @@ int RunEncode(EncodeArgs& a) {
   j["bytes_gops"] = rep.bytes_gops;
   j["estimated_coding_rms_percent_diag"] = rep.estimated_coding_rms;
   if (rep.measured_rms >= 0) j["measured_rms_percent_diag"] = rep.measured_rms;
+  j["peak_memory_bytes"] = rep.peak_memory_bytes;
+  j["memory_budget_bytes"] = rep.memory_budget_bytes;
+  j["gops_in_flight"] = rep.gops_in_flight;
+  j["gops_coded_twice"] = rep.gops_coded_twice;
+  if (rep.remesh_sample_frames) j["remesh_sample_frames"] = rep.remesh_sample_frames;
+  if (s.segment_first || s.segment_end) j["segment"] = {s.segment_first, s.segment_first + rep.frames};
   if (a.json) {
     std::printf("%s\n", j.dump(2).c_str());
   } else {
@@ -148,6 +166,13 @@ void RegisterCodec(CLI::App& app, int* exit_code) {
   enc->add_option("-o,--output", ea->output, "Output .mwv file")->required();
   enc->add_option("--rate", ea->settings.rate_bpvf, "Target rate in bits per input vertex per frame");
   enc->add_option("--max-error", ea->settings.max_error, "Target RMS surface distance, % of the bounding-box diagonal");
+  enc->add_option("--quality", ea->settings.quality,
+                  "0-100, higher is better: one rate-distortion slope in every GOP (no pass over the whole sequence)")
+      ->check(CLI::Range(0.0, 100.0));
+  enc->add_option("--frames", ea->frames,
+                  "Encode only the GOPs of frames A:B (GOP boundaries) as a segment; join segments with meshwave concat");
+  enc->add_option("--max-memory", ea->max_memory,
+                  "Memory the encode may use (e.g. 2G, 500M); default: three quarters of the machine's");
   enc->add_option("--mode", ea->mode,
                   "i: temporal wavelet, ii: temporal after remeshing, iii: spatio-temporal after remeshing, "
                   "iv: spatio-temporal over a vertex hierarchy of the input mesh, "

@@ -20,6 +20,7 @@ void RegisterEval(CLI::App& app, int* exit_code);
 void RegisterGenerate(CLI::App& app, int* exit_code);
 void RegisterRemesh(CLI::App& app, int* exit_code);
 void RegisterCodec(CLI::App& app, int* exit_code);
+void RegisterConcat(CLI::App& app, int* exit_code);
 
 // --mesh, --fps, --clip, --node: how inputs are read.
 void AddReadOptions(CLI::App* command, ReadOptions* options, const std::string& prefix = "");

@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
   RegisterGenerate(app, &exit_code);
   RegisterRemesh(app, &exit_code);
   RegisterCodec(app, &exit_code);
+  RegisterConcat(app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

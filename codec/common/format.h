@@ -34,6 +34,8 @@ constexpr uint32_t kChunkOrig = FourCC("ORIG");
 constexpr uint32_t kChunkToc = FourCC("TOC_");
 constexpr uint32_t kChunkGop = FourCC("GOP_");
 constexpr uint32_t kChunkEnd = FourCC("END_");
+// A segment of a segment-parallel encode (not decodable alone; meshwave concat joins them).
+constexpr uint32_t kChunkSegment = FourCC("SEGM");
 std::string FourCCName(uint32_t type);
 
 using CodecMode = EncodeMode;

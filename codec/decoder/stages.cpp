@@ -137,6 +137,16 @@ Status ReadChunksBeforeGops(const std::vector<ChunkRef>& chunks, const uint8_t* 
                                                      std::to_string(c.offset - 8));
       }
       gop_chunks.push_back(&c);
+    } else if (c.type == kChunkSegment && c.complete) {
+      ByteReader r(data + c.offset, c.size, c.offset);
+      uint64_t first = 0, count = 0, total = 0;
+      const bool ok = r.Varint(&first) && r.Varint(&count) && r.Varint(&total);
+      return Status(StatusCode::kInvalidData,
+                    "chunk SEGM at byte " + std::to_string(c.offset - 8) + ": this stream is one segment of a segment-parallel encode" +
+                        (ok ? " (GOPs " + std::to_string(first) + ".." + std::to_string(first + count - 1) + " of " +
+                                  std::to_string(total) + ")"
+                            : std::string()) +
+                        "; join the segments with meshwave concat");
     } else if (c.complete && (c.type == kChunkToc || c.type == kChunkOrig || c.type == kChunkHead || c.type == kChunkBase)) {
       return Status(StatusCode::kParseError, "chunk " + FourCCName(c.type) + " at byte " + std::to_string(c.offset - 8) +
                                                  ": out of place or repeated");

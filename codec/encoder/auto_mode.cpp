@@ -1,20 +1,43 @@
 // Auto mode: the paper's mode (iii), mode (i) and mode (iv) encoded at each
-// target, the stream with the lowest KG error on the input's connectivity kept.
+// target, the stream with the lowest error on the input's connectivity kept.
+// On long inputs the modes are tried on the first kAutoTrialFrames frames and
+// the whole input is then encoded once, in the mode that won.
 #include <chrono>
 #include <cmath>
 
 #include "meshwave/decoder.h"
 #include "meshwave/encoder.h"
+#include "meshwave/frame_source.h"
 #include "meshwave/metrics.h"
+#include "stream_setup.h"
 
 namespace meshwave {
+namespace {
 
-Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeAuto(const Animation& input, const std::vector<double>& targets,
+// Two default GOPs: enough for the temporal transform to show what it does.
+constexpr size_t kAutoTrialFrames = 256;
+
+// Squared error summed over the input's vertices and frames.
+double SquaredError(const Animation& a, const Animation& b) {
+  if (a.positions.size() != b.positions.size()) return INFINITY;
+  double e = 0;
+  for (size_t i = 0; i < a.positions.size(); ++i) e += double(a.positions[i] - b.positions[i]) * double(a.positions[i] - b.positions[i]);
+  return e;
+}
+
+}  // namespace
+
+Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeAuto(FrameSource& input, const std::vector<double>& targets,
                                                               std::vector<EncodeReport>* reports) const {
   const auto start = std::chrono::steady_clock::now();
   if (!settings_.original_connectivity || settings_.max_error > 0 || settings_.mode == EncodeMode::kTemporal ||
       settings_.mode == EncodeMode::kVertexHierarchy)
     return EncodeImpl(input, targets, reports);
+  const size_t frames = input.frame_count();
+  const bool whole = frames <= kAutoTrialFrames && !settings_.segment_first && !settings_.segment_end;
+  std::unique_ptr<FrameSource> trial = ExcerptSource(input, 0, std::min(frames, kAutoTrialFrames));
+  Result<Animation> reference = ReadSourceFrames(*trial, 0, trial->frame_count());
+  if (!reference.ok()) return reference.status();
   std::vector<EncodeMode> modes = {settings_.mode, EncodeMode::kTemporal};
   if (settings_.auto_vertex_mode) modes.push_back(EncodeMode::kVertexHierarchy);
   struct Candidate {
@@ -26,7 +49,9 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeAuto(const Animation& i
     EncoderSettings one = settings_;
     one.auto_mode = false;
     one.mode = modes[m];
-    c[m].streams = Encoder(one).EncodeImpl(input, targets, &c[m].reports);
+    one.segment_first = one.segment_end = 0;
+    one.progress = nullptr;
+    c[m].streams = Encoder(one).EncodeImpl(*trial, targets, &c[m].reports);
   }
   size_t ok = 0;
   for (const Candidate& x : c) ok += x.streams.ok();
@@ -34,27 +59,46 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeAuto(const Animation& i
   DecodeOptions o;
   o.original_connectivity = true;
   o.threads = settings_.threads;
+  // --quality: the mode with the lowest D + lambda R (squared error on the
+  // input's vertices in finest steps, bytes), lambda the quality's slope.
+  const BoundingBox box = FrameBoundingBox(*reference, 0);
+  const double step = (box.diagonal() > 0 ? box.diagonal() : 1.0) * std::ldexp(1.0, -int(settings_.precision_bits));
+  const double lambda = settings_.quality >= 0 ? QualitySlope(settings_.quality, settings_.precision_bits) : 0;
   std::vector<std::vector<uint8_t>> out;
   if (reports) reports->clear();
   for (size_t i = 0; i < targets.size(); ++i) {
     size_t pick = SIZE_MAX;
-    double best = INFINITY;
+    double best = INFINITY, best_kg = -1;
     for (size_t m = 0; m < c.size(); ++m) {
       // A candidate that failed (a rate only some modes reach) or fell below its minimum is skipped.
       if (!c[m].streams.ok() || c[m].reports[i].below_minimum) continue;
       Result<Animation> dec = Decoder(o).Decode((*c[m].streams)[i]);
       if (!dec.ok()) return dec.status();
-      Result<double> e = KarniGotsmanError(input, *dec);
+      Result<double> e = KarniGotsmanError(*reference, *dec);
       const double kg = e.ok() ? *e : INFINITY;
-      if (pick == SIZE_MAX || kg < best) pick = m, best = kg;
+      const double score =
+          settings_.quality >= 0 ? SquaredError(*reference, *dec) / (step * step) + lambda * double((*c[m].streams)[i].size()) : kg;
+      if (pick == SIZE_MAX || score < best) pick = m, best = score, best_kg = kg;
     }
     if (pick == SIZE_MAX)  // every stream is below its minimum: the first, flagged so
       for (size_t m = c.size(); m-- > 0;)
         if (c[m].streams.ok()) pick = m;
-    out.push_back((*c[pick].streams)[i]);
+    EncodeReport r;
+    if (whole) {
+      out.push_back((*c[pick].streams)[i]);
+      r = c[pick].reports[i];
+    } else {
+      EncoderSettings one = settings_;
+      one.auto_mode = false;
+      one.mode = modes[pick];
+      std::vector<EncodeReport> full_reports;
+      Result<std::vector<std::vector<uint8_t>>> full = Encoder(one).EncodeImpl(input, {targets[i]}, &full_reports);
+      if (!full.ok()) return full.status();
+      out.push_back(std::move(full->front()));
+      r = full_reports.front();
+    }
     if (reports) {
-      EncodeReport r = c[pick].reports[i];
-      r.kg_percent = best;
+      r.kg_percent = whole ? best_kg : -1;  // measured on the trial frames only otherwise
       r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       reports->push_back(r);
     }

@@ -36,7 +36,7 @@ void ToBaseBary(uint32_t levels, uint32_t face, const std::array<float, 3>& bary
 Status BuildOrigChunk(const Animation& prepared, const SemiregularMesh& old_mesh, const Hierarchy& old_h,
                       const std::vector<uint32_t>& new_of_old, const Hierarchy& new_h, uint32_t location_bits,
                       const std::vector<float>& centred_input, const std::vector<float>& positions, float correction_step,
-                      ByteWriter* out) {
+                      FrameSource* all_frames, const std::array<float, 3>& center, ByteWriter* out) {
   Result<EncodedConnectivity> conn = EncodeConnectivity(prepared.vertex_count, prepared.triangles, false);
   if (!conn.ok()) return conn.status();
   const uint32_t levels = new_h.levels;
@@ -91,10 +91,17 @@ Status BuildOrigChunk(const Animation& prepared, const SemiregularMesh& old_mesh
   w.U32(uint32_t(loc.size()));
   w.Bytes(loc);
   // Vertices the map does not reach: their trajectories, raw (as centred float32).
+  if (!unlocated.empty()) {
+    const size_t all = all_frames->frame_count();
+    std::vector<float> traj(unlocated.size() * all * 3), frame(size_t(prepared.vertex_count) * 3);
+    for (size_t f = 0; f < all; ++f) {
+      MESHWAVE_RETURN_IF_ERROR(all_frames->Read(f, 1, frame.data()));
+      for (size_t u = 0; u < unlocated.size(); ++u)
+        for (int c = 0; c < 3; ++c) traj[(u * all + f) * 3 + size_t(c)] = frame[size_t(unlocated[u]) * 3 + size_t(c)] - center[size_t(c)];
+    }
+    for (float x : traj) w.F32(x);
+  }
   const size_t frames = prepared.frame_count();
-  for (uint32_t i : unlocated)
-    for (size_t f = 0; f < frames; ++f)
-      for (int c = 0; c < 3; ++c) w.F32(centred_input[(f * prepared.vertex_count + i) * 3 + size_t(c)]);
   // Static corrections: the mean offset of every input vertex from the
   // resampled surface, in the frame the decoder computes from its own output
   // (here from the unquantized resampling), quantized to correction_step.

@@ -85,26 +85,35 @@ Result<Remeshed> RemeshAnimation(const Animation& prepared, const RemeshOptions&
         rest[3 * v + size_t(c)] += m.source_bary[v][size_t(k)] * average[3 * prepared.triangles[m.source_triangle[v]][size_t(k)] + size_t(c)];
   ParallelFor(frames, options.threads, [&](size_t f) {
     float* dst = a.frame(f);
+    if (options.tracking == Tracking::kSurface) return ResampleFrame(m, prepared.triangles, prepared.frame(f), dst);
     for (uint32_t v = 0; v < a.vertex_count; ++v) {
       const Triangle& t = prepared.triangles[m.source_triangle[v]];
       const std::array<float, 3>& b = m.source_bary[v];
       double p[3] = {0, 0, 0};
       for (int k = 0; k < 3; ++k) {
-        if (options.tracking == Tracking::kSurface) {
-          const float* q = prepared.vertex(f, t[size_t(k)]);
-          for (int c = 0; c < 3; ++c) p[c] += b[size_t(k)] * q[c];
-        } else {
-          const double* mat = motion.at(f, t[size_t(k)]);
-          for (int r = 0; r < 3; ++r)
-            p[r] += b[size_t(k)] * (mat[4 * r] * rest[3 * v] + mat[4 * r + 1] * rest[3 * v + 1] +
-                                    mat[4 * r + 2] * rest[3 * v + 2] + mat[4 * r + 3]);
-        }
+        const double* mat = motion.at(f, t[size_t(k)]);
+        for (int r = 0; r < 3; ++r)
+          p[r] += b[size_t(k)] * (mat[4 * r] * rest[3 * v] + mat[4 * r + 1] * rest[3 * v + 1] +
+                                  mat[4 * r + 2] * rest[3 * v + 2] + mat[4 * r + 3]);
       }
       for (int c = 0; c < 3; ++c) dst[3 * v + c] = float(p[c]);
     }
   });
   rep.seconds_frames = SecondsSince(start);
   return out;
+}
+
+void ResampleFrame(const SemiregularMesh& m, const std::vector<Triangle>& input_triangles, const float* frame, float* out) {
+  for (uint32_t v = 0; v < m.vertex_count(); ++v) {
+    const Triangle& t = input_triangles[m.source_triangle[v]];
+    const std::array<float, 3>& b = m.source_bary[v];
+    double p[3] = {0, 0, 0};
+    for (int k = 0; k < 3; ++k) {
+      const float* q = frame + 3 * size_t(t[size_t(k)]);
+      for (int c = 0; c < 3; ++c) p[c] += b[size_t(k)] * q[c];
+    }
+    for (int c = 0; c < 3; ++c) out[3 * size_t(v) + size_t(c)] = float(p[c]);
+  }
 }
 
 Animation ResampleOnInput(const SemiregularMesh& mesh, const Animation& semiregular, const Animation& prepared) {

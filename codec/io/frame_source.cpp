@@ -2,6 +2,7 @@
 // sequence read file by file.
 #include "meshwave/frame_source.h"
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -92,7 +93,32 @@ class SequenceSource : public FrameSource {
   ReadLimits limits_;
 };
 
+class Excerpt : public FrameSource {
+ public:
+  Excerpt(FrameSource& source, size_t first, size_t count) : source_(source), first_(first), count_(count) {
+    shape_ = source.shape();
+    shape_.start_time += double(first) / shape_.frame_rate;
+  }
+  const Animation& shape() const override { return shape_; }
+  size_t frame_count() const override { return count_; }
+  size_t resident_bytes() const override { return source_.resident_bytes(); }
+  Status Read(size_t first, size_t count, float* out) override {
+    MESHWAVE_RETURN_IF_ERROR(CheckRange(*this, first, count));
+    return source_.Read(first_ + first, count, out);
+  }
+
+ private:
+  FrameSource& source_;
+  size_t first_, count_;
+  Animation shape_;
+};
+
 }  // namespace
+
+std::unique_ptr<FrameSource> ExcerptSource(FrameSource& source, size_t first, size_t count) {
+  first = std::min(first, source.frame_count());
+  return std::make_unique<Excerpt>(source, first, std::min(count, source.frame_count() - first));
+}
 
 std::unique_ptr<FrameSource> AnimationSource(const Animation& animation) {
   return std::make_unique<BorrowedAnimation>(animation);

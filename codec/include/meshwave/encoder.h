@@ -24,9 +24,23 @@ struct EncoderSettings {
   // below the remeshing's own (bench/RESULTS.md).
   bool auto_mode = true;
   bool auto_vertex_mode = true;  // auto mode also tries mode (iv)
-  // Exactly one target, or neither (every plane down to the finest step is kept).
+  // At most one target, or none (every plane down to the finest step is kept).
   double rate_bpvf = 0;  // bits per input vertex per frame, everything counted
   double max_error = 0;  // RMS surface distance to the input, % of frame 0's bounding-box diagonal
+  // 0-100, higher is better: one rate-distortion slope in every GOP, so each
+  // GOP is truncated as soon as it is coded (no pass over the whole sequence).
+  // The slope is that of a uniform quantizer with RMS error
+  // diagonal * 2^(-quality / 8) on the input's vertices; -1: not used.
+  double quality = -1;
+  // Memory the encode may use, in bytes; 0: three quarters of the machine's
+  // (or the cgroup's) memory. GOPs in flight are cut to fit, and an encode
+  // that cannot fit is refused before it starts, saying what to change.
+  uint64_t max_memory = 0;
+  // A segment of a segment-parallel encode: the GOPs of frames
+  // [segment_first, segment_end) (GOP boundaries; end 0 = the last frame).
+  // The header chunks still come from the whole input; `meshwave concat`
+  // joins the segments into the stream a single encode gives.
+  uint32_t segment_first = 0, segment_end = 0;
   // Measured on samba at 3 bpvf (KG %): GOP 32 0.146, 64 0.135; 9/7 over 5/3 0.123.
   // At 2 bpvf, GOP 64 against 128: mode (iii) 0.154 / 0.142, mode (iv) 0.125 /
   // 0.115 (256: 0.111; chickenCrossing in mode (iv): 0.264 / 0.223 / 0.196).
@@ -97,11 +111,21 @@ struct EncodeReport {
   bool below_minimum = false;
   int mode = 0;            // mode of the stream kept
   double kg_percent = -1;  // auto mode: measured KG error of the stream kept
+  uint64_t peak_memory_bytes = 0;     // the process's peak resident set at the end
+  uint64_t memory_budget_bytes = 0;   // --max-memory as applied
+  uint32_t gops_in_flight = 0;        // GOPs coded at once
+  uint32_t gops_coded_twice = 0;      // GOPs whose bytes did not fit and were coded again when written
+  uint32_t remesh_sample_frames = 0;  // modes (ii), (iii): frames the remesh was built from
   RemeshReport remesh;
 };
 
+class FrameSource;
+
 class Encoder {
  public:
+  // Reads frames from `input` a GOP at a time: memory depends on the GOP size
+  // and the mesh, not on the number of frames.
+  Result<std::vector<uint8_t>> Encode(FrameSource& input, EncodeReport* report = nullptr) const;
   explicit Encoder(EncoderSettings settings = {}) : settings_(std::move(settings)) {}
   // `input`: any animation (it is validated and prepared: welded, repaired).
   Result<std::vector<uint8_t>> Encode(const Animation& input, EncodeReport* report = nullptr) const;
@@ -111,9 +135,9 @@ class Encoder {
                                                         std::vector<EncodeReport>* reports = nullptr) const;
 
  private:
-  Result<std::vector<std::vector<uint8_t>>> EncodeImpl(const Animation& input, const std::vector<double>& targets,
+  Result<std::vector<std::vector<uint8_t>>> EncodeImpl(FrameSource& input, const std::vector<double>& targets,
                                                        std::vector<EncodeReport>* reports) const;
-  Result<std::vector<std::vector<uint8_t>>> EncodeAuto(const Animation& input, const std::vector<double>& targets,
+  Result<std::vector<std::vector<uint8_t>>> EncodeAuto(FrameSource& input, const std::vector<double>& targets,
                                                        std::vector<EncodeReport>* reports) const;
   EncoderSettings settings_;
 };

@@ -1,5 +1,5 @@
 // Frames read on demand, so that the encoder's memory does not grow with the
-// number of frames (DESIGN.md 1.9).
+// number of frames.
 //
 // A FrameSource knows the animation's shape (vertex count, triangles, timing,
 // provenance) up front and hands out frames in ranges. OpenFrameSource reads
@@ -37,6 +37,9 @@ std::unique_ptr<FrameSource> AnimationSource(const Animation& animation);
 
 // Takes the animation over.
 std::unique_ptr<FrameSource> OwnedAnimationSource(Animation animation);
+
+// Frames [first, first + count) of `source` (which must outlive it), as a source.
+std::unique_ptr<FrameSource> ExcerptSource(FrameSource& source, size_t first, size_t count);
 
 // Any input ReadAnimation reads; point caches and mesh sequences stay on disk.
 Result<std::unique_ptr<FrameSource>> OpenFrameSource(const std::string& path, const ReadOptions& options = {});

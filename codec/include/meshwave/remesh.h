@@ -104,6 +104,11 @@ struct Remeshed {
 Result<Remeshed> RemeshAnimation(const Animation& prepared, const RemeshOptions& options = {},
                                  RemeshReport* report = nullptr);
 
+// One frame of the input (prepared vertices) resampled on the semiregular
+// vertices by surface tracking: what RemeshAnimation gives with Tracking::kSurface.
+void ResampleFrame(const SemiregularMesh& mesh, const std::vector<Triangle>& input_triangles, const float* frame,
+                   float* out);
+
 // Positions of `semiregular` (vertices of mesh) resampled on the input's vertices
 // through the inverse map: an animation with the input's connectivity.
 Animation ResampleOnInput(const SemiregularMesh& mesh, const Animation& semiregular, const Animation& prepared);
