@@ -1,0 +1,291 @@
+// Encoding at scale: frames read on demand, preparation in passes, bounded
+// memory with the same bytes, --quality, segments joined by concat, refusals.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <nlohmann/json.hpp>
+
+#include "meshwave/decoder.h"
+#include "meshwave/encoder.h"
+#include "meshwave/frame_source.h"
+#include "meshwave/io.h"
+#include "meshwave/metrics.h"
+#include "meshwave/prepare.h"
+#include "meshwave/procedural.h"
+#include "test_support.h"
+
+namespace meshwave {
+namespace {
+
+struct CliRun {
+  int exit_code;
+  std::string out, err;
+};
+
+CliRun Meshwave(const std::string& args, const test::TempDir& dir) {
+  const std::string err_path = dir.path("stderr.txt");
+  const std::string cmd = std::string(MESHWAVE_CLI_PATH) + " " + args + " 2>" + err_path;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  CliRun r{-1, "", ""};
+  if (!pipe) return r;
+  char buf[4096];
+  for (size_t n; (n = fread(buf, 1, sizeof(buf), pipe)) > 0;) r.out.append(buf, n);
+  const int status = pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream e(err_path);
+  r.err.assign(std::istreambuf_iterator<char>(e), std::istreambuf_iterator<char>());
+  return r;
+}
+
+std::vector<uint8_t> ReadBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::vector<uint8_t>(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+TEST(FrameSource, PointCachesReadByRangeMatchTheWholeRead) {
+  test::TempDir dir;
+  const Animation a = MakeWavingTorus(16, 8, 21);
+  for (const char* name : {"t.pc2", "t.mdd"}) {
+    const std::string path = dir.path(name);
+    ASSERT_TRUE(WriteAnimation(a, path).ok());
+    Result<Animation> whole = ReadAnimation(path);
+    ASSERT_TRUE(whole.ok()) << whole.status().ToString();
+    Result<std::unique_ptr<FrameSource>> src = OpenFrameSource(path);
+    ASSERT_TRUE(src.ok()) << src.status().ToString();
+    EXPECT_EQ((*src)->frame_count(), 21u);
+    EXPECT_EQ((*src)->shape().triangles, whole->triangles);
+    EXPECT_TRUE((*src)->shape().positions.empty());
+    EXPECT_EQ((*src)->resident_bytes(), 0u);  // nothing held: frames are read by seeking
+    EXPECT_DOUBLE_EQ((*src)->shape().frame_rate, whole->frame_rate);
+    for (size_t first : {0, 5, 20}) {
+      const size_t count = std::min<size_t>(7, 21 - first);
+      Result<Animation> part = ReadSourceFrames(**src, first, count);
+      ASSERT_TRUE(part.ok());
+      EXPECT_TRUE(test::SameAnimation(*part, ExtractFrames(*whole, first, count)));
+    }
+    std::vector<float> buf(size_t(a.vertex_count) * 3 * 2);
+    Status past = (*src)->Read(20, 2, buf.data());
+    EXPECT_FALSE(past.ok());
+    EXPECT_NE(past.message().find("past"), std::string::npos) << past.message();
+  }
+}
+
+TEST(FrameSource, MeshSequencesAreCheckedFrameByFrame) {
+  test::TempDir dir;
+  Animation a = MakeWavingTorus(8, 6, 4);
+  std::filesystem::create_directories(dir.path("seq"));
+  for (size_t f = 0; f < 4; ++f) ASSERT_TRUE(WriteMeshFrame(a, f, dir.path("seq/frame_" + std::to_string(f) + ".obj")).ok());
+  Result<std::unique_ptr<FrameSource>> src = OpenFrameSource(dir.path("seq"));
+  ASSERT_TRUE(src.ok()) << src.status().ToString();
+  Result<Animation> all = ReadSourceFrames(**src, 0, 4);
+  ASSERT_TRUE(all.ok());
+  Result<Animation> whole = ReadAnimation(dir.path("seq"));
+  ASSERT_TRUE(whole.ok());
+  EXPECT_TRUE(test::SameAnimation(*all, *whole));
+  // A frame whose connectivity differs fails when it is read, naming the file and frame.
+  Animation other = a;
+  std::swap(other.triangles[3][0], other.triangles[3][1]);
+  ASSERT_TRUE(WriteMeshFrame(other, 2, dir.path("seq/frame_2.obj")).ok());
+  Result<std::unique_ptr<FrameSource>> again = OpenFrameSource(dir.path("seq"));
+  ASSERT_TRUE(again.ok());
+  std::vector<float> buf(size_t(a.vertex_count) * 3);
+  EXPECT_TRUE((*again)->Read(1, 1, buf.data()).ok());
+  Status bad = (*again)->Read(2, 1, buf.data());
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.message().find("frame_2.obj (frame 2)"), std::string::npos) << bad.message();
+}
+
+TEST(PrepareSource, WeldsOnlyWhatCoincidesInEveryFrame) {
+  // Vertex 4 duplicates vertex 0 in every frame; vertex 5 duplicates vertex 1
+  // in frame 0 only (the second pass over the frames must keep it apart).
+  Animation a = MakeGrid(3, 3, 1, 1, 0, 40);
+  const uint32_t n = a.vertex_count;
+  Animation b = a;
+  b.vertex_count = n + 2;
+  b.positions.clear();
+  for (size_t f = 0; f < 40; ++f) {
+    const float* p = a.frame(f);
+    b.positions.insert(b.positions.end(), p, p + size_t(n) * 3);
+    b.positions.insert(b.positions.end(), p, p + 3);
+    b.positions.insert(b.positions.end(), p + 3, p + 6);
+    if (f == 33) b.positions.back() += 1e-3f;
+  }
+  b.triangles.push_back({n, 1, 3});      // uses the copy of vertex 0
+  b.triangles.push_back({n + 1, 2, 4});  // uses the near copy of vertex 1
+  PrepareReport rep;
+  Result<Animation> p = PrepareAnimation(b, {}, &rep);
+  ASSERT_TRUE(p.ok()) << p.status().ToString();
+  EXPECT_EQ(rep.welded_vertices, 1u);
+  EXPECT_EQ(p->input_to_vertex[n], p->input_to_vertex[0]);
+  EXPECT_NE(p->input_to_vertex[n + 1], p->input_to_vertex[1]);
+  // A non-finite value in a late frame names the frame and vertex.
+  b.positions[(37 * size_t(b.vertex_count) + 2) * 3 + 1] = NAN;
+  Result<Animation> bad = PrepareAnimation(b);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.status().message().find("frame 37 vertex 2: coordinate y is NaN"), std::string::npos) << bad.status().message();
+}
+
+class ScaleEncode : public ::testing::Test {
+ protected:
+  static Animation Torus() { return MakeWavingTorus(24, 12, 40); }
+  static EncoderSettings Settings(EncodeMode mode) {
+    EncoderSettings s;
+    s.auto_mode = false;
+    s.mode = mode;
+    s.gop = 8;
+    s.remesh.levels = 1;
+    return s;
+  }
+};
+
+TEST_F(ScaleEncode, AFileSourceGivesTheBytesOfTheAnimationInMemory) {
+  test::TempDir dir;
+  ASSERT_TRUE(WriteAnimation(Torus(), dir.path("t.pc2")).ok());
+  Result<Animation> a = ReadAnimation(dir.path("t.pc2"));  // what the file holds (a PC2 has no known frame rate)
+  ASSERT_TRUE(a.ok());
+  Result<std::unique_ptr<FrameSource>> src = OpenFrameSource(dir.path("t.pc2"));
+  ASSERT_TRUE(src.ok());
+  for (EncodeMode mode : {EncodeMode::kTemporal, EncodeMode::kVertexHierarchy, EncodeMode::kSpatioTemporal}) {
+    EncoderSettings s = Settings(mode);
+    s.rate_bpvf = 3;
+    Result<std::vector<uint8_t>> from_memory = Encoder(s).Encode(*a);
+    Result<std::vector<uint8_t>> from_file = Encoder(s).Encode(**src);
+    ASSERT_TRUE(from_memory.ok() && from_file.ok()) << from_memory.status().ToString() << from_file.status().ToString();
+    EXPECT_EQ(*from_memory, *from_file) << "mode " << int(mode);
+  }
+}
+
+TEST_F(ScaleEncode, ATightBudgetCodesGopsAgainWithTheSameBytes) {
+  const Animation a = Torus();
+  // No target: every plane is kept, so no slope floor prunes the pass bytes.
+  EncoderSettings s = Settings(EncodeMode::kVertexHierarchy);
+  EncodeReport free_rep;
+  Result<std::vector<uint8_t>> free_bytes = Encoder(s).Encode(a, &free_rep);
+  ASSERT_TRUE(free_bytes.ok());
+  EXPECT_EQ(free_rep.gops_coded_twice, 0u);
+  // The smallest budget (in 5 % steps) that the encoder accepts leaves no room
+  // for the pass bytes: the GOPs are coded again when written.
+  bool recoded = false;
+  for (double budget = 16 << 10; budget < 512.0 * (1 << 20) && !recoded; budget *= 1.05) {
+    s.max_memory = uint64_t(budget);
+    EncodeReport rep;
+    Result<std::vector<uint8_t>> bytes = Encoder(s).Encode(a, &rep);
+    if (!bytes.ok()) {
+      EXPECT_EQ(bytes.status().code(), StatusCode::kLimitExceeded) << bytes.status().ToString();
+      EXPECT_NE(bytes.status().message().find("--max-memory"), std::string::npos);
+      continue;
+    }
+    EXPECT_EQ(*bytes, *free_bytes) << "budget " << budget;
+    recoded = rep.gops_coded_twice > 0;
+  }
+  EXPECT_TRUE(recoded);
+}
+
+TEST_F(ScaleEncode, QualityIsOneSlopeInEveryGop) {
+  const Animation a = Torus();
+  double last_bytes = 0, last_kg = INFINITY;
+  for (double q : {40.0, 60.0, 80.0, 95.0}) {
+    EncoderSettings s = Settings(EncodeMode::kVertexHierarchy);
+    s.quality = q;
+    Result<std::vector<uint8_t>> bytes = Encoder(s).Encode(a);
+    ASSERT_TRUE(bytes.ok()) << bytes.status().ToString();
+    DecodeOptions o;
+    o.original_connectivity = true;
+    Result<Animation> dec = Decoder(o).Decode(*bytes);
+    ASSERT_TRUE(dec.ok());
+    Result<double> kg = KarniGotsmanError(a, *dec);
+    ASSERT_TRUE(kg.ok());
+    EXPECT_GT(double(bytes->size()), last_bytes) << "quality " << q;
+    EXPECT_LT(*kg, last_kg) << "quality " << q;
+    last_bytes = double(bytes->size());
+    last_kg = *kg;
+  }
+  EncoderSettings both = Settings(EncodeMode::kVertexHierarchy);
+  both.quality = 50;
+  both.rate_bpvf = 2;
+  EXPECT_EQ(Encoder(both).Encode(a).status().code(), StatusCode::kInvalidArgument);
+}
+
+class Segments : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_TRUE(WriteAnimation(MakeWavingTorus(24, 12, 44), dir_.path("t.pc2")).ok());
+  }
+  std::string Encode(const std::string& out, const std::string& extra) {
+    CliRun r = Meshwave("encode " + dir_.path("t.pc2") + " -o " + dir_.path(out) + " --gop 8 --levels 1 --json " + extra, dir_);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return dir_.path(out);
+  }
+  test::TempDir dir_;
+};
+
+TEST_F(Segments, ConcatGivesTheBytesOfOneEncodeWithQuality) {
+  for (const char* mode : {"iv", "iii", "auto"}) {
+    SCOPED_TRACE(mode);
+    const std::string opts = std::string("--quality 70 --mode ") + mode;
+    const std::string whole = Encode("whole.mwv", opts);
+    const std::string a = Encode("a.mwv", opts + " --frames 0:16"), b = Encode("b.mwv", opts + " --frames 16:40"),
+                      c = Encode("c.mwv", opts + " --frames 40:");
+    CliRun j = Meshwave("concat " + c + " " + a + " " + b + " -o " + dir_.path("joined.mwv"), dir_);
+    ASSERT_EQ(j.exit_code, 0) << j.err;
+    EXPECT_EQ(ReadBytes(dir_.path("joined.mwv")), ReadBytes(whole));
+    // A segment alone is refused by the decoder, which says what to do.
+    CliRun d = Meshwave("decode " + b, dir_);
+    EXPECT_EQ(d.exit_code, 1);
+    EXPECT_NE(d.err.find("meshwave concat"), std::string::npos) << d.err;
+    EXPECT_NE(d.err.find("GOPs 2..4 of 6"), std::string::npos) << d.err;
+  }
+}
+
+TEST_F(Segments, ConcatRefusesGapsOverlapsAndMixedInputs) {
+  const std::string a = Encode("a.mwv", "--quality 70 --mode iv --frames 0:16");
+  const std::string b = Encode("b.mwv", "--quality 70 --mode iv --frames 16:40");
+  const std::string b2 = Encode("b2.mwv", "--quality 70 --mode iv --frames 8:40");
+  const std::string other = Encode("o.mwv", "--quality 70 --mode i --frames 40:");
+  const std::string out = dir_.path("joined.mwv");
+  CliRun gap = Meshwave("concat " + a + " " + b + " -o " + out, dir_);
+  EXPECT_EQ(gap.exit_code, 1);
+  EXPECT_NE(gap.err.find("GOPs 5..5 are in no segment"), std::string::npos) << gap.err;
+  CliRun overlap = Meshwave("concat " + a + " " + b2 + " -o " + out, dir_);
+  EXPECT_EQ(overlap.exit_code, 1);
+  EXPECT_NE(overlap.err.find("overlap"), std::string::npos) << overlap.err;
+  CliRun mixed = Meshwave("concat " + a + " " + b + " " + other + " -o " + out, dir_);
+  EXPECT_EQ(mixed.exit_code, 1);
+  EXPECT_NE(mixed.err.find("differ"), std::string::npos) << mixed.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  // Off a GOP boundary.
+  CliRun off = Meshwave("encode " + dir_.path("t.pc2") + " -o " + out + " --gop 8 --frames 4:16", dir_);
+  EXPECT_EQ(off.exit_code, 2);
+  EXPECT_NE(off.err.find("GOP boundaries"), std::string::npos) << off.err;
+}
+
+TEST_F(Segments, WithRateEachSegmentMeetsTheRate) {
+  const std::string a = Encode("a.mwv", "--rate 4 --mode iv --frames 0:24");
+  const std::string b = Encode("b.mwv", "--rate 4 --mode iv --frames 24:");
+  for (const auto& [path, frames] : {std::pair{a, 24}, std::pair{b, 20}})
+    EXPECT_LE(double(ReadBytes(path).size()) * 8, 4.0 * 24 * 12 * frames) << path;
+  CliRun j = Meshwave("concat " + a + " " + b + " -o " + dir_.path("joined.mwv"), dir_);
+  ASSERT_EQ(j.exit_code, 0) << j.err;
+  CliRun d = Meshwave("decode " + dir_.path("joined.mwv") + " --json", dir_);
+  ASSERT_EQ(d.exit_code, 0) << d.err;
+  EXPECT_EQ(nlohmann::json::parse(d.out)["frames"], 44);
+}
+
+TEST_F(Segments, ARefusedEncodeLeavesNoFile) {
+  const std::string out = dir_.path("refused.mwv");
+  CliRun r = Meshwave("encode " + dir_.path("t.pc2") + " -o " + out + " --mode iv --max-memory 64k", dir_);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("more than --max-memory"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("raise --max-memory"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  for (const auto& e : std::filesystem::directory_iterator(dir_.path())) EXPECT_EQ(e.path().string().find("partial"), std::string::npos);
+  EXPECT_EQ(Meshwave("encode " + dir_.path("t.pc2") + " -o " + out + " --max-memory lots", dir_).exit_code, 2);
+}
+
+}  // namespace
+}  // namespace meshwave
