@@ -212,7 +212,9 @@ int main(int argc, char** argv) {
     mw::Result<mw::Animation> a = mw::ReadAnimation(argv[2]);
     Point p;
     mw::Animation dec;
-    return a.ok() && RunDraco(*a, std::atoi(argv[3]), &p, &dec) ? 0 : 1;
+    if (!a.ok() || !RunDraco(*a, std::atoi(argv[3]), &p, &dec)) return 1;
+    std::printf("draco_encode_s %.4f draco_decode_s %.4f\n", p.encode_s, p.decode_s);
+    return 0;
   }
   std::string data = MESHWAVE_DATA_DIR, out_dir = "bench/results";
   std::vector<std::string> sequences = {"horse-gallop", "samba", "pcow", "chickenCrossing"};

@@ -50,9 +50,12 @@ int RunEncode(EncodeArgs& a) {
   bar.SetTotal(segment_frames, "frames");
   s.progress = bar.callback();
   EncodeReport rep;
-  Result<std::vector<uint8_t>> bytes = Encoder(s).Encode(**input, &rep);
-  if (!bytes.ok()) return ReportError(Status(bytes.status().code(), a.input + ": " + bytes.status().message()));
-  Status written = WriteFileAtomically(a.output, *bytes);
+  AtomicFile out;
+  Status opened = out.Open(a.output);
+  if (!opened.ok()) return ReportError(opened);
+  Status encoded = Encoder(s).Encode(**input, out.stream(), &rep);
+  if (!encoded.ok()) return ReportError(Status(encoded.code(), a.input + ": " + encoded.message()));
+  Status written = out.Commit();
   if (!written.ok()) return ReportError(written);
   nlohmann::ordered_json j;
   j["input"] = a.input;

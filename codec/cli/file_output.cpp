@@ -25,40 +25,63 @@ extern "C" void RemoveTemporaryAndExit(int sig) {
 
 }  // namespace
 
-Status WriteFileAtomically(const std::string& path, const std::vector<uint8_t>& bytes) {
-  const std::string tmp = path + ".partial-" + std::to_string(::getpid());
-  if (tmp.size() >= sizeof(g_temporary)) return Status(StatusCode::kInvalidArgument, path + ": path too long");
-  std::memcpy(g_temporary, tmp.c_str(), tmp.size() + 1);
+Status AtomicFile::Open(const std::string& path) {
+  path_ = path;
+  tmp_ = path + ".partial-" + std::to_string(::getpid());
+  if (tmp_.size() >= sizeof(g_temporary)) return Status(StatusCode::kInvalidArgument, path + ": path too long");
+  std::memcpy(g_temporary, tmp_.c_str(), tmp_.size() + 1);
   g_active = true;
-  auto old_int = std::signal(SIGINT, RemoveTemporaryAndExit);
-  auto old_term = std::signal(SIGTERM, RemoveTemporaryAndExit);
-  auto restore = [&] {
-    g_active = false;
-    std::signal(SIGINT, old_int);
-    std::signal(SIGTERM, old_term);
-  };
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (fd < 0) {
-    restore();
+  old_int_ = std::signal(SIGINT, RemoveTemporaryAndExit);
+  old_term_ = std::signal(SIGTERM, RemoveTemporaryAndExit);
+  open_ = true;
+  out_.open(tmp_, std::ios::binary | std::ios::trunc);
+  if (!out_) {
+    Release();
     return Status(StatusCode::kIoError, path + ": cannot write (" + std::strerror(errno) + ")");
   }
-  size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) break;
-    done += size_t(n);
-  }
-  const bool ok = done == bytes.size() && ::fsync(fd) == 0;
-  const int saved = errno;
-  ::close(fd);
-  if (!ok || std::rename(tmp.c_str(), path.c_str()) != 0) {
-    ::unlink(tmp.c_str());
-    restore();
-    return Status(StatusCode::kIoError, path + ": cannot write (" + std::strerror(ok ? errno : saved) + "); nothing was written");
-  }
-  restore();
   return Status::Ok();
+}
+
+void AtomicFile::Release() {
+  if (!open_) return;
+  if (out_.is_open()) out_.close();
+  ::unlink(tmp_.c_str());
+  g_active = false;
+  std::signal(SIGINT, old_int_);
+  std::signal(SIGTERM, old_term_);
+  open_ = false;
+}
+
+AtomicFile::~AtomicFile() { Release(); }
+
+Status AtomicFile::Commit() {
+  if (!open_) return Status(StatusCode::kInvalidData, path_ + ": not open");
+  out_.flush();
+  const bool written = bool(out_);
+  out_.close();
+  bool ok = written && !out_.fail();
+  if (ok) {
+    const int fd = ::open(tmp_.c_str(), O_RDONLY);
+    ok = fd >= 0 && ::fsync(fd) == 0;
+    if (fd >= 0) ::close(fd);
+  }
+  if (!ok || std::rename(tmp_.c_str(), path_.c_str()) != 0) {
+    const std::string why = std::strerror(errno);
+    Release();
+    return Status(StatusCode::kIoError, path_ + ": cannot write (" + why + "); nothing was written");
+  }
+  g_active = false;
+  std::signal(SIGINT, old_int_);
+  std::signal(SIGTERM, old_term_);
+  open_ = false;
+  return Status::Ok();
+}
+
+Status WriteFileAtomically(const std::string& path, const std::vector<uint8_t>& bytes) {
+  AtomicFile f;
+  MESHWAVE_RETURN_IF_ERROR(f.Open(path));
+  f.stream().write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+  return f.Commit();
 }
 
 Status ParseFrameRange(const std::string& text, uint32_t* first, uint32_t* end) {

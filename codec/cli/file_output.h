@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -9,9 +10,28 @@
 
 namespace meshwave::cli {
 
-// Writes to a temporary file beside `path`, then renames it over `path`: a
-// failed, refused or interrupted write (SIGINT, SIGTERM) leaves nothing under
-// the output's name.
+// A file written under a temporary name beside `path` and renamed over `path`
+// by Commit(): a failed, refused or interrupted write (SIGINT, SIGTERM)
+// leaves nothing under the output's name. One at a time per process.
+class AtomicFile {
+ public:
+  AtomicFile() = default;
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+  ~AtomicFile();  // removes the temporary file unless committed
+  Status Open(const std::string& path);
+  std::ostream& stream() { return out_; }
+  Status Commit();
+
+ private:
+  std::string path_, tmp_;
+  std::ofstream out_;
+  bool open_ = false;
+  void (*old_int_)(int) = nullptr;
+  void (*old_term_)(int) = nullptr;
+  void Release();
+};
+
 Status WriteFileAtomically(const std::string& path, const std::vector<uint8_t>& bytes);
 
 // "A:B" (B excluded; "A:" means to the end, end = 0).

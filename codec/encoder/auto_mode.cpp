@@ -28,11 +28,11 @@ double SquaredError(const Animation& a, const Animation& b) {
 }  // namespace
 
 Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeAuto(FrameSource& input, const std::vector<double>& targets,
-                                                              std::vector<EncodeReport>* reports) const {
+                                                              std::vector<EncodeReport>* reports, std::ostream* sink) const {
   const auto start = std::chrono::steady_clock::now();
   if (!settings_.original_connectivity || settings_.max_error > 0 || settings_.mode == EncodeMode::kTemporal ||
       settings_.mode == EncodeMode::kVertexHierarchy)
-    return EncodeImpl(input, targets, reports);
+    return EncodeImpl(input, targets, reports, sink);
   const size_t frames = input.frame_count();
   const bool whole = frames <= kAutoTrialFrames && !settings_.segment_first && !settings_.segment_end;
   std::unique_ptr<FrameSource> trial = ExcerptSource(input, 0, std::min(frames, kAutoTrialFrames));
@@ -87,12 +87,18 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeAuto(FrameSource& input
     if (whole) {
       out.push_back((*c[pick].streams)[i]);
       r = c[pick].reports[i];
+      if (sink && targets.size() == 1) {
+        sink->write(reinterpret_cast<const char*>(out.back().data()), std::streamsize(out.back().size()));
+        if (!*sink) return Status(StatusCode::kIoError, "encode: could not write the stream");
+        out.back().clear();
+      }
     } else {
       EncoderSettings one = settings_;
       one.auto_mode = false;
       one.mode = modes[pick];
       std::vector<EncodeReport> full_reports;
-      Result<std::vector<std::vector<uint8_t>>> full = Encoder(one).EncodeImpl(input, {targets[i]}, &full_reports);
+      Result<std::vector<std::vector<uint8_t>>> full =
+          Encoder(one).EncodeImpl(input, {targets[i]}, &full_reports, targets.size() == 1 ? sink : nullptr);
       if (!full.ok()) return full.status();
       out.push_back(std::move(full->front()));
       r = full_reports.front();

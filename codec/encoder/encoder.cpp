@@ -40,7 +40,7 @@ double SecondsSince(std::chrono::steady_clock::time_point start) {
 }  // namespace
 
 Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(FrameSource& input, const std::vector<double>& targets,
-                                                              std::vector<EncodeReport>* reports) const {
+                                                              std::vector<EncodeReport>* reports, std::ostream* sink) const {
   const auto start = std::chrono::steady_clock::now();
   EncodeReport rep;
   std::vector<std::vector<uint8_t>> outs;
@@ -284,13 +284,15 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(FrameSource& input
   for (const GopCode& g : gops) rep.gops_coded_twice += g.has_bytes ? 0 : 1;
 
   // Writes the stream of a selection; GOPs without their bytes are coded again.
-  auto assemble = [&](const Selection& sel) -> Result<std::vector<uint8_t>> {
-    std::vector<std::vector<uint8_t>> chunks(gops.size());
+  auto gop_chunks = [&](const Selection& sel, size_t first, size_t count, bool release) -> Result<std::vector<std::vector<uint8_t>>> {
+    std::vector<std::vector<uint8_t>> chunks(count);
     std::atomic<bool> failed{false};
-    ParallelFor(gops.size(), int(plan.gops_in_flight), [&](size_t i) {
+    ParallelFor(count, int(plan.gops_in_flight), [&](size_t k) {
+      const size_t i = first + k;
       ByteWriter w;
       if (gops[i].has_bytes) {
         WriteChunk(kChunkGop, AssembleGop(gops[i], sel[i]), &w);
+        if (release) gops[i].DropBytes();
       } else {
         GopCode again;
         if (!code_gop(uint32_t(i), &again).ok()) {
@@ -299,10 +301,44 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(FrameSource& input
         }
         WriteChunk(kChunkGop, AssembleGop(again, sel[i]), &w);
       }
-      chunks[i] = std::move(w.bytes());
+      chunks[k] = std::move(w.bytes());
     });
     if (failed) return Status(StatusCode::kIoError, "encode: the input changed or could not be read again while writing");
-    return AssembleStream(prefix.bytes(), chunks);
+    return chunks;
+  };
+  auto assemble = [&](const Selection& sel) -> Result<std::vector<uint8_t>> {
+    Result<std::vector<std::vector<uint8_t>>> chunks = gop_chunks(sel, 0, gops.size(), false);
+    if (!chunks.ok()) return chunks.status();
+    return AssembleStream(prefix.bytes(), *chunks);
+  };
+  // Writes the stream to `sink` a few GOPs at a time (the TOC_ from the exact
+  // sizes), releasing each GOP's bytes once written.
+  auto stream_out = [&](const Selection& sel) -> Result<uint64_t> {
+    std::vector<uint64_t> sizes;
+    for (size_t i = 0; i < gops.size(); ++i) sizes.push_back(GopChunkBytes(gops[i], sel[i]));
+    ByteWriter head_bytes;
+    head_bytes.Bytes(prefix.bytes());
+    ByteWriter toc;
+    WriteToc(sizes, &toc);
+    WriteChunk(kChunkToc, toc.bytes(), &head_bytes);
+    uint64_t total = head_bytes.size();
+    sink->write(reinterpret_cast<const char*>(head_bytes.bytes().data()), std::streamsize(head_bytes.size()));
+    for (size_t first = 0; first < gops.size(); first += plan.gops_in_flight) {
+      const size_t count = std::min<size_t>(plan.gops_in_flight, gops.size() - first);
+      Result<std::vector<std::vector<uint8_t>>> chunks = gop_chunks(sel, first, count, true);
+      if (!chunks.ok()) return chunks.status();
+      for (size_t k = 0; k < count; ++k) {
+        if ((*chunks)[k].size() != sizes[first + k])
+          return Status(StatusCode::kInvalidData, "encode: GOP " + std::to_string(first + k) + " came out at another size than its TOC_ entry");
+        sink->write(reinterpret_cast<const char*>((*chunks)[k].data()), std::streamsize((*chunks)[k].size()));
+        total += (*chunks)[k].size();
+      }
+    }
+    ByteWriter end;
+    WriteChunk(kChunkEnd, {}, &end);
+    sink->write(reinterpret_cast<const char*>(end.bytes().data()), std::streamsize(end.size()));
+    if (!*sink) return Status(StatusCode::kIoError, "encode: could not write the stream");
+    return total + end.size();
   };
 
   RateAllocator allocator(gops, prefix.size());
@@ -330,7 +366,12 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(FrameSource& input
       }
     }
     std::vector<uint8_t> out;
-    if (s.max_error > 0) {
+    uint64_t size = 0;
+    if (sink && s.max_error <= 0 && targets.size() == 1) {
+      Result<uint64_t> written = stream_out(chosen);
+      if (!written.ok()) return written.status();
+      size = *written;
+    } else if (s.max_error > 0) {
       Result<std::vector<uint8_t>> best =
           FitMaxError(s, prepared, frames, [&](double lambda) { return allocator.SelectAt(lambda); }, assemble,
                       [&](const Selection& sel) { return coding_rms(allocator.Distortion(sel)); }, &chosen, &rep_t);
@@ -341,11 +382,18 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(FrameSource& input
       if (!bytes.ok()) return bytes.status();
       out = std::move(*bytes);
     }
+    if (!out.empty()) {
+      size = out.size();
+      if (sink) {
+        sink->write(reinterpret_cast<const char*>(out.data()), std::streamsize(out.size()));
+        if (!*sink) return Status(StatusCode::kIoError, "encode: could not write the stream");
+      }
+    }
     rep_t.seconds_allocation = SecondsSince(t0);
     rep_t.estimated_coding_rms = coding_rms(allocator.Distortion(chosen));
-    rep_t.bytes = out.size();
-    rep_t.bytes_gops = out.size() - prefix.size() - 12;
-    rep_t.bpvf = double(out.size()) * 8.0 / vertex_frames;
+    rep_t.bytes = size;
+    rep_t.bytes_gops = size - prefix.size() - 12;
+    rep_t.bpvf = double(size) * 8.0 / vertex_frames;
     rep_t.mode = int(s.mode);
     rep_t.input_vertices = input.shape().vertex_count;
     rep_t.frames = uint32_t(segment_end - s.segment_first);
@@ -366,6 +414,15 @@ Result<std::vector<uint8_t>> Encoder::Encode(FrameSource& input, EncodeReport* r
   if (!r.ok()) return r.status();
   if (report) *report = reports[0];
   return std::move(r->front());
+}
+
+Status Encoder::Encode(FrameSource& input, std::ostream& out, EncodeReport* report) const {
+  std::vector<EncodeReport> reports;
+  Result<std::vector<std::vector<uint8_t>>> r = settings_.auto_mode ? EncodeAuto(input, {settings_.rate_bpvf}, &reports, &out)
+                                                                     : EncodeImpl(input, {settings_.rate_bpvf}, &reports, &out);
+  if (!r.ok()) return r.status();
+  if (report) *report = reports[0];
+  return Status::Ok();
 }
 
 Result<std::vector<uint8_t>> Encoder::Encode(const Animation& input, EncodeReport* report) const {

@@ -121,9 +121,10 @@ MemoryPlan PlanMemory(const EncoderSettings& s, const Animation& shape, size_t f
   const uint64_t remesh = remeshed ? uint64_t(remesh_frames) * v_in * (12 + 96 + 12) + uint64_t(remesh_frames) * nv * 12 + v_in * 2048
                                    : 0;
   const uint64_t fixed = source_bytes + mesh + remesh;
-  // Per GOP in flight: the signal, the coder's work on it, and the pass bytes
-  // of every plane (measured on 100k vertices: about the signal's size).
-  const uint64_t per_gop = g * nv * 12 * 3;
+  // Per GOP in flight: the signal and the pass bytes of every plane before
+  // they are pruned (measured on 100k vertices at 128 frames: 21 bytes per
+  // vertex and frame in all).
+  const uint64_t per_gop = g * nv * 24;
   const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
   uint32_t want = uint32_t(s.threads > 0 ? unsigned(s.threads) : hw);
   want = uint32_t(std::min<uint64_t>(want, (frames + s.gop - 1) / s.gop));

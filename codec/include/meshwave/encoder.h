@@ -126,6 +126,9 @@ class Encoder {
   // Reads frames from `input` a GOP at a time: memory depends on the GOP size
   // and the mesh, not on the number of frames.
   Result<std::vector<uint8_t>> Encode(FrameSource& input, EncodeReport* report = nullptr) const;
+  // The same, written to `out` a few GOPs at a time (with --rate or --quality
+  // the stream is never whole in memory).
+  Status Encode(FrameSource& input, std::ostream& out, EncodeReport* report = nullptr) const;
   explicit Encoder(EncoderSettings settings = {}) : settings_(std::move(settings)) {}
   // `input`: any animation (it is validated and prepared: welded, repaired).
   Result<std::vector<uint8_t>> Encode(const Animation& input, EncodeReport* report = nullptr) const;
@@ -135,10 +138,11 @@ class Encoder {
                                                         std::vector<EncodeReport>* reports = nullptr) const;
 
  private:
+  // With a sink (one target), the stream goes there and the result holds an empty stream.
   Result<std::vector<std::vector<uint8_t>>> EncodeImpl(FrameSource& input, const std::vector<double>& targets,
-                                                       std::vector<EncodeReport>* reports) const;
+                                                       std::vector<EncodeReport>* reports, std::ostream* sink = nullptr) const;
   Result<std::vector<std::vector<uint8_t>>> EncodeAuto(FrameSource& input, const std::vector<double>& targets,
-                                                       std::vector<EncodeReport>* reports) const;
+                                                       std::vector<EncodeReport>* reports, std::ostream* sink = nullptr) const;
   EncoderSettings settings_;
 };
 
