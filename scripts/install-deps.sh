@@ -7,7 +7,7 @@ packages=(
   libeigen3-dev libtinygltf-dev libcli11-dev nlohmann-json3-dev
   libdraco-dev libopenmesh-dev libzstd-dev libmeshoptimizer-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  parallel
+  parallel slurm-wlm
 )
 missing=()
 for p in "${packages[@]}"; do

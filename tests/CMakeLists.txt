@@ -55,6 +55,9 @@ set_tests_properties(FuzzSmoke.decoder PROPERTIES TIMEOUT 600)
 # Segment-parallel encoding on GNU parallel (Debian's), joined by meshwave concat.
 add_test(NAME Segments.GnuParallel COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gnu_parallel_test.sh $<TARGET_FILE:meshwave>)
 set_tests_properties(Segments.GnuParallel PROPERTIES TIMEOUT 300)
+# The Slurm job-array script on a private single-node Slurm (Debian's slurm-wlm).
+add_test(NAME Segments.SlurmJobArray COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:meshwave>)
+set_tests_properties(Segments.SlurmJobArray PROPERTIES TIMEOUT 300)
 
 # Conformance vectors (format-spec/conformance): decoded hashes and must-fail errors.
 add_test(NAME Conformance.Vectors COMMAND bash ${PROJECT_SOURCE_DIR}/format-spec/conformance/check.sh $<TARGET_FILE:meshwave>)
