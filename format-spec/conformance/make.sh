@@ -130,4 +130,7 @@ with open(f"{here}/invalid.tsv", "w") as f:
         open(f"{here}/invalid/{name}.mwv", "wb").write(bytes(data))
         f.write(f"{name}\t{text}\n")
 PY
+# A segment of a segment-parallel encode (SEGM, 4.6): not a stream.
+"$mw" encode "$work/torus.pc2" -o "$here/invalid/segment.mwv" --mode iv --quality 70 --gop 4 --frames 4:8 > /dev/null
+echo -e "segment\tjoin the segments with meshwave concat" >> "$here/invalid.tsv"
 echo "vectors written to $here"
