@@ -179,9 +179,10 @@ void RegisterCodec(CLI::App& app, int* exit_code) {
   enc->add_option("--mode", ea->mode,
                   "i: temporal wavelet, ii: temporal after remeshing, iii: spatio-temporal after remeshing, "
                   "iv: spatio-temporal over a vertex hierarchy of the input mesh, "
-                  "auto: iii and i, keeping the lower KG error")
+                  "auto: iv and i (and iii with --auto-remesh), keeping the lower KG error")
       ->check(CLI::IsMember({"i", "ii", "iii", "iv", "auto"}))
       ->capture_default_str();
+  enc->add_flag("--auto-remesh", ea->settings.auto_remeshed_mode, "--mode auto also tries mode iii");
   enc->add_option("--gop", ea->settings.gop, "Frames per independently decodable group")->check(CLI::Range(1u, 1024u))->capture_default_str();
   enc->add_option("--temporal-levels", ea->settings.temporal_levels, "Temporal levels (0: log2 of the GOP)")->capture_default_str();
   enc->add_option("--levels", ea->settings.remesh.levels, "Subdivision levels")->check(CLI::Range(0u, 8u))->capture_default_str();

@@ -1,5 +1,5 @@
-// Auto mode: the paper's mode (iii), mode (i) and mode (iv) encoded at each
-// target, the stream with the lowest error on the input's connectivity kept.
+// Auto mode: mode (iv) and mode (i) (and a remeshing mode on request) encoded
+// at each target, the stream with the lowest error on the input's connectivity kept.
 // On long inputs the modes are tried on the first kAutoTrialFrames frames and
 // the whole input is then encoded once, in the mode that won.
 #include <chrono>
@@ -38,8 +38,10 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeAuto(FrameSource& input
   std::unique_ptr<FrameSource> trial = ExcerptSource(input, 0, std::min(frames, kAutoTrialFrames));
   Result<Animation> reference = ReadSourceFrames(*trial, 0, trial->frame_count());
   if (!reference.ok()) return reference.status();
-  std::vector<EncodeMode> modes = {settings_.mode, EncodeMode::kTemporal};
+  std::vector<EncodeMode> modes;
   if (settings_.auto_vertex_mode) modes.push_back(EncodeMode::kVertexHierarchy);
+  modes.push_back(EncodeMode::kTemporal);
+  if (settings_.auto_remeshed_mode || !settings_.auto_vertex_mode) modes.push_back(settings_.mode);
   struct Candidate {
     Result<std::vector<std::vector<uint8_t>>> streams = Status(StatusCode::kInvalidArgument, "not run");
     std::vector<EncodeReport> reports;

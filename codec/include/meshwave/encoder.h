@@ -18,12 +18,16 @@ namespace meshwave {
 
 struct EncoderSettings {
   EncodeMode mode = EncodeMode::kSpatioTemporal;
-  // Encode with `mode`, with mode (i) and with mode (iv), keep the stream with
-  // the lowest KG error on the input's connectivity at each target (needs original_connectivity).
-  // Measured: remeshing wins at low rates, mode (i) once the rate buys errors
-  // below the remeshing's own (bench/RESULTS.md).
+  // Encode with mode (iv) and mode (i) (and `mode` with auto_remeshed_mode),
+  // keep the stream with the lowest KG error on the input's connectivity at
+  // each target (needs original_connectivity; without it, `mode` alone).
   bool auto_mode = true;
-  bool auto_vertex_mode = true;  // auto mode also tries mode (iv)
+  bool auto_vertex_mode = true;  // auto mode tries mode (iv)
+  // Auto mode also tries `mode` (a remeshing mode). Off: in bench/RESULTS.md
+  // auto kept mode (iv) at every rate from 0.5 to 16 bpvf on the four shared
+  // sequences but one (mode i), never mode (iii), which costs most of the
+  // encode's time and memory (the remesh is about 8 times the input).
+  bool auto_remeshed_mode = false;
   // At most one target, or none (every plane down to the finest step is kept).
   double rate_bpvf = 0;  // bits per input vertex per frame, everything counted
   double max_error = 0;  // RMS surface distance to the input, % of frame 0's bounding-box diagonal
