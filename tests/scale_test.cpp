@@ -100,6 +100,29 @@ TEST(FrameSource, MeshSequencesAreCheckedFrameByFrame) {
   EXPECT_NE(bad.message().find("frame_2.obj (frame 2)"), std::string::npos) << bad.message();
 }
 
+TEST(FrameSource, GltfFramesBakedOnReadMatchTheWholeBake) {
+  MESHWAVE_REQUIRE_DATA();
+  for (const char* name : {"gltf/CesiumMan.gltf", "gltf/Fox.glb", "gltf/RobotExpressive.glb"}) {
+    SCOPED_TRACE(name);
+    ReadOptions o;
+    o.gltf_clip = "all";
+    Result<Animation> whole = ReadAnimation(test::DataPath(name), o);
+    ASSERT_TRUE(whole.ok()) << whole.status().ToString();
+    Result<std::unique_ptr<FrameSource>> src = OpenFrameSource(test::DataPath(name), o);
+    ASSERT_TRUE(src.ok()) << src.status().ToString();
+    EXPECT_EQ((*src)->resident_bytes(), 0u);
+    EXPECT_EQ((*src)->shape().parts.size(), whole->parts.size());
+    Result<Animation> all = ReadSourceFrames(**src, 0, (*src)->frame_count());
+    ASSERT_TRUE(all.ok());
+    EXPECT_TRUE(test::SameAnimation(*all, *whole));
+    // Out of order, one frame at a time.
+    const size_t last = (*src)->frame_count() - 1;
+    Result<Animation> one = ReadSourceFrames(**src, last, 1);
+    ASSERT_TRUE(one.ok());
+    EXPECT_TRUE(test::SameAnimation(*one, ExtractFrames(*whole, last, 1)));
+  }
+}
+
 TEST(PrepareSource, WeldsOnlyWhatCoincidesInEveryFrame) {
   // Vertex 4 duplicates vertex 0 in every frame; vertex 5 duplicates vertex 1
   // in frame 0 only (the second pass over the frames must keep it apart).

@@ -9,6 +9,8 @@
 
 #include "meshwave/animation.h"
 #include "meshwave/io.h"
+#include "meshwave/frame_source.h"
+#include <memory>
 #include "meshwave/status.h"
 
 namespace meshwave::io {
@@ -46,6 +48,8 @@ Status CheckSequenceFrame(const std::vector<std::string>& files, size_t f, const
 Result<std::vector<std::string>> ListSequence(const std::string& path);
 Result<Animation> ReadMeshSequence(const std::vector<std::string>& files, const ReadOptions& options);
 Result<Animation> ReadGltf(const std::string& path, const ReadOptions& options);
+// glTF as a frame source: each frame is baked when it is read.
+Result<std::unique_ptr<FrameSource>> OpenGltf(const std::string& path, const ReadOptions& options);
 
 // Lower-case extension with the dot (".obj"), empty if none.
 std::string Extension(const std::string& path);

@@ -156,6 +156,7 @@ Result<std::unique_ptr<FrameSource>> OpenFrameSource(const std::string& path, co
                                                     std::to_string(shape.vertex_count) + " vertices exceed the limit");
     return std::unique_ptr<FrameSource>(std::make_unique<SequenceSource>(std::move(*files), std::move(shape), options.limits));
   }
+  if ((ext == ".gltf" || ext == ".glb") && !pattern && std::filesystem::is_regular_file(path, ec)) return io::OpenGltf(path, options);
   Result<Animation> whole = ReadAnimation(path, options);
   if (!whole.ok()) return whole.status();
   return OwnedAnimationSource(std::move(*whole));

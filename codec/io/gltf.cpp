@@ -19,6 +19,7 @@
 #include <map>
 
 #include "file_bytes.h"
+#include "meshwave/frame_source.h"
 
 namespace meshwave::io {
 namespace {
@@ -38,6 +39,10 @@ class GltfBaker {
       : model_(model), name_(name), options_(options) {}
 
   Result<Animation> Bake();
+  // Everything but the positions: the mesh, timing, parts; the frame count.
+  Status Setup(Animation* shape, size_t* frames);
+  void BakeFrame(double t, float* out) const;
+  double start_time() const { return t_begin_; }
 
  private:
   struct Sampler {
@@ -76,7 +81,6 @@ class GltfBaker {
   void SampleAt(const Sampler& s, double t, bool rotation, double* out) const;
   void PoseAt(double t, std::vector<NodePose>* poses) const;
   void WorldMatrices(const std::vector<NodePose>& poses, std::vector<Matrix4d>* world) const;
-  void BakeFrame(double t, float* out) const;
 
   const tinygltf::Model& model_;
   const std::string& name_;
@@ -530,10 +534,11 @@ void GltfBaker::BakeFrame(double t, float* out) const {
   }
 }
 
-Result<Animation> GltfBaker::Bake() {
+Status GltfBaker::Setup(Animation* shape, size_t* frame_count) {
   MESHWAVE_RETURN_IF_ERROR(LoadChannels());
   MESHWAVE_RETURN_IF_ERROR(LoadPrimitives());
-  Animation anim;
+  Animation& anim = *shape;
+  anim = Animation();
   for (const Primitive& p : prims_) {
     InputPart part;
     part.name = "node " + std::to_string(p.node) + " '" + model_.nodes[size_t(p.node)].name + "' mesh " +
@@ -559,16 +564,67 @@ Result<Animation> GltfBaker::Bake() {
   anim.frame_rate = fps;
   anim.frame_rate_known = true;
   anim.start_time = t_begin_;
+  *frame_count = frames;
+  return Status::Ok();
+}
+
+Result<Animation> GltfBaker::Bake() {
+  Animation anim;
+  size_t frames = 0;
+  MESHWAVE_RETURN_IF_ERROR(Setup(&anim, &frames));
   anim.positions.resize(frames * anim.vertex_count * 3);
   for (size_t f = 0; f < frames; ++f) {
-    BakeFrame(t_begin_ + double(f) / fps, anim.frame(f));
+    BakeFrame(t_begin_ + double(f) / options_.gltf_fps, anim.frame(f));
     if (options_.progress && !options_.progress(double(f + 1) / double(frames)))
       return Status(StatusCode::kCancelled, "baking cancelled");
   }
   return anim;
 }
 
+// Frames baked when they are read: the model, the skins and the morph targets
+// stay in memory, the positions of one range at a time.
+class GltfSource : public FrameSource {
+ public:
+  GltfSource(std::unique_ptr<tinygltf::Model> model, std::string name, ReadOptions options)
+      : model_(std::move(model)), name_(std::move(name)), options_(std::move(options)), baker_(*model_, name_, options_) {}
+  Status Setup() { return baker_.Setup(&shape_, &frames_); }
+  const Animation& shape() const override { return shape_; }
+  size_t frame_count() const override { return frames_; }
+  Status Read(size_t first, size_t count, float* out) override {
+    if (first > frames_ || count > frames_ - first)
+      return Status(StatusCode::kInvalidArgument, name_ + ": frames " + std::to_string(first) + ".." +
+                                                      std::to_string(first + count) + " past the animation's " + std::to_string(frames_));
+    for (size_t f = 0; f < count; ++f)
+      baker_.BakeFrame(baker_.start_time() + double(first + f) / options_.gltf_fps, out + f * size_t(shape_.vertex_count) * 3);
+    return Status::Ok();
+  }
+
+ private:
+  std::unique_ptr<tinygltf::Model> model_;
+  std::string name_;
+  ReadOptions options_;
+  GltfBaker baker_;
+  Animation shape_;
+  size_t frames_ = 0;
+};
+
 }  // namespace
+
+Result<std::unique_ptr<FrameSource>> OpenGltf(const std::string& path, const ReadOptions& options) {
+  tinygltf::TinyGLTF loader;
+  loader.SetImageLoader(SkipImage, nullptr);
+  auto model = std::make_unique<tinygltf::Model>();
+  std::string err, warn;
+  const bool binary = Extension(path) == ".glb";
+  bool ok = binary ? loader.LoadBinaryFromFile(model.get(), &err, &warn, path)
+                   : loader.LoadASCIIFromFile(model.get(), &err, &warn, path);
+  if (!ok) return Status(StatusCode::kParseError, path + ": " + (err.empty() ? "cannot parse glTF" : err));
+  ReadOptions lazy = options;
+  lazy.progress = nullptr;
+  auto source = std::make_unique<GltfSource>(std::move(model), path, lazy);
+  MESHWAVE_RETURN_IF_ERROR(source->Setup());
+  return std::unique_ptr<FrameSource>(std::move(source));
+}
 
 Result<Animation> ReadGltf(const std::string& path, const ReadOptions& options) {
   tinygltf::TinyGLTF loader;

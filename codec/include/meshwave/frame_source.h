@@ -3,8 +3,8 @@
 //
 // A FrameSource knows the animation's shape (vertex count, triangles, timing,
 // provenance) up front and hands out frames in ranges. OpenFrameSource reads
-// point caches (PC2, MDD) by seeking and OBJ/PLY/OFF sequences file by file;
-// glTF is baked whole (its skinning needs the node tree) and served from memory.
+// point caches (PC2, MDD) by seeking, OBJ/PLY/OFF sequences file by file and
+// glTF frame by frame (the model stays in memory, each frame is baked when read).
 #pragma once
 
 #include <cstddef>
