@@ -57,6 +57,7 @@ for f in "$data"/gltf/*.gl*; do
   if ! measure "$mw" encode "$f" --clip all -o "$work/g.mwv" --rate 2 --json; then
     echo "| $name | - | refused: $(tail -n 1 "$work/stderr.txt") | | | | |"; continue
   fi
+  es=$S ep=$P
   mode=$(json mode_used) frames=$(json frames) verts=$(json input_vertices)
   measure "$mw" decode "$work/g.mwv" --original-connectivity --threads 1; ds=$S dp=$P
   echo "| $name | $frames x $verts | $es | $ep | $ds | $dp | $mode |"
@@ -76,6 +77,7 @@ for settings in "--mode iv --rate 2" "--mode iv --quality 80" "--rate 2"; do
     if ! measure "$mw" encode "$work/g$n.pc2" -o "$work/g.mwv" $settings --json; then
       echo "| $n | \`$settings\` | failed: $(tail -n 1 "$work/stderr.txt") | | | | | | |"; continue
     fi
+    es=$S ep=$P
     twice=$(json gops_coded_twice)
     [ -z "$base" ] && base="$ep"
     if [ "$n" -le 1000 ]; then

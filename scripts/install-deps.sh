@@ -8,6 +8,7 @@ packages=(
   libdraco-dev libopenmesh-dev libzstd-dev libmeshoptimizer-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   parallel slurm-wlm
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-venv python3-pip python3-setuptools python3-wheel
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -1,10 +1,16 @@
 #!/usr/bin/env bash
-# The whole test suite: installs the dependencies, builds, runs every test.
+# The whole test suite: installs the dependencies, builds, runs every test,
+# then installs the Python module into a venv (offline) and runs its tests.
 # The shared animations are read from ../shared/data (override: MESHWAVE_DATA_DIR).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 data="${MESHWAVE_DATA_DIR:-$(pwd)/../shared/data}"
 bash scripts/build.sh build-test -DMESHWAVE_BUILD_TESTS=ON -DMESHWAVE_BUILD_BENCH=ON -DMESHWAVE_DATA_DIR="$data"
-cd build-test
-ctest --output-on-failure -j"$(nproc)"
+(cd build-test && ctest --output-on-failure -j"$(nproc)")
+# Debian's Python (not whatever python3 comes first on PATH), with Debian's numpy and pytest.
+venv="$(pwd)/build-test/python-venv"
+rm -rf "$venv"
+/usr/bin/python3 -m venv --system-site-packages "$venv"
+"$venv/bin/pip" install --no-build-isolation --no-index -q ./bindings/python
+MESHWAVE_DATA_DIR="$data" MESHWAVE_CLI="$(pwd)/build-test/codec/meshwave" "$venv/bin/python" -m pytest -q bindings/python/tests

@@ -234,6 +234,33 @@ TEST_F(ScaleEncode, QualityIsOneSlopeInEveryGop) {
   EXPECT_EQ(Encoder(both).Encode(a).status().code(), StatusCode::kInvalidArgument);
 }
 
+TEST_F(ScaleEncode, MaxErrorIsMetOnTheDecodedStream) {
+  const Animation a = Torus();
+  EncoderSettings s;  // defaults: auto mode
+  s.gop = 8;
+  s.max_error = 0.05;
+  EncodeReport rep;
+  Result<std::vector<uint8_t>> bytes = Encoder(s).Encode(a, &rep);
+  ASSERT_TRUE(bytes.ok()) << bytes.status().ToString();
+  EXPECT_EQ(rep.mode, int(EncodeMode::kVertexHierarchy));
+  EXPECT_GT(rep.measured_rms, 0.0);
+  EXPECT_LE(rep.measured_rms, 0.05);
+  Result<Animation> dec = Decoder().Decode(*bytes);
+  ASSERT_TRUE(dec.ok());
+  Result<Animation> prepared = PrepareAnimation(a);
+  ASSERT_TRUE(prepared.ok());
+  AnimationErrorOptions eo;
+  eo.frame_step = std::max<size_t>(1, a.frame_count() / 24);
+  Result<AnimationError> err = CompareAnimations(*prepared, *dec, eo);
+  ASSERT_TRUE(err.ok());
+  EXPECT_LE(*err->rms_percent_diag, 0.05);
+  // A looser target gives a smaller stream.
+  s.max_error = 0.2;
+  Result<std::vector<uint8_t>> loose = Encoder(s).Encode(a);
+  ASSERT_TRUE(loose.ok());
+  EXPECT_LT(loose->size(), bytes->size());
+}
+
 class Segments : public ::testing::Test {
  protected:
   void SetUp() override {

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "meshwave/frame_source.h"
 #include "meshwave/prepare.h"
 #include "meshwave/topology.h"
 #include "progress_bar.h"
@@ -84,6 +85,24 @@ void PrintText(const ordered_json& j) {
   for (const auto& e : j["errors"]) std::printf("error        %s\n", e.get<std::string>().c_str());
 }
 
+// --counts: what the file's header says, no frame read (for scripts that split work).
+int RunCounts(const std::string& path, const ReadOptions& read, bool json) {
+  Result<std::unique_ptr<FrameSource>> src = OpenFrameSource(path, read);
+  if (!src.ok()) return ReportError(src.status());
+  const Animation& shape = (*src)->shape();
+  if (json) {
+    ordered_json j;
+    j["input"] = path;
+    j["frames"] = (*src)->frame_count();
+    j["vertices"] = shape.vertex_count;
+    j["triangles"] = shape.triangles.size();
+    std::printf("%s\n", j.dump(2).c_str());
+  } else {
+    std::printf("%zu %u %zu\n", (*src)->frame_count(), shape.vertex_count, shape.triangles.size());
+  }
+  return kExitOk;
+}
+
 int RunInfo(const std::string& path, ReadOptions read, bool json) {
   ProgressBar bar("reading");
   read.progress = bar.callback();
@@ -135,13 +154,17 @@ void RegisterInfo(CLI::App& app, int* exit_code) {
   struct Args {
     std::string input;
     ReadOptions read;
-    bool json = false;
+    bool json = false, counts = false;
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("input", args->input, "Animation: directory or glob of OBJ/PLY/OFF, .pc2/.mdd, .gltf/.glb")->required();
   AddReadOptions(cmd, &args->read);
   cmd->add_flag("--json", args->json, "Print one JSON object");
-  cmd->callback([args, exit_code]() { *exit_code = RunInfo(args->input, args->read, args->json); });
+  cmd->add_flag("--counts", args->counts,
+                "Only frames, vertices and triangles, from the file's header (point caches and sequences: no frame read)");
+  cmd->callback([args, exit_code]() {
+    *exit_code = args->counts ? RunCounts(args->input, args->read, args->json) : RunInfo(args->input, args->read, args->json);
+  });
 }
 
 }  // namespace meshwave::cli

@@ -27,8 +27,10 @@ namespace {
 Status ParseMap(ByteReader& r, uint32_t frames, uint32_t levels, uint32_t base_faces, uint64_t max_vertices, OrigData* o) {
   uint32_t tri_count, draco_size;
   if (!r.U32(&o->vertex_count) || !r.U32(&tri_count) || !r.U32(&draco_size)) return r.Error("ORIG", "truncated");
-  if (o->vertex_count == 0 || o->vertex_count > max_vertices)
-    return r.Error("ORIG.vertex_count", "0 or above the vertex limit");
+  if (o->vertex_count == 0) return r.Error("ORIG.vertex_count", "0");
+  if (o->vertex_count > max_vertices)
+    return Status(StatusCode::kLimitExceeded, "ORIG.vertex_count " + std::to_string(o->vertex_count) + " at byte " +
+                                                  std::to_string(r.offset()) + ": above the vertex limit " + std::to_string(max_vertices));
   if (tri_count == 0 || tri_count > 4 * uint64_t(o->vertex_count) + 16)
     return r.Error("ORIG.triangle_count", "implausible for the vertex count");
   if (draco_size > r.remaining()) return r.Error("ORIG.draco_size", "larger than the chunk");
@@ -118,7 +120,10 @@ Status ParseUnweld(ByteReader& r, uint32_t prepared_count, const std::vector<Tri
                    uint64_t max_vertices, OrigData* o) {
   uint32_t n, tris, size;
   if (!r.U32(&n) || !r.U32(&tris) || !r.U32(&size)) return r.Error("ORIG.unweld", "truncated");
-  if (n == 0 || n > max_vertices) return r.Error("ORIG.unweld.vertex_count", "0 or above the vertex limit");
+  if (n == 0) return r.Error("ORIG.unweld.vertex_count", "0");
+  if (n > max_vertices)
+    return Status(StatusCode::kLimitExceeded, "ORIG.unweld.vertex_count " + std::to_string(n) + " at byte " + std::to_string(r.offset()) +
+                                                  ": above the vertex limit " + std::to_string(max_vertices));
   if (tris > 4 * uint64_t(n) + 16) return r.Error("ORIG.unweld.triangle_count", "implausible for the vertex count");
   if (size != r.remaining()) return r.Error("ORIG.unweld.size", "does not match the chunk");
   RangeDecoder rc(r.cursor(), size);

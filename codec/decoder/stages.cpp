@@ -67,7 +67,10 @@ Status ParseBase(const ChunkRef& c, const uint8_t* data, const SequenceHeader& h
     uint8_t bflags;
     if (!br.U32(&vcount) || !br.U32(&tcount) || !br.U8(&bflags)) return br.Error("BASE", "truncated");
     if (bflags & ~1u) return br.Error("BASE.flags", "reserved bits set");
-    if (vcount == 0 || vcount > limits.max_vertices) return br.Error("BASE.vertex_count", "0 or above the vertex limit");
+    if (vcount == 0) return br.Error("BASE.vertex_count", "0");
+    if (vcount > limits.max_vertices)
+      return Status(StatusCode::kLimitExceeded, "BASE.vertex_count " + std::to_string(vcount) + " at byte " + std::to_string(br.offset()) +
+                                                    ": above the vertex limit " + std::to_string(limits.max_vertices));
     if (tcount == 0 || tcount > 4 * uint64_t(vcount) + 16) return br.Error("BASE.triangle_count", "implausible for the vertex count");
     if (bool(bflags & 1) != (head.mode == CodecMode::kTemporal ? bool(bflags & 1) : vertex_mode))
       return br.Error("BASE.flags", vertex_mode ? "mode 4 needs vertex indices" : "vertex indices only in modes 1 and 4");

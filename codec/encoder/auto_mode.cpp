@@ -30,6 +30,15 @@ double SquaredError(const Animation& a, const Animation& b) {
 Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeAuto(FrameSource& input, const std::vector<double>& targets,
                                                               std::vector<EncodeReport>* reports, std::ostream* sink) const {
   const auto start = std::chrono::steady_clock::now();
+  // --max-error searches on decoded streams of one mode: the one auto keeps
+  // (bench/RESULTS.md), without a remesh.
+  if (settings_.max_error > 0 && settings_.original_connectivity && settings_.auto_vertex_mode && !settings_.auto_remeshed_mode &&
+      settings_.mode != EncodeMode::kTemporal) {
+    EncoderSettings one = settings_;
+    one.auto_mode = false;
+    one.mode = EncodeMode::kVertexHierarchy;
+    return Encoder(one).EncodeImpl(input, targets, reports, sink);
+  }
   if (!settings_.original_connectivity || settings_.max_error > 0 || settings_.mode == EncodeMode::kTemporal ||
       settings_.mode == EncodeMode::kVertexHierarchy)
     return EncodeImpl(input, targets, reports, sink);

@@ -204,8 +204,13 @@ Result<std::vector<uint8_t>> FitMaxError(const EncoderSettings& s, FrameSource& 
   rep->measured_rms = *e0;
   if (*e0 > s.max_error)
     return Status(StatusCode::kInvalidArgument,
-                  "encode: --max-error " + std::to_string(s.max_error) + " is below what this remeshing reaches (" +
-                      std::to_string(*e0) + " % with every plane kept); try more levels or mode 1");
+                  "encode: --max-error " + std::to_string(s.max_error) + " is below what mode " +
+                      std::string(s.mode == EncodeMode::kTemporal ? "i" : s.mode == EncodeMode::kVertexHierarchy ? "iv"
+                                  : s.mode == EncodeMode::kRemeshedTemporal ? "ii" : "iii") +
+                      " reaches (" + std::to_string(*e0) + " % with every plane kept)" +
+                      (s.mode == EncodeMode::kTemporal || s.mode == EncodeMode::kVertexHierarchy
+                           ? "; raise --precision"
+                           : "; try more levels, or mode i or iv"));
   double lo = -40, hi = 40;
   // Bracket from the coefficient-domain estimate, then bisect on the measurement.
   for (int it = 0; it < 60; ++it) {

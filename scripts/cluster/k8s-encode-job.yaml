@@ -30,7 +30,7 @@ spec:
           args:
             - |
               set -euo pipefail
-              frames=$(meshwave info --json "$INPUT" | python3 -c 'import json,sys; print(json.load(sys.stdin)["frames"])')
+              frames=$(meshwave info --counts "$INPUT" | cut -d" " -f1)
               a=$((JOB_COMPLETION_INDEX * 128 * GOPS_PER_SEGMENT))
               b=$((a + 128 * GOPS_PER_SEGMENT < frames ? a + 128 * GOPS_PER_SEGMENT : frames))
               mkdir -p /data/parts

@@ -10,7 +10,7 @@ shift 5
 gop=128
 args=("$@")
 for ((i = 0; i < ${#args[@]}; ++i)); do [ "${args[i]}" = "--gop" ] && gop="${args[i + 1]}"; done
-frames=$("$mw" info --json "$in" | python3 -c 'import json,sys; print(json.load(sys.stdin)["frames"])')
+frames=$("$mw" info --counts "$in" | cut -d" " -f1)
 work="$(mktemp -d "$(dirname "$out")/.segments.XXXXXX")"
 trap 'rm -rf "$work"' EXIT
 ranges=$(bash "$(dirname "$0")/segment-ranges.sh" "$frames" "$gop" "$per")

@@ -2,7 +2,7 @@
 # Segment-parallel encode as a Slurm job array: task i encodes segment i
 # (GOPS_PER_SEGMENT GOPs), and a dependent job joins the segments.
 #
-#   frames=$(meshwave info --json walk.pc2 | jq .frames)
+#   frames=$(meshwave info --counts walk.pc2 | cut -d" " -f1)
 #   n=$(( (frames + 128 * 4 - 1) / (128 * 4) ))
 #   jid=$(sbatch --parsable --array=0-$((n - 1)) scripts/cluster/slurm-encode.sbatch walk.pc2 parts/ 4 --quality 70)
 #   sbatch --dependency=afterok:$jid --wrap "meshwave concat parts/part-*.mwv -o walk.mwv"
@@ -21,7 +21,7 @@ gop=128
 args=("$@")
 for ((i = 0; i < ${#args[@]}; ++i)); do [ "${args[i]}" = "--gop" ] && gop="${args[i + 1]}"; done
 i="${SLURM_ARRAY_TASK_ID:?run as a job array}"
-frames=$("$mw" info --json "$in" | python3 -c 'import json,sys; print(json.load(sys.stdin)["frames"])')
+frames=$("$mw" info --counts "$in" | cut -d" " -f1)
 a=$((i * gop * per))
 b=$((a + gop * per < frames ? a + gop * per : frames))
 mkdir -p "$parts"

@@ -1,0 +1,157 @@
+"""meshwave's Python module against the shared data and the meshwave tool."""
+import os
+import subprocess
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import meshwave
+
+DATA = os.environ.get("MESHWAVE_DATA_DIR", os.path.join(os.path.dirname(__file__), "../../../../shared/data"))
+CLI = os.environ.get("MESHWAVE_CLI")
+
+
+def data(name):
+    path = os.path.join(DATA, name)
+    if not os.path.exists(path):
+        pytest.fail(f"shared data missing: {path} (set MESHWAVE_DATA_DIR)")
+    return path
+
+
+@pytest.fixture(scope="module")
+def horse():
+    return meshwave.read_animation(data("horse-gallop.pc2"))
+
+
+def test_read_animation_gives_numpy_views(horse):
+    p = horse.positions
+    assert p.dtype == np.float32 and p.shape == (48, 8431, 3)
+    assert horse.triangles.dtype == np.int32 and horse.triangles.shape == (16843, 3)
+    assert not p.flags["OWNDATA"]  # a view into the animation, no copy
+    assert horse.positions.ctypes.data == p.ctypes.data
+    assert horse.fps == pytest.approx(30.0)
+
+
+def test_round_trip_through_write(tmp_path, horse):
+    out = str(tmp_path / "h.pc2")
+    meshwave.write_animation(out, horse)
+    back = meshwave.read_animation(out)
+    np.testing.assert_array_equal(back.positions, horse.positions)
+    np.testing.assert_array_equal(back.triangles, horse.triangles)
+
+
+def test_encode_decode_kg_and_report(horse):
+    report = {}
+    mwv = meshwave.encode(horse, rate=2, report=report)
+    assert isinstance(mwv, bytes)
+    assert report["bytes"] == len(mwv)
+    assert report["bpvf"] <= 2.0 and report["mode_used"] in ("i", "iv")
+    dec = meshwave.decode(mwv, original_connectivity=True)
+    assert dec.positions.shape == horse.positions.shape
+    e = meshwave.kg(horse, dec)
+    assert 0 < e < 1.0
+    d = meshwave.surface_distance(horse, dec, frame_step=8)
+    assert 0 < d["rms_percent_diag"] < d["hausdorff_percent_diag"]
+    assert d["kg_percent"] == pytest.approx(e)
+    i = meshwave.info(mwv)
+    assert i["frames"] == 48 and i["input_vertices"] == 8431 and i["mode"] == report["mode_used"]
+
+
+def test_same_bytes_as_the_cli(tmp_path, horse):
+    if not CLI:
+        pytest.fail("MESHWAVE_CLI is not set")
+    out = tmp_path / "h.mwv"
+    subprocess.run([CLI, "encode", data("horse-gallop.pc2"), "-o", str(out), "--rate", "2", "--mode", "iv"],
+                   check=True, capture_output=True)
+    assert meshwave.encode(horse, rate=2, mode="iv") == out.read_bytes()
+
+
+def test_positions_and_triangles_arrays(horse):
+    sub = horse.positions[:9].astype(np.float64)  # any float dtype, converted
+    mwv = meshwave.encode(sub, horse.triangles.astype(np.int64), quality=70, mode="iv", gop=8)
+    dec = meshwave.decode(mwv, original_connectivity=True, frames=(2, 5))
+    assert dec.frame_count == 3
+    ref = meshwave.Animation(sub[2:5], horse.triangles)
+    assert meshwave.kg(ref, dec) < 2.0
+
+
+def test_scalable_decode(horse):
+    mwv = meshwave.encode(horse, rate=3, mode="iv")
+    coarse = meshwave.decode(mwv, original_connectivity=True, lod=1)
+    assert 0 < coarse.vertex_count < horse.vertex_count
+    half = meshwave.decode(mwv, temporal_level=1)
+    assert half.frame_count == 24
+    prefix = meshwave.decode(mwv, max_bytes=len(mwv) // 2)
+    assert prefix.frame_count > 0
+
+
+def test_stream_decoder_frames_as_bytes_arrive(horse):
+    mwv = meshwave.encode(horse, rate=2, mode="iv", gop=16)
+    whole = meshwave.decode(mwv)
+    s = meshwave.StreamDecoder()
+    got = []
+    for i in range(0, len(mwv), 4096):
+        got += s.push(mwv[i:i + 4096])
+    s.finish()
+    assert s.ended and [f for f, _ in got] == list(range(48))
+    np.testing.assert_array_equal(np.stack([p for _, p in got]), whole.positions)
+    assert s.triangles.shape[1] == 3
+    cut = meshwave.StreamDecoder()
+    cut.push(mwv[: len(mwv) // 2])
+    with pytest.raises(meshwave.NeedsMoreDataError):
+        cut.finish()
+
+
+def test_errors_carry_the_decoders_message(tmp_path, horse):
+    mwv = bytearray(meshwave.encode(horse, rate=1, mode="iv"))
+    with pytest.raises(meshwave.BadInputError, match="bad magic"):
+        meshwave.decode(b"not a stream at all, not at all")
+    mwv[len(mwv) // 2] ^= 0xFF
+    with pytest.raises(meshwave.Error, match="CRC"):
+        meshwave.decode(bytes(mwv))
+    with pytest.raises(meshwave.LimitError):
+        meshwave.decode(meshwave.encode(horse, rate=1, mode="iv"), limits={"max_vertices": 100})
+    with pytest.raises(meshwave.BadInputError, match="no such file"):
+        meshwave.read_animation(str(tmp_path / "missing.pc2"))
+    with pytest.raises(ValueError):
+        meshwave.encode(horse, rate=2, quality=50)
+    with pytest.raises(TypeError, match="unknown setting"):
+        meshwave.encode(horse, rate=2, gopp=8)
+    assert issubclass(meshwave.NeedsMoreDataError, meshwave.Error)
+
+
+def test_gil_is_released_during_encode(horse):
+    # A Python thread keeps running while another thread encodes.
+    ticks = []
+    stop = threading.Event()
+
+    def tick():
+        while not stop.is_set():
+            ticks.append(time.perf_counter())
+            time.sleep(0.001)
+
+    t = threading.Thread(target=tick)
+    t.start()
+    start = time.perf_counter()
+    meshwave.encode(horse, rate=4, mode="iv", threads=1)
+    end = time.perf_counter()
+    stop.set()
+    t.join()
+    during = [x for x in ticks if start < x < end]
+    assert end - start > 0.05 and len(during) >= 5
+
+
+def test_gltf_source(tmp_path):
+    anim = meshwave.read_animation(data("gltf/CesiumMan.gltf"))
+    mwv = meshwave.encode(anim, rate=4, mode="iv")
+    dec = meshwave.decode(mwv, original_connectivity=True)
+    assert dec.vertex_count == anim.vertex_count
+    assert meshwave.kg(anim, dec) < 1.0
+
+
+def test_help_shows_the_api():
+    text = __import__("pydoc").render_doc(meshwave)
+    for name in ("read_animation", "encode", "decode", "StreamDecoder", "surface_distance"):
+        assert name in text
