@@ -89,6 +89,28 @@ for settings in "--mode iv --rate 2" "--mode iv --quality 80" "--rate 2"; do
   done
 done
 echo
+echo "With --rate the passes the allocation may still keep (about 1.5 times the output) stay in"
+echo "memory until the stream is written; --max-memory caps them (GOPs coded twice, same bytes):"
+echo
+echo "| frames | settings | encode s | encode peak MiB | GOPs coded twice | bytes identical to the uncapped encode |"
+echo "|---|---|---|---|---|---|"
+for n in 250 2000; do
+  "$mw" encode "$work/g$n.pc2" -o "$work/free.mwv" --mode iv --rate 2 > /dev/null
+  for cap in 400M 330M; do
+    measure "$mw" encode "$work/g$n.pc2" -o "$work/cap.mwv" --mode iv --rate 2 --max-memory "$cap" --json
+    echo "| $n | \`--mode iv --rate 2 --max-memory $cap\` | $S | $P | $(json gops_coded_twice) | $(cmp -s "$work/free.mwv" "$work/cap.mwv" && echo yes || echo NO) |"
+  done
+done
+echo
+echo "## --max-error on samba (default settings: mode iv)"
+echo
+echo "| --max-error | encode s | bpvf | measured RMS % diag |"
+echo "|---|---|---|---|"
+for e in 0.02 0.05 0.1; do
+  measure "$mw" encode "$data/samba.pc2" -o "$work/e.mwv" --max-error "$e" --json
+  echo "| $e | $S | $(py "print(f'{$(json bpvf):.3f}')") | $(py "print(f'{$(json measured_rms_percent_diag):.4f}')") |"
+done
+echo
 echo "## A 34,300-vertex animation of 1000 frames (--major 245 --minor 140), --rate 2, defaults"
 echo
 "$mw" generate --major 245 --minor 140 --frames 1000 "$work/c.pc2" > /dev/null

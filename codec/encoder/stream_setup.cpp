@@ -211,28 +211,46 @@ Result<std::vector<uint8_t>> FitMaxError(const EncoderSettings& s, FrameSource& 
                       (s.mode == EncodeMode::kTemporal || s.mode == EncodeMode::kVertexHierarchy
                            ? "; raise --precision"
                            : "; try more levels, or mode i or iv"));
-  double lo = -40, hi = 40;
-  // Bracket from the coefficient-domain estimate, then bisect on the measurement.
-  for (int it = 0; it < 60; ++it) {
-    const double mid = (lo + hi) / 2;
-    if (estimated_rms(select_at(std::exp2(mid))) > s.max_error) hi = mid; else lo = mid;
-  }
-  lo = std::max(-40.0, lo - 4);
-  hi = std::min(40.0, hi + 2);
-  for (int it = 0; it < 8; ++it) {
-    const double mid = (lo + hi) / 2;
+  // The measured error is close to a constant multiple of the coefficient-domain
+  // estimate: each step scales the estimate by the ratio measured at the last
+  // point and solves on it, keeping the smallest stream within the target.
+  // On samba at 0.02, 0.05 and 0.1 %: 19, 11.5 and 12.6 s in mode iv (a
+  // bisection of 9 decodes: 27 s and 0.726 bpvf at 0.05 %, against 0.740 here;
+  // in mode iii it took 105 s).
+  const double target = s.max_error;
+  auto solve = [&](double ratio, double lo, double hi) {  // largest log2 lambda with ratio * estimate <= target
+    for (int it = 0; it < 50; ++it) {
+      const double mid = (lo + hi) / 2;
+      if (ratio * estimated_rms(select_at(std::exp2(mid))) > target) hi = mid; else lo = mid;
+    }
+    return lo;
+  };
+  double feasible = -40, infeasible = 40, ratio = 1;
+  double l = solve(ratio, feasible, infeasible);
+  for (int it = 0; it < 6; ++it) {
     std::vector<uint8_t> bytes;
-    const Selection sel = select_at(std::exp2(mid));
+    const Selection sel = select_at(std::exp2(l));
     Result<double> e = measure(sel, &bytes);
     if (!e.ok()) return e.status();
-    if (*e <= s.max_error) {
-      lo = mid;
-      best = std::move(bytes);
-      rep->measured_rms = *e;
-      *chosen = sel;
+    if (*e <= target) {
+      if (l > feasible) {
+        feasible = l;
+        best = std::move(bytes);
+        rep->measured_rms = *e;
+        *chosen = sel;
+      }
+      // Within 3 % below the target: the measurement itself moves by about 5 %
+      // between neighbouring slopes (sampled surface distance).
+      if (*e >= 0.97 * target) break;
     } else {
-      hi = mid;
+      infeasible = std::min(infeasible, l);
     }
+    const double est = estimated_rms(sel);
+    if (est > 0 && *e > 0) ratio = *e / est;
+    double next = solve(ratio * 1.005, feasible, infeasible);
+    if (next <= feasible + 1e-3 || next >= infeasible - 1e-3) next = (feasible + infeasible) / 2;
+    if (std::fabs(next - l) < 1e-3 || infeasible - feasible < 1e-3) break;
+    l = next;
   }
   return best;
 }
