@@ -96,7 +96,7 @@ echo "| frames | settings | encode s | encode peak MiB | GOPs coded twice | byte
 echo "|---|---|---|---|---|---|"
 for n in 250 2000; do
   "$mw" encode "$work/g$n.pc2" -o "$work/free.mwv" --mode iv --rate 2 > /dev/null
-  for cap in 400M 330M; do
+  for cap in 400M 350M; do
     measure "$mw" encode "$work/g$n.pc2" -o "$work/cap.mwv" --mode iv --rate 2 --max-memory "$cap" --json
     echo "| $n | \`--mode iv --rate 2 --max-memory $cap\` | $S | $P | $(json gops_coded_twice) | $(cmp -s "$work/free.mwv" "$work/cap.mwv" && echo yes || echo NO) |"
   done
