@@ -67,7 +67,7 @@ echo "## Generated animations: 100,000 vertices (meshwave generate --major 500 -
 echo
 echo "Mode (iv), then the default (auto). Memory at 2000 frames against 250 is the target (within 15 %)."
 echo
-echo "| frames | settings | encode s | s per frame | encode peak MiB | vs 250 frames | GOPs coded twice | decode s (1 thread) | decode peak MiB |"
+echo "| frames | settings | encode s | s per frame | encode peak MiB | vs 250 frames | GOPs spilled | decode s (1 thread) | decode peak MiB |"
 echo "|---|---|---|---|---|---|---|---|---|"
 for settings in "--mode iv --rate 2" "--mode iv --quality 80" "--rate 2"; do
   base=""
@@ -78,7 +78,7 @@ for settings in "--mode iv --rate 2" "--mode iv --quality 80" "--rate 2"; do
       echo "| $n | \`$settings\` | failed: $(tail -n 1 "$work/stderr.txt") | | | | | | |"; continue
     fi
     es=$S ep=$P
-    twice=$(json gops_coded_twice)
+    twice=$(json gops_spilled)
     [ -z "$base" ] && base="$ep"
     if [ "$n" -le 1000 ]; then
       measure "$mw" decode "$work/g.mwv" --original-connectivity --threads 1; ds=$S dp=$P
@@ -89,16 +89,18 @@ for settings in "--mode iv --rate 2" "--mode iv --quality 80" "--rate 2"; do
   done
 done
 echo
-echo "With --rate the passes the allocation may still keep (about 1.5 times the output) stay in"
-echo "memory until the stream is written; --max-memory caps them (GOPs coded twice, same bytes):"
+echo "With --rate the passes the allocation may still keep (about 1.5 times the output) wait in a"
+echo "temporary file beyond 1/32 of a GOP's working set; --no-spill codes those GOPs again instead,"
+echo "and --max-memory lowers the GOPs in flight:"
 echo
-echo "| frames | settings | encode s | encode peak MiB | GOPs coded twice | bytes identical to the uncapped encode |"
-echo "|---|---|---|---|---|---|"
+echo "| frames | settings | encode s | encode peak MiB | GOPs spilled (MiB) | GOPs coded twice | bytes identical to the default |"
+echo "|---|---|---|---|---|---|---|"
 for n in 250 2000; do
   "$mw" encode "$work/g$n.pc2" -o "$work/free.mwv" --mode iv --rate 2 > /dev/null
-  for cap in 400M 350M; do
-    measure "$mw" encode "$work/g$n.pc2" -o "$work/cap.mwv" --mode iv --rate 2 --max-memory "$cap" --json
-    echo "| $n | \`--mode iv --rate 2 --max-memory $cap\` | $S | $P | $(json gops_coded_twice) | $(cmp -s "$work/free.mwv" "$work/cap.mwv" && echo yes || echo NO) |"
+  for extra in "--no-spill" "--max-memory 400M" "--max-memory 400M --no-spill"; do
+    # shellcheck disable=SC2086
+    measure "$mw" encode "$work/g$n.pc2" -o "$work/cap.mwv" --mode iv --rate 2 $extra --json
+    echo "| $n | \`--mode iv --rate 2 $extra\` | $S | $P | $(json gops_spilled) ($(( $(json bytes_spilled) / 1048576 ))) | $(json gops_coded_twice) | $(cmp -s "$work/free.mwv" "$work/cap.mwv" && echo yes || echo NO) |"
   done
 done
 echo

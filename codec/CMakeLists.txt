@@ -27,6 +27,7 @@ add_library(meshwave_io STATIC
   io/read_animation.cpp
   io/write_animation.cpp
   io/gltf.cpp
+  io/gltf_write.cpp
   io/prepare.cpp
   io/frame_source.cpp
   io/procedural.cpp)
@@ -111,6 +112,7 @@ add_library(meshwave_encoder STATIC
   encoder/gop_signal.cpp
   encoder/allocation.cpp
   encoder/memory_budget.cpp
+  encoder/spill_file.cpp
   encoder/stream_setup.cpp
   encoder/encoder.cpp)
 add_library(meshwave::encoder ALIAS meshwave_encoder)

@@ -123,6 +123,42 @@ TEST(FrameSource, GltfFramesBakedOnReadMatchTheWholeBake) {
   }
 }
 
+TEST(GltfOutput, ReadsBackAsTheSameAnimation) {
+  // Decoded frames written as glTF morph targets read back (meshwave's own
+  // glTF baker, tinygltf) as the same frames and triangles.
+  test::TempDir dir;
+  const Animation a = MakeWavingTorus(16, 8, 12);
+  EncoderSettings s;
+  s.mode = EncodeMode::kVertexHierarchy;
+  s.auto_mode = false;
+  s.rate_bpvf = 6;
+  s.gop = 4;
+  Result<std::vector<uint8_t>> bytes = Encoder(s).Encode(a);
+  ASSERT_TRUE(bytes.ok());
+  DecodeOptions o;
+  o.original_connectivity = true;
+  Result<Animation> dec = Decoder(o).Decode(*bytes);
+  ASSERT_TRUE(dec.ok());
+  for (const char* name : {"t.glb", "t.gltf"}) {
+    SCOPED_TRACE(name);
+    ASSERT_TRUE(WriteAnimation(*dec, dir.path(name)).ok());
+    ReadOptions ro;
+    ro.gltf_fps = dec->frame_rate;
+    Result<Animation> back = ReadAnimation(dir.path(name), ro);
+    ASSERT_TRUE(back.ok()) << back.status().ToString();
+    EXPECT_EQ(back->triangles, dec->triangles);
+    ASSERT_EQ(back->frame_count(), dec->frame_count());
+    ASSERT_EQ(back->vertex_count, dec->vertex_count);
+    double worst = 0;
+    for (size_t i = 0; i < dec->positions.size(); ++i) worst = std::max(worst, double(std::fabs(back->positions[i] - dec->positions[i])));
+    EXPECT_LT(worst, 1e-5);
+  }
+  Animation many = MakeWavingTorus(4, 3, 3000);
+  Status refused = WriteAnimation(many, dir.path("long.glb"));
+  EXPECT_EQ(refused.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(refused.message().find("--frames"), std::string::npos) << refused.message();
+}
+
 TEST(PrepareSource, WeldsOnlyWhatCoincidesInEveryFrame) {
   // Vertex 4 duplicates vertex 0 in every frame; vertex 5 duplicates vertex 1
   // in frame 0 only (the second pass over the frames must keep it apart).
@@ -183,30 +219,54 @@ TEST_F(ScaleEncode, AFileSourceGivesTheBytesOfTheAnimationInMemory) {
   }
 }
 
-TEST_F(ScaleEncode, ATightBudgetCodesGopsAgainWithTheSameBytes) {
+TEST_F(ScaleEncode, ATightBudgetSpillsOrCodesGopsAgainWithTheSameBytes) {
   const Animation a = Torus();
   // No target: every plane is kept, so no slope floor prunes the pass bytes.
   EncoderSettings s = Settings(EncodeMode::kVertexHierarchy);
   EncodeReport free_rep;
   Result<std::vector<uint8_t>> free_bytes = Encoder(s).Encode(a, &free_rep);
   ASSERT_TRUE(free_bytes.ok());
-  EXPECT_EQ(free_rep.gops_coded_twice, 0u);
+  EXPECT_EQ(free_rep.gops_coded_twice + free_rep.gops_spilled, 0u);
   // The smallest budget (in 5 % steps) that the encoder accepts leaves no room
-  // for the pass bytes: the GOPs are coded again when written.
-  bool recoded = false;
-  for (double budget = 16 << 10; budget < 512.0 * (1 << 20) && !recoded; budget *= 1.05) {
-    s.max_memory = uint64_t(budget);
-    EncodeReport rep;
-    Result<std::vector<uint8_t>> bytes = Encoder(s).Encode(a, &rep);
-    if (!bytes.ok()) {
-      EXPECT_EQ(bytes.status().code(), StatusCode::kLimitExceeded) << bytes.status().ToString();
-      EXPECT_NE(bytes.status().message().find("--max-memory"), std::string::npos);
-      continue;
+  // for the pass bytes: they go to the spill file, or without one the GOPs are
+  // coded again when written.
+  for (bool spill : {true, false}) {
+    SCOPED_TRACE(spill ? "spill" : "code again");
+    s.spill = spill;
+    bool moved = false;
+    for (double budget = 16 << 10; budget < 512.0 * (1 << 20) && !moved; budget *= 1.05) {
+      s.max_memory = uint64_t(budget);
+      EncodeReport rep;
+      Result<std::vector<uint8_t>> bytes = Encoder(s).Encode(a, &rep);
+      if (!bytes.ok()) {
+        EXPECT_EQ(bytes.status().code(), StatusCode::kLimitExceeded) << bytes.status().ToString();
+        EXPECT_NE(bytes.status().message().find("--max-memory"), std::string::npos);
+        continue;
+      }
+      EXPECT_EQ(*bytes, *free_bytes) << "budget " << budget;
+      moved = (spill ? rep.gops_spilled : rep.gops_coded_twice) > 0;
+      EXPECT_EQ(spill ? rep.gops_coded_twice : rep.gops_spilled, 0u);
+      if (spill && moved) EXPECT_GT(rep.bytes_spilled, 0u);
     }
-    EXPECT_EQ(*bytes, *free_bytes) << "budget " << budget;
-    recoded = rep.gops_coded_twice > 0;
+    EXPECT_TRUE(moved);
   }
-  EXPECT_TRUE(recoded);
+}
+
+TEST_F(ScaleEncode, ThreadCountDoesNotChangeTheBytes) {
+  const Animation a = Torus();
+  for (double rate : {0.0, 3.0}) {
+    EncoderSettings s = Settings(EncodeMode::kVertexHierarchy);
+    s.rate_bpvf = rate;
+    s.threads = 1;
+    Result<std::vector<uint8_t>> one = Encoder(s).Encode(a);
+    s.threads = 2;
+    Result<std::vector<uint8_t>> two = Encoder(s).Encode(a);
+    s.threads = 5;
+    Result<std::vector<uint8_t>> five = Encoder(s).Encode(a);
+    ASSERT_TRUE(one.ok() && two.ok() && five.ok());
+    EXPECT_EQ(*one, *two);
+    EXPECT_EQ(*one, *five);
+  }
 }
 
 TEST_F(ScaleEncode, QualityIsOneSlopeInEveryGop) {

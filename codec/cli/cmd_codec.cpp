@@ -84,6 +84,8 @@ int RunEncode(EncodeArgs& a) {
   j["memory_budget_bytes"] = rep.memory_budget_bytes;
   j["gops_in_flight"] = rep.gops_in_flight;
   j["gops_coded_twice"] = rep.gops_coded_twice;
+  j["gops_spilled"] = rep.gops_spilled;
+  j["bytes_spilled"] = rep.bytes_spilled;
   if (rep.remesh_sample_frames) j["remesh_sample_frames"] = rep.remesh_sample_frames;
   if (s.segment_first || s.segment_end) j["segment"] = {s.segment_first, s.segment_first + rep.frames};
   if (a.json) {
@@ -174,6 +176,8 @@ void RegisterCodec(CLI::App& app, int* exit_code) {
       ->check(CLI::Range(0.0, 100.0));
   enc->add_option("--frames", ea->frames,
                   "Encode only the GOPs of frames A:B (GOP boundaries) as a segment; join segments with meshwave concat");
+  enc->add_flag("!--no-spill", ea->settings.spill,
+                "Code GOPs a second time rather than keep pass bytes that do not fit in memory in a temporary file");
   enc->add_option("--max-memory", ea->max_memory,
                   "Memory the encode may use (e.g. 2G, 500M); default: three quarters of the machine's");
   enc->add_option("--mode", ea->mode,
@@ -217,7 +221,7 @@ void RegisterCodec(CLI::App& app, int* exit_code) {
   auto* dec = app.add_subcommand("decode", "Decode a .mwv stream");
   auto da = std::make_shared<DecodeArgs>();
   dec->add_option("input", da->input, "Input .mwv file")->required();
-  dec->add_option("-o,--output", da->output, "Animation to write (.pc2/.mdd or a directory of .obj/.ply/.off); optional");
+  dec->add_option("-o,--output", da->output, "Animation to write (.pc2/.mdd, .glb/.gltf, or a directory of .obj/.ply/.off); optional");
   dec->add_flag("--original-connectivity", da->options.original_connectivity, "Output on the input's connectivity");
   dec->add_option("--frames", da->frames, "Frame range A:B (B excluded)");
   dec->add_option("--temporal-level", da->options.temporal_level, "Every 2^k-th frame")->capture_default_str();

@@ -25,6 +25,7 @@
 #include "gop_signal.h"
 #include "memory_budget.h"
 #include "orig_chunk.h"
+#include "spill_file.h"
 #include "stream_setup.h"
 #include "vertex_mode.h"
 #include "meshwave/frame_source.h"
@@ -224,7 +225,8 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(FrameSource& input
                                                : -1;
   const uint32_t local_gops = end_gop - first_gop;
   std::vector<GopCode> gops(local_gops);
-  uint64_t held = 0;  // pass bytes kept by finished GOPs
+  uint64_t held = 0;  // pass bytes kept in memory by finished GOPs
+  SpillFile spill(s.spill);
   std::vector<uint8_t> finished(local_gops, 0);
   std::mutex held_lock;
   // --rate: one floor for the largest target (EncodeRates gives several).
@@ -271,7 +273,8 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(FrameSource& input
             held += gops[k].byte_count();
           }
       }
-      if (held + g.byte_count() > plan.pass_byte_allowance) g.DropBytes();
+      // Past the allowance: to the spill file, or (if it cannot be written) dropped and coded again.
+      if (held + g.byte_count() > plan.pass_byte_allowance && !spill.Spill(&g)) g.DropBytes();
       held += g.byte_count();
       finished[gi] = 1;
     }
@@ -281,7 +284,9 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(FrameSource& input
   if (!error.ok()) return error;
   if (cancelled) return Status(StatusCode::kCancelled, "encode: cancelled");
   rep.seconds_transform_coding = SecondsSince(t0);
-  for (const GopCode& g : gops) rep.gops_coded_twice += g.has_bytes ? 0 : 1;
+  for (const GopCode& g : gops) rep.gops_coded_twice += g.has_bytes || g.spilled ? 0 : 1;
+  for (const GopCode& g : gops) rep.gops_spilled += g.spilled ? 1 : 0;
+  rep.bytes_spilled = spill.bytes_written();
 
   // Writes the stream of a selection; GOPs without their bytes are coded again.
   auto gop_chunks = [&](const Selection& sel, size_t first, size_t count, bool release) -> Result<std::vector<std::vector<uint8_t>>> {
@@ -293,6 +298,13 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(FrameSource& input
       if (gops[i].has_bytes) {
         WriteChunk(kChunkGop, AssembleGop(gops[i], sel[i]), &w);
         if (release) gops[i].DropBytes();
+      } else if (gops[i].spilled) {
+        GopCode loaded;
+        if (!spill.Load(gops[i], &loaded)) {
+          failed = true;
+          return;
+        }
+        WriteChunk(kChunkGop, AssembleGop(loaded, sel[i]), &w);
       } else {
         GopCode again;
         if (!code_gop(uint32_t(i), &again).ok()) {
@@ -303,7 +315,7 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(FrameSource& input
       }
       chunks[k] = std::move(w.bytes());
     });
-    if (failed) return Status(StatusCode::kIoError, "encode: the input changed or could not be read again while writing");
+    if (failed) return Status(StatusCode::kIoError, "encode: the input or the spill file could not be read again while writing");
     return chunks;
   };
   auto assemble = [&](const Selection& sel) -> Result<std::vector<uint8_t>> {

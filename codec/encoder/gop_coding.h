@@ -30,6 +30,10 @@ struct GopCode {
   std::vector<std::vector<uint32_t>> layers;  // per block and pass: quantized slope (0 = steepest)
   std::vector<int8_t> top_planes;             // per block, as the GOP header stores them
   bool has_bytes = true;
+  // Pass bytes moved to a SpillFile: where, and how many passes per block.
+  bool spilled = false;
+  uint64_t spill_offset = 0, spill_size = 0;
+  std::vector<uint32_t> spilled_passes;
   size_t byte_count() const;                  // pass bytes held
   void DropBytes();
   // Drops the passes past keep[b] (bytes and sizes stay consistent with the selection).

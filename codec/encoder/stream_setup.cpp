@@ -143,7 +143,10 @@ MemoryPlan PlanMemory(const EncoderSettings& s, const Animation& shape, size_t f
                              (source_bytes ? ", or give the frames as a point cache (.pc2/.mdd), which is read a GOP at a time" : ""));
     return plan;
   }
-  plan.pass_byte_allowance = budget - plan.estimate;
+  // Pass bytes kept in memory between coding and writing (with --rate, about
+  // 1.5 times the output): at most 1/32 of one GOP's working set, so that
+  // memory does not grow with the frames; the rest waits in a temporary file.
+  plan.pass_byte_allowance = std::min<uint64_t>(budget - plan.estimate, std::max<uint64_t>(per_gop / 32, 16u << 20));
   return plan;
 }
 

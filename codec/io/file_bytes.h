@@ -48,6 +48,8 @@ Status CheckSequenceFrame(const std::vector<std::string>& files, size_t f, const
 Result<std::vector<std::string>> ListSequence(const std::string& path);
 Result<Animation> ReadMeshSequence(const std::vector<std::string>& files, const ReadOptions& options);
 Result<Animation> ReadGltf(const std::string& path, const ReadOptions& options);
+// glTF 2.0 (.glb binary, .gltf with the buffer embedded): frames as morph targets.
+Status WriteGltf(const Animation& animation, const std::string& path);
 // glTF as a frame source: each frame is baked when it is read.
 Result<std::unique_ptr<FrameSource>> OpenGltf(const std::string& path, const ReadOptions& options);
 

@@ -127,6 +127,7 @@ Status WriteAnimation(const Animation& animation, const std::string& path, const
     mesh.replace_extension(".obj");
     return WriteMeshFrame(animation, 0, mesh.string());
   }
+  if (ext == ".glb" || ext == ".gltf") return io::WriteGltf(animation, path);
   if (ext == ".obj" || ext == ".ply" || ext == ".off") {
     if (animation.frame_count() != 1)
       return Status(StatusCode::kInvalidArgument, path + ": a single mesh file holds one frame, the animation has " +

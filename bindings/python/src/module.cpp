@@ -141,6 +141,7 @@ py::dict ReportDict(const EncodeReport& r) {
   d["peak_memory_bytes"] = r.peak_memory_bytes;
   d["gops_in_flight"] = r.gops_in_flight;
   d["gops_coded_twice"] = r.gops_coded_twice;
+  d["gops_spilled"] = r.gops_spilled;
   return d;
 }
 

@@ -40,6 +40,9 @@ struct EncoderSettings {
   // (or the cgroup's) memory. GOPs in flight are cut to fit, and an encode
   // that cannot fit is refused before it starts, saying what to change.
   uint64_t max_memory = 0;
+  // Pass bytes beyond what memory keeps for them wait in an anonymous
+  // temporary file ($TMPDIR); off: their GOPs are coded a second time instead.
+  bool spill = true;
   // A segment of a segment-parallel encode: the GOPs of frames
   // [segment_first, segment_end) (GOP boundaries; end 0 = the last frame).
   // The header chunks still come from the whole input; `meshwave concat`
@@ -119,6 +122,8 @@ struct EncodeReport {
   uint64_t memory_budget_bytes = 0;   // --max-memory as applied
   uint32_t gops_in_flight = 0;        // GOPs coded at once
   uint32_t gops_coded_twice = 0;      // GOPs whose bytes did not fit and were coded again when written
+  uint32_t gops_spilled = 0;          // GOPs whose pass bytes waited in a temporary file
+  uint64_t bytes_spilled = 0;
   uint32_t remesh_sample_frames = 0;  // modes (ii), (iii): frames the remesh was built from
   RemeshReport remesh;
 };

@@ -51,6 +51,8 @@ enum class SequenceFormat { kObj, kPly, kOff };
 
 // Output kinds chosen from the path:
 //  - "NAME.pc2" / "NAME.mdd": the cache plus NAME.obj beside it (the mesh of frame 0);
+//  - "NAME.glb" / "NAME.gltf": glTF 2.0, the frames as morph targets of one mesh driven
+//    by a weights animation, normals recomputed per frame (at most 2048 frames);
 //  - a directory (existing, or ending in '/'): frame_00000.EXT ... in `sequence_format`.
 struct WriteOptions {
   SequenceFormat sequence_format = SequenceFormat::kObj;

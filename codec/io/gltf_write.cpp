@@ -1,0 +1,159 @@
+// glTF 2.0 writer: the animation as one mesh whose morph targets are the
+// frames, driven by a weights animation (one target at full weight at each
+// frame time, linear in between), with normals recomputed for every frame.
+// This is how vertex caches are baked into glTF for players that skin nothing:
+// three.js and Blender import it as a shape-key animation.
+#include <tiny_gltf.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <map>
+
+#include "file_bytes.h"
+
+namespace meshwave::io {
+namespace {
+
+// glTF needs one weight per target and key frame: frames^2 floats.
+constexpr size_t kMaxGltfFrames = 2048;
+
+void AreaWeightedNormals(const Animation& a, size_t frame, std::vector<float>* out) {
+  std::vector<double> n(size_t(a.vertex_count) * 3, 0.0);
+  const float* p = a.frame(frame);
+  for (const Triangle& t : a.triangles) {
+    double e1[3], e2[3];
+    for (int k = 0; k < 3; ++k) {
+      e1[k] = double(p[3 * t[1] + k]) - p[3 * t[0] + k];
+      e2[k] = double(p[3 * t[2] + k]) - p[3 * t[0] + k];
+    }
+    const double c[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+    for (uint32_t v : t)
+      for (int k = 0; k < 3; ++k) n[3 * size_t(v) + size_t(k)] += c[k];
+  }
+  out->resize(n.size());
+  for (size_t v = 0; v < a.vertex_count; ++v) {
+    const double len = std::sqrt(n[3 * v] * n[3 * v] + n[3 * v + 1] * n[3 * v + 1] + n[3 * v + 2] * n[3 * v + 2]);
+    for (int k = 0; k < 3; ++k) (*out)[3 * v + size_t(k)] = len > 0 ? float(n[3 * v + size_t(k)] / len) : (k == 2 ? 1.f : 0.f);
+  }
+}
+
+class Builder {
+ public:
+  explicit Builder(tinygltf::Model* m) : m_(m) { m_->buffers.emplace_back(); }
+  // A view and an accessor over `count` elements of `components` floats (or uint32 scalars).
+  int Add(const void* data, size_t count, int type, int component_type, int target, bool min_max) {
+    std::vector<unsigned char>& buf = m_->buffers[0].data;
+    while (buf.size() % 4) buf.push_back(0);
+    const int components = type == TINYGLTF_TYPE_VEC3 ? 3 : 1;
+    const size_t bytes = count * size_t(components) * 4;
+    tinygltf::BufferView view;
+    view.buffer = 0;
+    view.byteOffset = buf.size();
+    view.byteLength = bytes;
+    if (target) view.target = target;
+    buf.insert(buf.end(), static_cast<const unsigned char*>(data), static_cast<const unsigned char*>(data) + bytes);
+    m_->bufferViews.push_back(view);
+    tinygltf::Accessor acc;
+    acc.bufferView = int(m_->bufferViews.size() - 1);
+    acc.componentType = component_type;
+    acc.count = count;
+    acc.type = type;
+    if (min_max && component_type == TINYGLTF_COMPONENT_TYPE_FLOAT) {
+      const float* f = static_cast<const float*>(data);
+      acc.minValues.assign(size_t(components), INFINITY);
+      acc.maxValues.assign(size_t(components), -INFINITY);
+      for (size_t i = 0; i < count * size_t(components); ++i) {
+        acc.minValues[i % size_t(components)] = std::min(acc.minValues[i % size_t(components)], double(f[i]));
+        acc.maxValues[i % size_t(components)] = std::max(acc.maxValues[i % size_t(components)], double(f[i]));
+      }
+    }
+    m_->accessors.push_back(acc);
+    return int(m_->accessors.size() - 1);
+  }
+
+ private:
+  tinygltf::Model* m_;
+};
+
+}  // namespace
+
+Status WriteGltf(const Animation& a, const std::string& path) {
+  const size_t frames = a.frame_count();
+  if (frames > kMaxGltfFrames)
+    return Status(StatusCode::kInvalidArgument, path + ": " + std::to_string(frames) + " frames; a glTF morph animation holds at most " +
+                                                    std::to_string(kMaxGltfFrames) +
+                                                    " (one weight per frame and key): write .pc2/.mdd, or decode a range with --frames");
+  if (a.triangles.empty()) return Status(StatusCode::kInvalidArgument, path + ": no triangles to write");
+  tinygltf::Model m;
+  m.asset.version = "2.0";
+  m.asset.generator = "meshwave";
+  Builder b(&m);
+  std::vector<uint32_t> indices;
+  for (const Triangle& t : a.triangles) indices.insert(indices.end(), t.begin(), t.end());
+  const size_t width = size_t(a.vertex_count) * 3;
+  std::vector<float> normals0, normals, delta(width);
+  AreaWeightedNormals(a, 0, &normals0);
+
+  tinygltf::Primitive prim;
+  prim.mode = TINYGLTF_MODE_TRIANGLES;
+  prim.indices = b.Add(indices.data(), indices.size(), TINYGLTF_TYPE_SCALAR, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT,
+                       TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER, false);
+  prim.attributes["POSITION"] = b.Add(a.frame(0), a.vertex_count, TINYGLTF_TYPE_VEC3, TINYGLTF_COMPONENT_TYPE_FLOAT,
+                                      TINYGLTF_TARGET_ARRAY_BUFFER, true);
+  prim.attributes["NORMAL"] = b.Add(normals0.data(), a.vertex_count, TINYGLTF_TYPE_VEC3, TINYGLTF_COMPONENT_TYPE_FLOAT,
+                                    TINYGLTF_TARGET_ARRAY_BUFFER, false);
+  // Target f - 1 moves frame 0 onto frame f.
+  for (size_t f = 1; f < frames; ++f) {
+    const float* p = a.frame(f);
+    for (size_t i = 0; i < width; ++i) delta[i] = p[i] - a.frame(0)[i];
+    std::map<std::string, int> target;
+    target["POSITION"] = b.Add(delta.data(), a.vertex_count, TINYGLTF_TYPE_VEC3, TINYGLTF_COMPONENT_TYPE_FLOAT,
+                               TINYGLTF_TARGET_ARRAY_BUFFER, true);
+    AreaWeightedNormals(a, f, &normals);
+    for (size_t i = 0; i < width; ++i) delta[i] = normals[i] - normals0[i];
+    target["NORMAL"] = b.Add(delta.data(), a.vertex_count, TINYGLTF_TYPE_VEC3, TINYGLTF_COMPONENT_TYPE_FLOAT,
+                             TINYGLTF_TARGET_ARRAY_BUFFER, false);
+    prim.targets.push_back(std::move(target));
+  }
+  tinygltf::Mesh mesh;
+  mesh.name = "meshwave";
+  mesh.primitives.push_back(prim);
+  mesh.weights.assign(frames - 1, 0.0);
+  m.meshes.push_back(mesh);
+  tinygltf::Node node;
+  node.mesh = 0;
+  node.name = "meshwave";
+  m.nodes.push_back(node);
+  tinygltf::Scene scene;
+  scene.nodes.push_back(0);
+  m.scenes.push_back(scene);
+  m.defaultScene = 0;
+  if (frames > 1) {
+    std::vector<float> times(frames), weights(frames * (frames - 1), 0.f);
+    for (size_t f = 0; f < frames; ++f) {
+      times[f] = float(a.start_time + double(f) / a.frame_rate);
+      if (f > 0) weights[f * (frames - 1) + (f - 1)] = 1.f;
+    }
+    tinygltf::AnimationSampler sampler;
+    sampler.input = b.Add(times.data(), frames, TINYGLTF_TYPE_SCALAR, TINYGLTF_COMPONENT_TYPE_FLOAT, 0, true);
+    sampler.output = b.Add(weights.data(), weights.size(), TINYGLTF_TYPE_SCALAR, TINYGLTF_COMPONENT_TYPE_FLOAT, 0, false);
+    sampler.interpolation = "LINEAR";
+    tinygltf::AnimationChannel channel;
+    channel.sampler = 0;
+    channel.target_node = 0;
+    channel.target_path = "weights";
+    tinygltf::Animation anim;
+    anim.name = "meshwave";
+    anim.samplers.push_back(sampler);
+    anim.channels.push_back(channel);
+    m.animations.push_back(anim);
+  }
+  const bool binary = Extension(path) == ".glb";
+  tinygltf::TinyGLTF writer;
+  if (!writer.WriteGltfSceneToFile(&m, path, /*embedImages=*/true, /*embedBuffers=*/true, /*prettyPrint=*/!binary, binary))
+    return Status(StatusCode::kIoError, path + ": cannot write");
+  return Status::Ok();
+}
+
+}  // namespace meshwave::io
