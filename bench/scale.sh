@@ -123,6 +123,8 @@ echo "## Threads and segments (100k vertices, 1000 frames, --mode iv --quality 8
 echo
 echo "| run | s | peak MiB (largest process) | bytes identical to one process |"
 echo "|---|---|---|---|"
+cat "$work/g1000.pc2" > /dev/null  # the same page cache for every run
+measure "$mw" encode "$work/g1000.pc2" -o "$work/t2.mwv" --mode iv --quality 80 --threads 2  # warm-up
 measure "$mw" encode "$work/g1000.pc2" -o "$work/t1.mwv" --mode iv --quality 80 --threads 1; s1=$S p1=$P
 measure "$mw" encode "$work/g1000.pc2" -o "$work/t2.mwv" --mode iv --quality 80 --threads 2; s2=$S p2=$P
 echo "| one process, --threads 1 | $s1 | $p1 | reference |"
