@@ -349,6 +349,14 @@ TEST_F(Segments, ConcatGivesTheBytesOfOneEncodeWithQuality) {
     EXPECT_EQ(d.exit_code, 1);
     EXPECT_NE(d.err.find("meshwave concat"), std::string::npos) << d.err;
     EXPECT_NE(d.err.find("GOPs 2..4 of 6"), std::string::npos) << d.err;
+    // The streaming decoder refuses it too, at the SEGM chunk, before any frame.
+    const std::vector<uint8_t> seg = ReadBytes(b);
+    StreamDecoder stream;
+    uint32_t frames = 0;
+    Status st = stream.Push(seg.data(), seg.size(), [&](uint32_t, const float*) { return ++frames > 0; });
+    EXPECT_FALSE(st.ok());
+    EXPECT_NE(st.message().find("meshwave concat"), std::string::npos) << st.message();
+    EXPECT_EQ(frames, 0u);
   }
 }
 

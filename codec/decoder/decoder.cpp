@@ -358,6 +358,9 @@ Status StreamDecoder::Push(const uint8_t* data, size_t size, const FrameCallback
     if (first_chunks && type != (chunks_seen_ == 0 ? kChunkHead : kChunkBase))
       return Fail(Status(StatusCode::kParseError, std::string("stream: ") + (chunks_seen_ == 0 ? "HEAD" : "BASE") +
                                                       " expected at byte " + std::to_string(consumed_)));
+    if (type == kChunkSegment)
+      return Fail(Status(StatusCode::kInvalidData, "chunk SEGM at byte " + std::to_string(consumed_) +
+                                                       ": this stream is one segment of a segment-parallel encode; join the segments with meshwave concat"));
     if (type == kChunkHead || type == kChunkBase || type == kChunkOrig) {
       if (type == kChunkOrig && gops_ > 0)
         return Fail(Status(StatusCode::kParseError, "stream: ORIG after a GOP at byte " + std::to_string(consumed_)));
