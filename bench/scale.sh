@@ -67,7 +67,7 @@ echo "## Generated animations: 100,000 vertices (meshwave generate --major 500 -
 echo
 echo "Mode (iv), then the default (auto). Memory at 2000 frames against 250 is the target (within 15 %)."
 echo
-echo "| frames | settings | encode s | s per frame | encode peak MiB | vs 250 frames | GOPs spilled | decode s (1 thread) | decode peak MiB |"
+echo "| frames | settings | encode s | s per frame | encode peak MiB | vs 250 frames | GOPs spilled | decode to .pc2 s (1 thread) | decode peak MiB |"
 echo "|---|---|---|---|---|---|---|---|---|"
 for settings in "--mode iv --rate 2" "--mode iv --quality 80" "--rate 2"; do
   base=""
@@ -80,11 +80,9 @@ for settings in "--mode iv --rate 2" "--mode iv --quality 80" "--rate 2"; do
     es=$S ep=$P
     twice=$(json gops_spilled)
     [ -z "$base" ] && base="$ep"
-    if [ "$n" -le 1000 ]; then
-      measure "$mw" decode "$work/g.mwv" --original-connectivity --threads 1; ds=$S dp=$P
-    else
-      ds="-" dp="-"  # a 2000-frame decode to an animation holds 2.4 GB of positions
-    fi
+    # To a .pc2: above 2 GiB of output (2000 frames) it is written frame by frame.
+    measure "$mw" decode "$work/g.mwv" --original-connectivity --threads 1 -o "$work/d.pc2"; ds=$S dp=$P
+    rm -f "$work/d.pc2" "$work/d.obj"
     echo "| $n | \`$settings\` | $es | $(py "print(f'{$es / $n:.3f}')") | $ep | $(py "print(f'{$ep / $base:.2f}x')") | $twice | $ds | $dp |"
   done
 done

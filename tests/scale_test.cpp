@@ -394,6 +394,24 @@ TEST_F(Segments, WithRateEachSegmentMeetsTheRate) {
   EXPECT_EQ(nlohmann::json::parse(d.out)["frames"], 44);
 }
 
+TEST_F(Segments, FrameByFrameDecodeWritesTheSameFiles) {
+  const std::string mwv = Encode("t.mwv", "--rate 3 --mode iv");
+  for (const char* extra : {"", " --original-connectivity", " --lod 1 --temporal-level 1"}) {
+    SCOPED_TRACE(extra);
+    CliRun whole = Meshwave("decode " + mwv + " -o " + dir_.path("whole.pc2") + " --json" + extra, dir_);
+    CliRun streamed = Meshwave("decode " + mwv + " -o " + dir_.path("streamed.pc2") + " --frame-by-frame --json" + extra, dir_);
+    ASSERT_EQ(whole.exit_code, 0) << whole.err;
+    ASSERT_EQ(streamed.exit_code, 0) << streamed.err;
+    const nlohmann::json w = nlohmann::json::parse(whole.out), f = nlohmann::json::parse(streamed.out);
+    EXPECT_FALSE(w["written_frame_by_frame"].get<bool>());
+    EXPECT_TRUE(f["written_frame_by_frame"].get<bool>());
+    for (const char* key : {"frames", "vertices", "triangles", "positions_fnv1a64", "triangles_fnv1a64"}) EXPECT_EQ(w[key], f[key]) << key;
+    EXPECT_EQ(ReadBytes(dir_.path("whole.pc2")), ReadBytes(dir_.path("streamed.pc2")));
+    EXPECT_EQ(ReadBytes(dir_.path("whole.obj")), ReadBytes(dir_.path("streamed.obj")));
+  }
+  EXPECT_EQ(Meshwave("decode " + mwv + " -o " + dir_.path("x.mdd") + " --frame-by-frame", dir_).exit_code, 2);
+}
+
 TEST_F(Segments, ARefusedEncodeLeavesNoFile) {
   const std::string out = dir_.path("refused.mwv");
   CliRun r = Meshwave("encode " + dir_.path("t.pc2") + " -o " + out + " --mode iv --max-memory 64k", dir_);

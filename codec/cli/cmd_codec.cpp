@@ -101,7 +101,7 @@ int RunEncode(EncodeArgs& a) {
 struct DecodeArgs {
   std::string input, output, frames;
   DecodeOptions options;
-  bool json = false;
+  bool json = false, frame_by_frame = false;
 };
 
 int RunDecode(DecodeArgs& a) {
@@ -122,18 +122,83 @@ int RunDecode(DecodeArgs& a) {
       return ReportError(Status(StatusCode::kInvalidArgument, "--frames: expected A:B, got '" + a.frames + "'"));
     }
   }
+  // FNV-1a 64 of the output's float32 positions and uint32 triangle indices
+  // (little-endian bytes): what the conformance vectors record.
+  auto fnv = [](uint64_t h, const void* p, size_t n) {
+    const uint8_t* b = static_cast<const uint8_t*>(p);
+    for (size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 0x100000001b3ull;
+    return h;
+  };
+  auto hex = [](uint64_t h) {
+    char buf[17];
+    std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(h));
+    return std::string(buf);
+  };
+  constexpr uint64_t kFnvOffset = 0xcbf29ce484222325ull;
+  // A .pc2 output larger than kStreamedOutputBytes is written a frame at a
+  // time (one thread, one GOP in memory) instead of decoded whole first.
+  constexpr uint64_t kStreamedOutputBytes = uint64_t(2) << 30;
+  const std::string& out_path = a.output;
+  const bool pc2 = out_path.size() > 4 && out_path.compare(out_path.size() - 4, 4, ".pc2") == 0;
+  if (a.frame_by_frame && !pc2)
+    return ReportError(Status(StatusCode::kInvalidArgument, "--frame-by-frame writes a .pc2 output only"));
+  bool streamed = a.frame_by_frame;
+  if (pc2 && !streamed) {
+    DecodeOptions probe = a.options;
+    probe.frame_count = 1;
+    DecodeInfo pi;
+    if (Decoder(probe).Decode(bytes, &pi).ok())
+      streamed = uint64_t(pi.frames_in_stream) * pi.output_vertices * 12 > kStreamedOutputBytes;
+  }
   DecodeInfo info;
-  Result<Animation> anim = Decoder(a.options).Decode(bytes, &info);
-  if (!anim.ok()) return ReportError(Status(anim.status().code(), a.input + ": " + anim.status().message()));
-  if (!a.output.empty()) {
-    Status s = WriteAnimation(*anim, a.output);
-    if (!s.ok()) return ReportError(s);
+  Animation shape;
+  size_t frames = 0;
+  uint64_t pos_hash = kFnvOffset;
+  if (streamed) {
+    Pc2Writer writer;
+    Status werr = Status::Ok();
+    std::vector<float> frame0;
+    const FrameCallback write = [&](uint32_t, const float* p) {
+      const size_t n = size_t(info.output_vertices) * 3;
+      if (frames == 0) {
+        werr = writer.Open(out_path, info.output_vertices);
+        frame0.assign(p, p + n);
+      }
+      if (werr.ok()) werr = writer.Append(p);
+      pos_hash = fnv(pos_hash, p, n * sizeof(float));
+      ++frames;
+      return werr.ok();
+    };
+    Result<Animation> r = Decoder(a.options).DecodeFrames(bytes.data(), bytes.size(), write, &info);
+    if (!werr.ok()) return ReportError(werr);
+    if (!r.ok()) return ReportError(Status(r.status().code(), a.input + ": " + r.status().message()));
+    shape = std::move(*r);
+    Status fin = writer.Finish(shape.frame_rate, shape.start_time);
+    if (!fin.ok()) return ReportError(fin);
+    Animation mesh = shape;  // the mesh of frame 0 beside the cache, as WriteAnimation writes it
+    mesh.vertex_count = info.output_vertices;
+    mesh.positions = std::move(frame0);
+    std::string obj = out_path.substr(0, out_path.size() - 4) + ".obj";
+    Status ws = WriteMeshFrame(mesh, 0, obj);
+    if (!ws.ok()) return ReportError(ws);
+    shape.vertex_count = info.output_vertices;
+  } else {
+    Result<Animation> anim = Decoder(a.options).Decode(bytes, &info);
+    if (!anim.ok()) return ReportError(Status(anim.status().code(), a.input + ": " + anim.status().message()));
+    if (!a.output.empty()) {
+      Status s = WriteAnimation(*anim, a.output);
+      if (!s.ok()) return ReportError(s);
+    }
+    frames = anim->frame_count();
+    pos_hash = fnv(kFnvOffset, anim->positions.data(), anim->positions.size() * sizeof(float));
+    std::vector<float>().swap(anim->positions);
+    shape = std::move(*anim);
   }
   nlohmann::ordered_json j;
   j["input"] = a.input;
-  j["frames"] = anim->frame_count();
-  j["vertices"] = anim->vertex_count;
-  j["triangles"] = anim->triangles.size();
+  j["frames"] = frames;
+  j["vertices"] = shape.vertex_count;
+  j["triangles"] = shape.triangles.size();
   j["bytes"] = bytes.size();
   j["bytes_read"] = info.bytes_read;
   j["gops"] = info.gops_decoded;
@@ -141,24 +206,15 @@ int RunDecode(DecodeArgs& a) {
   j["level_vertices"] = info.level_vertices;
   j["seconds"] = info.seconds;
   j["complete"] = info.complete;
-  // FNV-1a 64 of the output's float32 positions and uint32 triangle indices
-  // (little-endian bytes): what the conformance vectors record.
-  auto fnv = [](const void* p, size_t n) {
-    uint64_t h = 0xcbf29ce484222325ull;
-    const uint8_t* b = static_cast<const uint8_t*>(p);
-    for (size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 0x100000001b3ull;
-    char hex[17];
-    std::snprintf(hex, sizeof(hex), "%016llx", static_cast<unsigned long long>(h));
-    return std::string(hex);
-  };
-  j["positions_fnv1a64"] = fnv(anim->positions.data(), anim->positions.size() * sizeof(float));
-  j["triangles_fnv1a64"] = fnv(anim->triangles.data(), anim->triangles.size() * sizeof(Triangle));
-  j["vertex_frames_per_second"] = info.seconds > 0 ? double(anim->vertex_count) * double(anim->frame_count()) / info.seconds : 0.0;
+  j["positions_fnv1a64"] = hex(pos_hash);
+  j["triangles_fnv1a64"] = hex(fnv(kFnvOffset, shape.triangles.data(), shape.triangles.size() * sizeof(Triangle)));
+  j["vertex_frames_per_second"] = info.seconds > 0 ? double(shape.vertex_count) * double(frames) / info.seconds : 0.0;
+  j["written_frame_by_frame"] = streamed;
   if (a.json)
     std::printf("%s\n", j.dump(2).c_str());
   else
-    std::printf("%zu frames of %u vertices in %.3f s (%llu of %zu bytes read)\n", anim->frame_count(), anim->vertex_count,
-                info.seconds, static_cast<unsigned long long>(info.bytes_read), bytes.size());
+    std::printf("%zu frames of %u vertices in %.3f s (%llu of %zu bytes read)\n", frames, shape.vertex_count, info.seconds,
+                static_cast<unsigned long long>(info.bytes_read), bytes.size());
   return kExitOk;
 }
 
@@ -229,6 +285,8 @@ void RegisterCodec(CLI::App& app, int* exit_code) {
   dec->add_option("--bytes", da->options.max_bytes, "Decode only this prefix of the stream");
   dec->add_option("--threads", da->options.threads, "Worker threads (0 = all cores)")->capture_default_str();
   dec->add_flag("--json", da->json, "Print one JSON object");
+  dec->add_flag("--frame-by-frame", da->frame_by_frame,
+                "Write the .pc2 output a frame at a time, one thread, one GOP in memory (automatic above 2 GiB of output)");
   dec->callback([da, exit_code]() { *exit_code = RunDecode(*da); });
 }
 

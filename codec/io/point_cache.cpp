@@ -170,13 +170,13 @@ Result<Animation> ReadPointCache(const std::string& path, const ReadOptions& opt
 }
 
 namespace {
-std::string CacheHeaderPc2(const Animation& a) {
+std::string CacheHeaderPc2(uint32_t vertices, size_t frames, double frame_rate, double start_time) {
   std::string out(kPc2Signature, 12);
   StoreScalar<int32_t>(1, true, &out);
-  StoreScalar<int32_t>(int32_t(a.vertex_count), true, &out);
-  StoreScalar<float>(float(a.start_time * kPc2AssumedFps), true, &out);
-  StoreScalar<float>(float(kPc2AssumedFps / a.frame_rate), true, &out);
-  StoreScalar<int32_t>(int32_t(a.frame_count()), true, &out);
+  StoreScalar<int32_t>(int32_t(vertices), true, &out);
+  StoreScalar<float>(float(start_time * kPc2AssumedFps), true, &out);
+  StoreScalar<float>(float(kPc2AssumedFps / frame_rate), true, &out);
+  StoreScalar<int32_t>(int32_t(frames), true, &out);
   return out;
 }
 
@@ -204,7 +204,7 @@ namespace meshwave {
 
 Status WritePointCache2(const Animation& animation, const std::string& path) {
   MESHWAVE_RETURN_IF_ERROR(io::CheckWritable(animation, path));
-  std::string out = io::CacheHeaderPc2(animation);
+  std::string out = io::CacheHeaderPc2(animation.vertex_count, animation.frame_count(), animation.frame_rate, animation.start_time);
   io::AppendPositions(animation, true, &out);
   return io::WriteFileBytes(path, out);
 }
@@ -218,6 +218,53 @@ Status WriteMdd(const Animation& animation, const std::string& path) {
     io::StoreScalar<float>(float(animation.start_time + double(f) / animation.frame_rate), false, &out);
   io::AppendPositions(animation, false, &out);
   return io::WriteFileBytes(path, out);
+}
+
+struct Pc2Writer::File {
+  std::ofstream out;
+};
+
+Pc2Writer::Pc2Writer() = default;
+Pc2Writer::~Pc2Writer() { delete file_; }
+
+Status Pc2Writer::Open(const std::string& path, uint32_t vertex_count) {
+  if (vertex_count == 0 || vertex_count > uint32_t(INT32_MAX))
+    return Status(StatusCode::kInvalidArgument, path + ": bad vertex count for a PC2 header");
+  path_ = path;
+  vertex_count_ = vertex_count;
+  frames_ = 0;
+  delete file_;
+  file_ = new File;
+  file_->out.open(path, std::ios::binary | std::ios::trunc);
+  const std::string h = io::CacheHeaderPc2(vertex_count, 0, 30.0, 0.0);  // frame count and timing completed by Finish
+  file_->out.write(h.data(), std::streamsize(h.size()));
+  if (!file_->out) return Status(StatusCode::kIoError, path + ": cannot write");
+  return Status::Ok();
+}
+
+Status Pc2Writer::Append(const float* frame) {
+  if (!file_) return Status(StatusCode::kInvalidArgument, "Pc2Writer: not open");
+  if (io::HostIsLittleEndian()) {
+    file_->out.write(reinterpret_cast<const char*>(frame), std::streamsize(size_t(vertex_count_) * 12));
+  } else {
+    std::string b;
+    for (size_t i = 0; i < size_t(vertex_count_) * 3; ++i) io::StoreScalar<float>(frame[i], true, &b);
+    file_->out.write(b.data(), std::streamsize(b.size()));
+  }
+  ++frames_;
+  if (!file_->out) return Status(StatusCode::kIoError, path_ + ": write failed at frame " + std::to_string(frames_ - 1));
+  return Status::Ok();
+}
+
+Status Pc2Writer::Finish(double frame_rate, double start_time) {
+  if (!file_) return Status(StatusCode::kInvalidArgument, "Pc2Writer: not open");
+  if (frames_ == 0 || frames_ > size_t(INT32_MAX)) return Status(StatusCode::kInvalidArgument, path_ + ": no frames written");
+  const std::string h = io::CacheHeaderPc2(vertex_count_, frames_, frame_rate, start_time);
+  file_->out.seekp(0);
+  file_->out.write(h.data(), std::streamsize(h.size()));
+  file_->out.close();
+  if (file_->out.fail()) return Status(StatusCode::kIoError, path_ + ": cannot write");
+  return Status::Ok();
 }
 
 }  // namespace meshwave

@@ -61,6 +61,27 @@ struct WriteOptions {
 
 Status WriteAnimation(const Animation& animation, const std::string& path, const WriteOptions& options = {});
 
+// A PC2 point cache written a frame at a time (memory: one frame); Finish()
+// completes the header with the frame count and timing.
+class Pc2Writer {
+ public:
+  Pc2Writer();
+  ~Pc2Writer();
+  Pc2Writer(const Pc2Writer&) = delete;
+  Pc2Writer& operator=(const Pc2Writer&) = delete;
+  Status Open(const std::string& path, uint32_t vertex_count);
+  Status Append(const float* frame);  // vertex_count * 3 floats
+  Status Finish(double frame_rate, double start_time);
+  size_t frames() const { return frames_; }
+
+ private:
+  struct File;
+  File* file_ = nullptr;
+  std::string path_;
+  uint32_t vertex_count_ = 0;
+  size_t frames_ = 0;
+};
+
 // Lower-level entry points, also used by the tests.
 Status WriteMeshFrame(const Animation& animation, size_t frame, const std::string& path);
 Status WritePointCache2(const Animation& animation, const std::string& path);
