@@ -202,22 +202,33 @@ Status CheckWritable(const Animation& a, const std::string& path) {
 
 namespace meshwave {
 
+// Both writers stream frame by frame: no second copy of the positions.
 Status WritePointCache2(const Animation& animation, const std::string& path) {
   MESHWAVE_RETURN_IF_ERROR(io::CheckWritable(animation, path));
-  std::string out = io::CacheHeaderPc2(animation.vertex_count, animation.frame_count(), animation.frame_rate, animation.start_time);
-  io::AppendPositions(animation, true, &out);
-  return io::WriteFileBytes(path, out);
+  Pc2Writer w;
+  MESHWAVE_RETURN_IF_ERROR(w.Open(path, animation.vertex_count));
+  for (size_t f = 0; f < animation.frame_count(); ++f) MESHWAVE_RETURN_IF_ERROR(w.Append(animation.frame(f)));
+  return w.Finish(animation.frame_rate, animation.start_time);
 }
 
 Status WriteMdd(const Animation& animation, const std::string& path) {
   MESHWAVE_RETURN_IF_ERROR(io::CheckWritable(animation, path));
-  std::string out;
-  io::StoreScalar<int32_t>(int32_t(animation.frame_count()), false, &out);
-  io::StoreScalar<int32_t>(int32_t(animation.vertex_count), false, &out);
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  std::string b;
+  io::StoreScalar<int32_t>(int32_t(animation.frame_count()), false, &b);
+  io::StoreScalar<int32_t>(int32_t(animation.vertex_count), false, &b);
   for (size_t f = 0; f < animation.frame_count(); ++f)
-    io::StoreScalar<float>(float(animation.start_time + double(f) / animation.frame_rate), false, &out);
-  io::AppendPositions(animation, false, &out);
-  return io::WriteFileBytes(path, out);
+    io::StoreScalar<float>(float(animation.start_time + double(f) / animation.frame_rate), false, &b);
+  out.write(b.data(), std::streamsize(b.size()));
+  for (size_t f = 0; f < animation.frame_count() && out; ++f) {
+    b.clear();
+    const float* p = animation.frame(f);
+    for (size_t i = 0; i < size_t(animation.vertex_count) * 3; ++i) io::StoreScalar<float>(p[i], false, &b);
+    out.write(b.data(), std::streamsize(b.size()));
+  }
+  out.close();
+  if (out.fail()) return Status(StatusCode::kIoError, path + ": cannot write");
+  return Status::Ok();
 }
 
 struct Pc2Writer::File {
