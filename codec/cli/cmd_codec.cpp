@@ -109,18 +109,10 @@ int RunDecode(DecodeArgs& a) {
   if (!in) return ReportError(Status(StatusCode::kIoError, a.input + ": cannot open"));
   std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (!a.frames.empty()) {
-    const size_t colon = a.frames.find(':');
-    try {
-      const unsigned long first = std::stoul(a.frames.substr(0, colon));
-      a.options.first_frame = uint32_t(first);
-      if (colon != std::string::npos && colon + 1 < a.frames.size()) {
-        const unsigned long end = std::stoul(a.frames.substr(colon + 1));
-        if (end <= first) return ReportError(Status(StatusCode::kInvalidArgument, "--frames A:B needs B > A"));
-        a.options.frame_count = uint32_t(end - first);
-      }
-    } catch (const std::exception&) {
-      return ReportError(Status(StatusCode::kInvalidArgument, "--frames: expected A:B, got '" + a.frames + "'"));
-    }
+    uint32_t end = 0;
+    Status st = ParseFrameRange(a.frames, &a.options.first_frame, &end);
+    if (!st.ok()) return ReportError(st);
+    if (end) a.options.frame_count = end - a.options.first_frame;
   }
   // FNV-1a 64 of the output's float32 positions and uint32 triangle indices
   // (little-endian bytes): what the conformance vectors record.

@@ -17,10 +17,11 @@ using Selection = std::vector<std::vector<uint32_t>>;  // passes kept, per GOP a
 // since the passes above it already hold that many. More GOPs only raise it,
 // so an encoder may drop the bytes below it as soon as a GOP is coded.
 // The floor counts kFloorMargin times the target, so the allocation's last
-// single passes (by falling slope, where they fit) still have room. Measured
-// with mode (iv) on the four shared sequences at 0.5-16 bpvf: 1.5 gives the
-// streams of the unpruned allocation at all 24 points, 1.1 changes 6 of them
-// (by at most 0.13 % of their bytes).
+// single passes (by falling slope, where they fit) still have room. With 1.5,
+// horse-gallop at 4 bpvf (modes i, iv) and a 100k-vertex, 250-frame animation
+// at 2 bpvf (mode iv) gave the bytes of the unpruned allocation; on the four
+// shared sequences at 0.5-16 bpvf in mode (iv), 1.1 changed 6 of the 24
+// streams of 1.5 (by at most 0.13 % of their bytes).
 class SlopeFloor {
  public:
   static constexpr double kFloorMargin = 1.5;

@@ -228,6 +228,7 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(FrameSource& input
   uint64_t held = 0;  // pass bytes kept in memory by finished GOPs
   SpillFile spill(s.spill);
   std::vector<uint8_t> finished(local_gops, 0);
+  double pruned_floor = 0;  // the slope floor the finished GOPs were pruned at
   std::mutex held_lock;
   // --rate: one floor for the largest target (EncodeRates gives several).
   double largest = 0;
@@ -266,12 +267,14 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(FrameSource& input
         floor->Add(g);
         const double f = floor->floor();
         g.KeepOnly(KeepAt(g, f));
-        for (size_t k = 0; k < gops.size(); ++k)
+        // The GOPs already finished were pruned at the last floor: again only if it rose.
+        for (size_t k = 0; f > pruned_floor && k < gops.size(); ++k)
           if (finished[k] && gops[k].has_bytes) {
             held -= gops[k].byte_count();
             gops[k].KeepOnly(KeepAt(gops[k], f));
             held += gops[k].byte_count();
           }
+        pruned_floor = f;
       }
       // Past the allowance: to the spill file, or (if it cannot be written) dropped and coded again.
       if (held + g.byte_count() > plan.pass_byte_allowance && !spill.Spill(&g)) g.DropBytes();

@@ -180,15 +180,6 @@ std::string CacheHeaderPc2(uint32_t vertices, size_t frames, double frame_rate, 
   return out;
 }
 
-void AppendPositions(const Animation& a, bool little, std::string* out) {
-  if (little == HostIsLittleEndian()) {
-    out->append(reinterpret_cast<const char*>(a.positions.data()), a.positions.size() * 4);
-    return;
-  }
-  out->reserve(out->size() + a.positions.size() * 4);
-  for (float v : a.positions) StoreScalar<float>(v, little, out);
-}
-
 Status CheckWritable(const Animation& a, const std::string& path) {
   if (a.vertex_count == 0 || a.frame_count() == 0)
     return Status(StatusCode::kInvalidArgument, path + ": nothing to write (empty animation)");
