@@ -18,6 +18,7 @@ target_include_directories(meshwave_common PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(meshwave_common PRIVATE $<BUILD_INTERFACE:meshwave_build_flags>)
 
+if(NOT MESHWAVE_DECODER_ONLY)
 # meshwave::io: readers, writers, validation and preparation of input animations.
 add_library(meshwave_io STATIC
   io/file_bytes.cpp
@@ -46,6 +47,8 @@ set_target_properties(meshwave_metrics PROPERTIES EXPORT_NAME metrics POSITION_I
 target_link_libraries(meshwave_metrics PUBLIC meshwave_common
   PRIVATE Eigen3::Eigen Threads::Threads $<BUILD_INTERFACE:meshwave_build_flags>)
 
+endif()
+
 # meshwave_decoder: the .mwv decoder as a static library for the tools and tests
 # (common + Draco + the standard library).
 add_library(meshwave_decoder STATIC
@@ -58,6 +61,10 @@ add_library(meshwave_decoder STATIC
 set_target_properties(meshwave_decoder PROPERTIES EXPORT_NAME decoder_static POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(meshwave_decoder PUBLIC meshwave_common
   PRIVATE draco::draco Threads::Threads $<BUILD_INTERFACE:meshwave_build_flags>)
+
+if(MESHWAVE_DECODER_ONLY)
+  return()
+endif()
 
 # The installed meshwave::decoder: a shared library holding the decoder, the
 # common code and, from Draco's static archive, only the objects the decoder

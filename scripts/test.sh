@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # The whole test suite: installs the dependencies, builds, runs every test,
-# then installs the Python module into a venv (offline) and runs its tests.
+# then installs the Python module into a venv (offline) and runs its tests,
+# then builds the WebAssembly decoder and tests it under node and in headless
+# Chromium against the native decoder.
 # The shared animations are read from ../shared/data (override: MESHWAVE_DATA_DIR).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -14,3 +16,6 @@ rm -rf "$venv"
 /usr/bin/python3 -m venv --system-site-packages "$venv"
 "$venv/bin/pip" install --no-build-isolation --no-index -q ./bindings/python
 MESHWAVE_DATA_DIR="$data" MESHWAVE_CLI="$(pwd)/build-test/codec/meshwave" "$venv/bin/python" -m pytest -q bindings/python/tests
+# WebAssembly: Draco and the decoder built with Emscripten, then node and headless Chromium.
+bash bindings/web/build.sh build-test/web-build
+node bindings/web/tests/run.mjs --cli "$(pwd)/build-test/codec/meshwave" --data "$data" --web "$(pwd)/build-test/web-build/web"

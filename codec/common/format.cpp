@@ -99,7 +99,7 @@ Status ReadToc(ByteReader* r, uint32_t expected_gops, std::vector<uint64_t>* siz
   uint64_t n;
   if (!r->Varint(&n)) return r->Error("TOC_.gop_count", "truncated");
   if (n != expected_gops) return r->Error("TOC_.gop_count", std::to_string(n) + " GOPs, HEAD implies " + std::to_string(expected_gops));
-  sizes->resize(n);
+  sizes->resize(size_t(n));  // n == expected_gops, a u32
   for (uint64_t& s : *sizes)
     if (!r->Varint(&s) || s < 12 || s > (uint64_t(1) << 40)) return r->Error("TOC_.gop_size", "missing or out of range");
   if (r->remaining() != 0) return r->Error("TOC_", "unexpected bytes at the end");

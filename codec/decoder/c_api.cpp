@@ -94,4 +94,6 @@ double mw_decoder_frame_rate(const mw_decoder* decoder) {
   return decoder && decoder->stream.shape() ? decoder->stream.shape()->frame_rate : 0.0;
 }
 
+uint32_t mw_decoder_level_count(const mw_decoder* decoder) { return decoder ? decoder->stream.levels() : 0; }
+
 }  // extern "C"

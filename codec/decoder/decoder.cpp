@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <cstdint>
 #include <mutex>
 
 #include "../common/byte_io.h"
@@ -40,7 +41,7 @@ Result<Animation> Decoder::DecodeImpl(const uint8_t* data, size_t size, const Fr
   DecodeInfo& info = info_out ? *info_out : local;
   info = DecodeInfo();
   const DecodeOptions& opt = options_;
-  const size_t avail = opt.max_bytes ? std::min<uint64_t>(size, opt.max_bytes) : size;
+  const size_t avail = opt.max_bytes ? size_t(std::min<uint64_t>(size, opt.max_bytes)) : size;
   // Stages: the container (framing and CRCs), HEAD, BASE (the hierarchy),
   // the chunks before the GOPs, then each GOP's synthesis and output.
   std::vector<ChunkRef> chunks;
@@ -192,7 +193,7 @@ Result<Animation> Decoder::DecodeImpl(const uint8_t* data, size_t size, const Fr
   out.frame_rate = head.frame_rate / stride;
   out.frame_rate_known = head.frame_rate_known;
   out.start_time = head.start_time + double(first) / head.frame_rate;
-  if (!on_frame) out.positions.assign(out_frame_count * out_vertices * 3, 0.f);
+  if (!on_frame) out.positions.assign(size_t(out_frame_count * out_vertices * 3), 0.f);  // below max_memory_bytes
   std::atomic<bool> stopped{false};
   if (opt.original_connectivity) {
     if (unweld) {
@@ -307,7 +308,14 @@ Result<Animation> Decoder::DecodeImpl(const uint8_t* data, size_t size, const Fr
 
 // ---- Streaming ----
 
-StreamDecoder::StreamDecoder(DecodeOptions options) : options_(std::move(options)) {}
+DecodeLimits EffectiveLimits(DecodeLimits limits) {
+  limits.max_memory_bytes = std::min<uint64_t>(limits.max_memory_bytes, uint64_t(SIZE_MAX / 2));
+  return limits;
+}
+
+StreamDecoder::StreamDecoder(DecodeOptions options) : options_(std::move(options)) {
+  options_.limits = EffectiveLimits(options_.limits);
+}
 
 Status StreamDecoder::Fail(Status s) {
   error_ = s;
@@ -397,6 +405,7 @@ Status StreamDecoder::Push(const uint8_t* data, size_t size, const FrameCallback
       if (!have_shape_) {
         shape_ = std::move(*shape);
         have_shape_ = true;
+        levels_ = gi.levels;
       }
       next_frame_ += frames;
       ++gops_;

@@ -92,7 +92,7 @@ Status ParseMap(ByteReader& r, uint32_t frames, uint32_t levels, uint32_t base_f
     for (int k = 0; k < 3; ++k) o->triangles[t][size_t(k)] = o->input_index[conn->triangles[t][size_t(k)]];
   const uint64_t raw = uint64_t(unlocated) * frames * 3;
   if (raw > r.remaining() / 4) return r.Error("ORIG.raw", "shorter than the unlocated vertices need");
-  o->raw.resize(raw);
+  o->raw.resize(size_t(raw));  // at most the chunk's bytes / 4
   for (float& x : o->raw)
     if (!r.F32(&x) || !std::isfinite(x)) return r.Error("ORIG.raw", "not a finite number");
   float cstep;
@@ -155,7 +155,7 @@ Status ParseUnweld(ByteReader& r, uint32_t prepared_count, const std::vector<Tri
       if (!DecodeExpGolomb(rc, m.ring_unary[c - 1], &at) || at > degree)
         return r.Error("ORIG.unweld.triangles", "neighbour index out of range");
       if (at < degree) {
-        p[c] = ctx.nb[ctx.nb_begin[p[0]] + at];
+        p[c] = ctx.nb[ctx.nb_begin[p[0]] + size_t(at)];  // at < degree
         continue;
       }
       if (!DecodeExpGolomb(rc, m.escape_unary, &z)) return r.Error("ORIG.unweld.triangles", "bad corner");
@@ -169,7 +169,7 @@ Status ParseUnweld(ByteReader& r, uint32_t prepared_count, const std::vector<Tri
       uint64_t rank = 0;
       if (k > 1 && (!DecodeExpGolomb(rc, m.rank_unary, &rank) || rank >= k))
         return r.Error("ORIG.unweld.triangles", "copy rank out of range");
-      t[size_t(c)] = ctx.copies[ctx.copy_begin[p[c]] + rank];
+      t[size_t(c)] = ctx.copies[ctx.copy_begin[p[c]] + size_t(rank)];  // rank < k
     }
   }
   r.Skip(size);

@@ -21,6 +21,11 @@ struct DecodeLimits {
   uint64_t max_memory_bytes = uint64_t(8) << 30;  // decoded positions and working buffers
 };
 
+// The limits a decoder applies: max_memory_bytes at most half the address
+// space (a 32-bit target such as WebAssembly cannot hold more), so that every
+// size checked against it fits a size_t.
+DecodeLimits EffectiveLimits(DecodeLimits limits);
+
 struct DecodeOptions {
   // Output on the input's connectivity (needs the stream's ORIG chunk) rather
   // than the semiregular mesh.
@@ -57,7 +62,9 @@ using FrameCallback = std::function<bool(uint32_t frame, const float* positions)
 
 class Decoder {
  public:
-  explicit Decoder(DecodeOptions options = {}) : options_(std::move(options)) {}
+  explicit Decoder(DecodeOptions options = {}) : options_(std::move(options)) {
+    options_.limits = EffectiveLimits(options_.limits);
+  }
   Result<Animation> Decode(const uint8_t* data, size_t size, DecodeInfo* info = nullptr) const;
   Result<Animation> Decode(const std::vector<uint8_t>& bytes, DecodeInfo* info = nullptr) const {
     return Decode(bytes.data(), bytes.size(), info);
@@ -92,6 +99,8 @@ class StreamDecoder {
   // Vertices per delivered frame (0 before the first frame).
   uint32_t vertex_count() const { return vertex_count_; }
   uint32_t gops_decoded() const { return gops_; }
+  // Spatial levels of the stream's hierarchy (lod 0 .. levels), after the first GOP.
+  uint32_t levels() const { return levels_; }
   // Connectivity and counts of the output (no positions), after the first GOP.
   const Animation* shape() const { return have_shape_ ? &shape_ : nullptr; }
   size_t buffered_bytes() const { return buffer_.size() + prefix_.size(); }
@@ -102,7 +111,7 @@ class StreamDecoder {
   std::vector<uint8_t> buffer_;  // bytes of the chunk being received
   std::vector<uint8_t> prefix_;  // file header, HEAD, BASE, ORIG
   bool header_done_ = false, ended_ = false, have_shape_ = false;
-  uint32_t chunks_seen_ = 0, gops_ = 0, next_frame_ = 0, vertex_count_ = 0;
+  uint32_t chunks_seen_ = 0, gops_ = 0, next_frame_ = 0, vertex_count_ = 0, levels_ = 0;
   uint64_t consumed_ = 0;
   Status error_;
   Animation shape_;

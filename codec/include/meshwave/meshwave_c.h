@@ -58,6 +58,8 @@ uint32_t mw_decoder_triangle_count(const mw_decoder* decoder);
 /* Copies triangle_count * 3 indices. */
 int mw_decoder_triangles(const mw_decoder* decoder, uint32_t* indices);
 double mw_decoder_frame_rate(const mw_decoder* decoder);
+/* Spatial levels of the stream (lod 0 .. levels), known once the first GOP is decoded (0 before). */
+uint32_t mw_decoder_level_count(const mw_decoder* decoder);
 
 #ifdef __cplusplus
 }

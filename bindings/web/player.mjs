@@ -1,0 +1,255 @@
+// The meshwave player: streams a .mwv with fetch(), decodes it in WebAssembly
+// as the bytes arrive, and plays the frames with three.js as soon as the first
+// GOP is in. Query parameters: src (URL), lod, tl (temporal level), oc (0:
+// semiregular mesh instead of the input's connectivity).
+//
+// window.meshwavePlayer exposes the state for scripts (the browser test reads
+// it): { state, frames, vertices, triangles, levels, bytes, firstFrameBytes,
+// firstFrameHash, decodeMs, error, nonBlankPixels() }.
+import * as THREE from 'three';
+import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
+import { loadMeshwave, fnv1a64, fnvHex, bytesOf } from './meshwave.mjs';
+
+const $ = (id) => document.getElementById(id);
+const params = new URLSearchParams(location.search);
+const background = 0x20242b;
+
+const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+renderer.setPixelRatio(window.devicePixelRatio);
+renderer.setSize(window.innerWidth, window.innerHeight);
+renderer.setClearColor(background);
+document.body.appendChild(renderer.domElement);
+const scene = new THREE.Scene();
+const camera = new THREE.PerspectiveCamera(40, window.innerWidth / window.innerHeight, 0.001, 1000);
+const controls = new OrbitControls(camera, renderer.domElement);
+scene.add(new THREE.HemisphereLight(0xffffff, 0x404050, 1.6));
+const sun = new THREE.DirectionalLight(0xffffff, 1.8);
+sun.position.set(1, 2, 1.5);
+scene.add(sun);
+const material = new THREE.MeshStandardMaterial({ color: 0xc8b8a0, roughness: 0.7, metalness: 0.0, side: THREE.DoubleSide });
+let mesh = null;
+
+const status = {
+  state: 'idle', frames: 0, vertices: 0, triangles: 0, levels: 0, bytes: 0, totalBytes: 0,
+  firstFrameBytes: 0, firstFrameHash: null, decodeMs: 0, error: null,
+  nonBlankPixels,
+};
+window.meshwavePlayer = status;
+
+const meshwave = await loadMeshwave({ wasmUrl: new URL('./meshwave_wasm.wasm', import.meta.url).href });
+let frames = [];        // Float32Array per decoded frame (copies)
+let frameRate = 25;
+let chunks = [];        // the bytes received, to decode again with another level or frame rate
+let playing = true;
+let load = 0;           // generation: a new load or option change cancels the one before
+
+function options() {
+  return { originalConnectivity: $('oc').checked, lod: Number($('lod').value), temporalLevel: Number($('tl').value) };
+}
+
+function showError(e) {
+  status.state = 'error';
+  status.error = e.message ?? String(e);
+  $('error').textContent = status.error;
+}
+
+function setupMesh(decoder) {
+  if (mesh) {
+    scene.remove(mesh);
+    mesh.geometry.dispose();
+  }
+  const geometry = new THREE.BufferGeometry();
+  const positions = new THREE.BufferAttribute(new Float32Array(decoder.vertexCount * 3), 3);
+  positions.setUsage(THREE.DynamicDrawUsage);
+  geometry.setAttribute('position', positions);
+  geometry.setIndex(new THREE.BufferAttribute(decoder.triangles, 1));
+  mesh = new THREE.Mesh(geometry, material);
+  scene.add(mesh);
+  status.vertices = decoder.vertexCount;
+  status.triangles = decoder.triangleCount;
+  status.levels = decoder.levelCount;
+  frameRate = decoder.frameRate || 25;
+  const lod = $('lod');
+  if (lod.options.length !== status.levels + 2) {
+    const keep = lod.value;
+    lod.innerHTML = '<option value="-1">finest</option>';
+    for (let j = 0; j <= status.levels; ++j) lod.add(new Option(String(j), String(j)));
+    lod.value = keep;
+  }
+}
+
+function showFrame(i, fit) {
+  if (!mesh || !frames[i]) return;
+  const attribute = mesh.geometry.getAttribute('position');
+  attribute.array.set(frames[i]);
+  attribute.needsUpdate = true;
+  mesh.geometry.computeVertexNormals();
+  mesh.geometry.computeBoundingSphere();
+  if (fit) {
+    const s = mesh.geometry.boundingSphere;
+    controls.target.copy(s.center);
+    camera.position.copy(s.center).add(new THREE.Vector3(0.3, 0.35, 1).normalize().multiplyScalar(s.radius * 3));
+    camera.near = s.radius / 100;
+    camera.far = s.radius * 100;
+    camera.updateProjectionMatrix();
+    controls.update();
+  }
+}
+
+// Decodes bytes as they come: from the network (a reader) or from chunks kept.
+async function decodeStream(source, generation) {
+  frames = [];
+  status.frames = 0;
+  status.decodeMs = 0;
+  status.firstFrameHash = null;
+  status.firstFrameBytes = 0;
+  status.state = 'loading';
+  $('error').textContent = '';
+  const decoder = meshwave.createStreamDecoder(options());
+  let received = 0;
+  try {
+    for await (const chunk of source) {
+      if (generation !== load) return;
+      received += chunk.length;
+      const t = performance.now();
+      decoder.push(chunk, (frame, view) => {
+        if (frames.length === 0) {
+          status.firstFrameHash = fnvHex(fnv1a64(bytesOf(view)));
+          status.firstFrameBytes = received;
+        }
+        frames.push(view.slice());
+      });
+      status.decodeMs += performance.now() - t;
+      status.frames = frames.length;
+      // The shape (counts, triangles) is known once push has returned from the first GOP.
+      if (frames.length && status.state === 'loading') {
+        setupMesh(decoder);
+        status.state = 'playing';
+        showFrame(0, true);
+      }
+    }
+    decoder.finish();
+    status.state = 'done';
+  } catch (e) {
+    showError(e);
+  } finally {
+    decoder.destroy();
+  }
+}
+
+async function* fromNetwork(response, generation) {
+  const total = Number(response.headers.get('content-length')) || 0;
+  status.totalBytes = total;
+  const reader = response.body.getReader();
+  for (;;) {
+    const { done, value } = await reader.read();
+    if (done || generation !== load) return;
+    chunks.push(value);
+    status.bytes += value.length;
+    yield value;
+  }
+}
+
+async function* fromKept() {
+  for (const c of chunks) yield c;
+}
+
+async function openUrl(url) {
+  const generation = ++load;
+  chunks = [];
+  status.bytes = 0;
+  try {
+    const response = await fetch(url);
+    if (!response.ok) throw new Error(`${url}: HTTP ${response.status}`);
+    await decodeStream(fromNetwork(response, generation), generation);
+  } catch (e) {
+    showError(e);
+  }
+}
+
+async function openFile(file) {
+  const generation = ++load;
+  chunks = [];
+  status.bytes = file.size;
+  status.totalBytes = file.size;
+  const reader = file.stream().getReader();
+  async function* fromFile() {
+    for (;;) {
+      const { done, value } = await reader.read();
+      if (done || generation !== load) return;
+      chunks.push(value);
+      yield value;
+    }
+  }
+  await decodeStream(fromFile(), generation);
+}
+
+function redecode() {
+  if (!chunks.length) return;
+  const generation = ++load;
+  decodeStream(fromKept(), generation);
+}
+
+// Pixels of the canvas, as composited, that differ from the background.
+function nonBlankPixels() {
+  renderer.render(scene, camera);
+  const src = renderer.domElement;
+  const copy = document.createElement('canvas');
+  copy.width = src.width;
+  copy.height = src.height;
+  const ctx = copy.getContext('2d');
+  ctx.drawImage(src, 0, 0);
+  const px = ctx.getImageData(0, 0, copy.width, copy.height).data;
+  const [r, g, b] = [(background >> 16) & 255, (background >> 8) & 255, background & 255];
+  let n = 0;
+  for (let i = 0; i < px.length; i += 4)
+    if (Math.abs(px[i] - r) + Math.abs(px[i + 1] - g) + Math.abs(px[i + 2] - b) > 12) ++n;
+  return n;
+}
+
+$('load').onclick = () => openUrl($('url').value);
+$('file').onchange = (e) => e.target.files[0] && openFile(e.target.files[0]);
+$('lod').onchange = redecode;
+$('tl').onchange = redecode;
+$('oc').onchange = redecode;
+$('play').onclick = () => {
+  playing = !playing;
+  $('play').textContent = playing ? 'pause' : 'play';
+};
+window.addEventListener('resize', () => {
+  camera.aspect = window.innerWidth / window.innerHeight;
+  camera.updateProjectionMatrix();
+  renderer.setSize(window.innerWidth, window.innerHeight);
+});
+
+const clock = new THREE.Clock();
+let shown = -1;
+function tick() {
+  requestAnimationFrame(tick);
+  if (frames.length) {
+    const rate = frameRate / (1 << Number($('tl').value));
+    const i = playing ? Math.floor(clock.getElapsedTime() * rate) % frames.length : Math.max(shown, 0);
+    if (i !== shown) {
+      showFrame(i, false);
+      shown = i;
+    }
+  }
+  controls.update();
+  renderer.render(scene, camera);
+  $('stats').textContent =
+    `${status.state}  ${(status.bytes / 1024).toFixed(1)} KiB received` +
+    (status.totalBytes ? ` of ${(status.totalBytes / 1024).toFixed(1)}` : '') +
+    `\n${status.frames} frames of ${status.vertices} vertices, ${status.triangles} triangles` +
+    `\ndecode ${status.decodeMs.toFixed(1)} ms` +
+    (status.frames ? ` (${((status.frames * status.vertices) / (status.decodeMs * 1000)).toFixed(2)} M vertex-frames/s)` : '') +
+    `\nframe ${Math.max(shown, 0)}`;
+}
+tick();
+
+if (params.has('lod')) $('lod').add(new Option(params.get('lod'), params.get('lod'), true, true));
+if (params.has('tl')) $('tl').value = params.get('tl');
+if (params.get('oc') === '0') $('oc').checked = false;
+if (params.has('src')) {
+  $('url').value = params.get('src');
+  openUrl(params.get('src'));
+}
