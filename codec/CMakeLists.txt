@@ -54,6 +54,7 @@ endif()
 add_library(meshwave_decoder STATIC
   decoder/decoder.cpp
   decoder/orig_chunk_parse.cpp
+  decoder/attribute_chunk_parse.cpp
   decoder/stages.cpp
   decoder/output_map.cpp
   decoder/draco_connectivity.cpp
@@ -74,6 +75,7 @@ find_library(MESHWAVE_DRACO_ARCHIVE NAMES libdraco.a)
 add_library(meshwave_decoder_shared SHARED
   decoder/decoder.cpp
   decoder/orig_chunk_parse.cpp
+  decoder/attribute_chunk_parse.cpp
   decoder/stages.cpp
   decoder/output_map.cpp
   decoder/draco_connectivity.cpp
@@ -113,6 +115,7 @@ add_library(meshwave_encoder STATIC
   encoder/location_coder.cpp
   encoder/draco_connectivity_encoder.cpp
   encoder/orig_chunk.cpp
+  encoder/attribute_chunk.cpp
   encoder/vertex_mode.cpp
   encoder/auto_mode.cpp
   encoder/gop_coding.cpp

@@ -84,6 +84,10 @@ try {
 const seconds = Number(process.hrtime.bigint() - start) / 1e9;
 const vertices = decoder.vertexCount;
 const triangles = decoder.triangles;
+const attributes = decoder.attributes.map((a) => ({
+  name: a.name, components: a.components, values_fnv1a64: api.fnvHex(api.fnv1a64(api.bytesOf(a.values))),
+}));
+const texture = decoder.texture;
 decoder.destroy();
 if (o.json) {
   console.log(JSON.stringify({
@@ -98,6 +102,8 @@ if (o.json) {
     first_frame_fnv1a64: first,
     last_frame_fnv1a64: last,
     vertex_frames_per_second: (frames * vertices) / seconds,
+    attributes,
+    texture_bytes: texture ? texture.bytes.length : 0,
   }, null, 2));
 } else {
   console.log(`${frames} frames of ${vertices} vertices in ${seconds.toFixed(3)} s (${bytes.length} bytes pushed in chunks of ${o.chunk})`);

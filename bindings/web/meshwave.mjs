@@ -198,6 +198,43 @@ class StreamDecoder {
     }
   }
 
+  // The input's static vertex attributes (on its connectivity, finest level),
+  // once the first GOP is decoded: [{ name, components, values: Float32Array }].
+  get attributes() {
+    const m = this.module;
+    const out = [];
+    const n = m._meshwave_attribute_count(this.handle);
+    for (let i = 0; i < n; ++i) {
+      const name = m.UTF8ToString(m._meshwave_attribute_name(this.handle, i));
+      const components = m._meshwave_attribute_components(this.handle, i);
+      const count = this.vertexCount * components;
+      const ptr = m._malloc(count * 4);
+      if (!ptr) throw new MeshwaveError(Status.LIMIT, `out of memory for attribute ${name}`);
+      try {
+        this._check(m._meshwave_attribute_values(this.handle, i, ptr));
+        out.push({ name, components, values: new Float32Array(m.HEAPF32.buffer, ptr, count).slice() });
+      } finally {
+        m._free(ptr);
+      }
+    }
+    return out;
+  }
+
+  // The input's base color texture when the stream carries it: { mimeType, bytes } or null.
+  get texture() {
+    const m = this.module;
+    const size = m._meshwave_texture_size(this.handle);
+    if (!size) return null;
+    const ptr = m._malloc(size);
+    if (!ptr) throw new MeshwaveError(Status.LIMIT, 'out of memory for the texture');
+    try {
+      this._check(m._meshwave_texture_bytes(this.handle, ptr));
+      return { mimeType: m.UTF8ToString(m._meshwave_texture_mime_type(this.handle)), bytes: m.HEAPU8.slice(ptr, ptr + size) };
+    } finally {
+      m._free(ptr);
+    }
+  }
+
   destroy() {
     if (!this.handle) return;
     this.module._meshwave_destroy(this.handle);

@@ -30,7 +30,7 @@ const material = new THREE.MeshStandardMaterial({ color: 0xc8b8a0, roughness: 0.
 let mesh = null;
 
 const status = {
-  state: 'idle', frames: 0, vertices: 0, triangles: 0, levels: 0, bytes: 0, totalBytes: 0,
+  state: 'idle', attributes: [], texture: null, frames: 0, vertices: 0, triangles: 0, levels: 0, bytes: 0, totalBytes: 0,
   firstFrameBytes: 0, firstFrameHash: null, decodeMs: 0, error: null,
   nonBlankPixels,
 };
@@ -63,6 +63,32 @@ function setupMesh(decoder) {
   positions.setUsage(THREE.DynamicDrawUsage);
   geometry.setAttribute('position', positions);
   geometry.setIndex(new THREE.BufferAttribute(decoder.triangles, 1));
+  // The input's UVs and vertex colours (on its connectivity), and its texture.
+  status.attributes = [];
+  for (const a of decoder.attributes) {
+    status.attributes.push({ name: a.name, components: a.components, hash: fnvHex(fnv1a64(bytesOf(a.values))) });
+    if (a.name === 'TEXCOORD_0') geometry.setAttribute('uv', new THREE.BufferAttribute(a.values, 2));
+    if (a.name === 'COLOR_0') geometry.setAttribute('color', new THREE.BufferAttribute(a.values, a.components));
+  }
+  material.vertexColors = !!geometry.getAttribute('color');
+  material.map = null;
+  material.color.set(0xc8b8a0);
+  status.texture = null;
+  const texture = decoder.texture;
+  if (texture && geometry.getAttribute('uv')) {
+    status.texture = { mimeType: texture.mimeType, bytes: texture.bytes.length, loaded: false };
+    const url = URL.createObjectURL(new Blob([texture.bytes], { type: texture.mimeType }));
+    new THREE.TextureLoader().load(url, (map) => {
+      map.flipY = false;  // glTF's UV convention
+      map.colorSpace = THREE.SRGBColorSpace;
+      material.map = map;
+      material.color.set(0xffffff);
+      material.needsUpdate = true;
+      status.texture.loaded = true;
+      URL.revokeObjectURL(url);
+    });
+  }
+  material.needsUpdate = true;
   mesh = new THREE.Mesh(geometry, material);
   scene.add(mesh);
   status.vertices = decoder.vertexCount;

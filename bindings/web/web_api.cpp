@@ -59,6 +59,20 @@ EMSCRIPTEN_KEEPALIVE uint32_t meshwave_vertex_count(const mw_decoder* d) { retur
 EMSCRIPTEN_KEEPALIVE uint32_t meshwave_triangle_count(const mw_decoder* d) { return mw_decoder_triangle_count(d); }
 EMSCRIPTEN_KEEPALIVE int meshwave_triangles(const mw_decoder* d, uint32_t* out) { return mw_decoder_triangles(d, out); }
 EMSCRIPTEN_KEEPALIVE double meshwave_frame_rate(const mw_decoder* d) { return mw_decoder_frame_rate(d); }
+EMSCRIPTEN_KEEPALIVE uint32_t meshwave_attribute_count(const mw_decoder* d) { return mw_decoder_attribute_count(d); }
+EMSCRIPTEN_KEEPALIVE const char* meshwave_attribute_name(const mw_decoder* d, uint32_t i) {
+  return mw_decoder_attribute_name(d, i, nullptr);
+}
+EMSCRIPTEN_KEEPALIVE uint32_t meshwave_attribute_components(const mw_decoder* d, uint32_t i) {
+  uint32_t c = 0;
+  return mw_decoder_attribute_name(d, i, &c) ? c : 0;
+}
+EMSCRIPTEN_KEEPALIVE int meshwave_attribute_values(const mw_decoder* d, uint32_t i, float* out) {
+  return mw_decoder_attribute_values(d, i, out);
+}
+EMSCRIPTEN_KEEPALIVE const char* meshwave_texture_mime_type(const mw_decoder* d) { return mw_decoder_texture_mime_type(d); }
+EMSCRIPTEN_KEEPALIVE uint32_t meshwave_texture_size(const mw_decoder* d) { return uint32_t(mw_decoder_texture_size(d)); }
+EMSCRIPTEN_KEEPALIVE int meshwave_texture_bytes(const mw_decoder* d, uint8_t* out) { return mw_decoder_texture_bytes(d, out); }
 EMSCRIPTEN_KEEPALIVE uint32_t meshwave_level_count(const mw_decoder* d) { return mw_decoder_level_count(d); }
 EMSCRIPTEN_KEEPALIVE void meshwave_destroy(mw_decoder* d) { mw_decoder_destroy(d); }
 

@@ -77,6 +77,8 @@ int RunEncode(EncodeArgs& a) {
   j["bytes_header"] = rep.bytes_header;
   j["bytes_base"] = rep.bytes_base;
   j["bytes_original_connectivity"] = rep.bytes_original;
+  j["bytes_attributes"] = rep.bytes_attributes;
+  j["bytes_texture"] = rep.bytes_texture;
   j["bytes_gops"] = rep.bytes_gops;
   j["estimated_coding_rms_percent_diag"] = rep.estimated_coding_rms;
   if (rep.measured_rms >= 0) j["measured_rms_percent_diag"] = rep.measured_rms;
@@ -202,6 +204,11 @@ int RunDecode(DecodeArgs& a) {
   j["triangles_fnv1a64"] = hex(fnv(kFnvOffset, shape.triangles.data(), shape.triangles.size() * sizeof(Triangle)));
   j["vertex_frames_per_second"] = info.seconds > 0 ? double(shape.vertex_count) * double(frames) / info.seconds : 0.0;
   j["written_frame_by_frame"] = streamed;
+  j["attributes"] = nlohmann::ordered_json::array();
+  for (const VertexAttribute& at : shape.attributes)
+    j["attributes"].push_back({{"name", at.name}, {"components", at.components},
+                               {"values_fnv1a64", hex(fnv(kFnvOffset, at.values.data(), at.values.size() * sizeof(float)))}});
+  j["texture_bytes"] = shape.texture.bytes.size();
   if (a.json)
     std::printf("%s\n", j.dump(2).c_str());
   else
@@ -261,6 +268,10 @@ void RegisterCodec(CLI::App& app, int* exit_code) {
   enc->add_option("--precision", ea->settings.precision_bits, "Finest quantizer step: diagonal / 2^N")->check(CLI::Range(4u, 24u))->capture_default_str();
   enc->add_option("--location-bits", ea->settings.location_bits, "Map precision inside a finest face")->check(CLI::Range(0u, 16u))->capture_default_str();
   enc->add_flag("--no-original-connectivity", ea->no_original, "Do not store the input's connectivity and map");
+  enc->add_option("--attribute-bits", ea->settings.attribute_bits,
+                  "Bits per component of the input's vertex attributes (glTF TEXCOORD_n, COLOR_0); 0: float32 as is")
+      ->check(CLI::Range(0u, 24u))->capture_default_str();
+  enc->add_flag("--texture", ea->settings.texture, "Also carry the input's base color texture (glTF), for players and glTF output");
   enc->add_option("--threads", ea->settings.threads, "Worker threads (0 = all cores)")->capture_default_str();
   enc->add_flag("--json", ea->json, "Print one JSON object");
   AddReadOptions(enc, &ea->read);

@@ -35,6 +35,8 @@ Animation EmptyLike(const Animation& source) {
   out.frame_rate_known = source.frame_rate_known;
   out.start_time = source.start_time;
   out.parts = source.parts;
+  out.attributes = source.attributes;
+  out.texture = source.texture;
   return out;
 }
 

@@ -94,6 +94,40 @@ double mw_decoder_frame_rate(const mw_decoder* decoder) {
   return decoder && decoder->stream.shape() ? decoder->stream.shape()->frame_rate : 0.0;
 }
 
+uint32_t mw_decoder_attribute_count(const mw_decoder* decoder) {
+  return decoder && decoder->stream.shape() ? uint32_t(decoder->stream.shape()->attributes.size()) : 0;
+}
+
+const char* mw_decoder_attribute_name(const mw_decoder* decoder, uint32_t index, uint32_t* components) {
+  if (index >= mw_decoder_attribute_count(decoder)) return nullptr;
+  const meshwave::VertexAttribute& a = decoder->stream.shape()->attributes[index];
+  if (components) *components = a.components;
+  return a.name.c_str();
+}
+
+int mw_decoder_attribute_values(const mw_decoder* decoder, uint32_t index, float* out) {
+  if (!out || index >= mw_decoder_attribute_count(decoder)) return MW_ERROR_INVALID_ARGUMENT;
+  const meshwave::VertexAttribute& a = decoder->stream.shape()->attributes[index];
+  std::memcpy(out, a.values.data(), a.values.size() * sizeof(float));
+  return MW_OK;
+}
+
+const char* mw_decoder_texture_mime_type(const mw_decoder* decoder) {
+  return decoder && decoder->stream.shape() ? decoder->stream.shape()->texture.mime_type.c_str() : "";
+}
+
+size_t mw_decoder_texture_size(const mw_decoder* decoder) {
+  return decoder && decoder->stream.shape() ? decoder->stream.shape()->texture.bytes.size() : 0;
+}
+
+int mw_decoder_texture_bytes(const mw_decoder* decoder, uint8_t* out) {
+  if (!decoder || !out) return MW_ERROR_INVALID_ARGUMENT;
+  const meshwave::Animation* shape = decoder->stream.shape();
+  if (!shape) return MW_NEEDS_MORE_DATA;
+  std::memcpy(out, shape->texture.bytes.data(), shape->texture.bytes.size());
+  return MW_OK;
+}
+
 uint32_t mw_decoder_level_count(const mw_decoder* decoder) { return decoder ? decoder->stream.levels() : 0; }
 
 }  // extern "C"

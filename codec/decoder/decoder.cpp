@@ -208,6 +208,11 @@ Result<Animation> Decoder::DecodeImpl(const uint8_t* data, size_t size, const Fr
   } else {
     out.triangles = h.level_triangles[lod];
   }
+  // The input's static attributes belong to its own vertices: the finest level on its connectivity.
+  if (opt.original_connectivity && !partial_mesh) {
+    out.attributes = std::move(parts.attributes.attributes);
+    out.texture = std::move(parts.attributes.texture);
+  }
 
   const std::vector<uint8_t> levels = VertexLevels(h);
   const OutputMap output(head, h, lod, opt.original_connectivity, orig, std::move(out_index), unweld, prepared_count);
@@ -369,10 +374,10 @@ Status StreamDecoder::Push(const uint8_t* data, size_t size, const FrameCallback
     if (type == kChunkSegment)
       return Fail(Status(StatusCode::kInvalidData, "chunk SEGM at byte " + std::to_string(consumed_) +
                                                        ": this stream is one segment of a segment-parallel encode; join the segments with meshwave concat"));
-    if (type == kChunkHead || type == kChunkBase || type == kChunkOrig) {
-      if (type == kChunkOrig && gops_ > 0)
-        return Fail(Status(StatusCode::kParseError, "stream: ORIG after a GOP at byte " + std::to_string(consumed_)));
-      if (!first_chunks && type != kChunkOrig)
+    if (type == kChunkHead || type == kChunkBase || type == kChunkOrig || type == kChunkAttr) {
+      if ((type == kChunkOrig || type == kChunkAttr) && gops_ > 0)
+        return Fail(Status(StatusCode::kParseError, "stream: " + FourCCName(type) + " after a GOP at byte " + std::to_string(consumed_)));
+      if (!first_chunks && type != kChunkOrig && type != kChunkAttr)
         return Fail(Status(StatusCode::kParseError, "stream: a second " + FourCCName(type) + " at byte " + std::to_string(consumed_)));
       prefix_.insert(prefix_.end(), buffer_.begin(), buffer_.begin() + ptrdiff_t(total));
     } else if (type == kChunkGop) {

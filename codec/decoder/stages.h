@@ -10,6 +10,7 @@
 #include "../common/hierarchy.h"
 #include "../common/vertex_hierarchy.h"
 #include "meshwave/decoder.h"
+#include "attribute_chunk_parse.h"
 #include "orig_chunk_parse.h"
 
 namespace meshwave {
@@ -29,12 +30,14 @@ struct BaseMesh {
 // Draco connectivity, and the hierarchy HEAD asks for.
 Status ParseBase(const ChunkRef& c, const uint8_t* data, const SequenceHeader& head, const DecodeLimits& limits, BaseMesh* out);
 
-// The chunks after BASE: ORIG (parsed when the caller wants the original
-// connectivity), TOC_ (checked against the GOPs) and the GOP_ chunks, in order;
-// any of them out of place or repeated is an error.
+// The chunks after BASE: ORIG and ATTR (parsed when the caller wants the
+// original connectivity), TOC_ (checked against the GOPs) and the GOP_ chunks,
+// in order; any of them out of place or repeated is an error.
 struct StreamChunks {
   OrigData orig;
   bool has_orig = false;
+  AttributeData attributes;
+  bool has_attributes = false;
   std::vector<const ChunkRef*> gops;
 };
 Status ReadChunksBeforeGops(const std::vector<ChunkRef>& chunks, const uint8_t* data, const SequenceHeader& head,

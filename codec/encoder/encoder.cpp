@@ -11,6 +11,7 @@
 #include <memory>
 #include <mutex>
 
+#include "../common/attribute_format.h"
 #include "../common/byte_io.h"
 #include "../common/edge_map.h"
 #include "../common/format.h"
@@ -18,6 +19,7 @@
 #include "../common/parallel.h"
 #include "../common/wavelet.h"
 #include "allocation.h"
+#include "attribute_chunk.h"
 #include "draco_connectivity_encoder.h"
 #include "forward_transform.h"
 #include "location_coder.h"
@@ -202,6 +204,16 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(FrameSource& input
   rep.bytes_base = prefix.size() - rep.bytes_header;
   if (!orig_payload.empty()) WriteChunk(kChunkOrig, orig_payload, &prefix);
   rep.bytes_original = prefix.size() - rep.bytes_header - rep.bytes_base;
+  if (s.original_connectivity) {
+    Result<std::vector<uint8_t>> attr = EncodeAttributeChunk(input.shape(), input.shape().vertex_count,
+                                                             AttributeChunkOptions{s.attribute_bits, s.texture});
+    if (!attr.ok()) return attr.status();
+    const size_t before = prefix.size();
+    if (!attr->empty()) WriteChunk(kChunkAttr, *attr, &prefix);
+    rep.bytes_attributes = prefix.size() - before;
+    const TextureImage& tex = input.shape().texture;
+    if (s.texture && !tex.empty() && ValidTextureMime(tex.mime_type)) rep.bytes_texture = tex.bytes.size();
+  }
   if (segment) WriteSegmentChunk(first_gop, end_gop - first_gop, gop_count, &prefix);
 
   // Transform and code the GOPs, a bounded number at a time. A GOP's pass
@@ -367,7 +379,8 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(FrameSource& input
     EncodeReport rep_t = rep;
     Selection chosen = allocator.SelectAt(quality_lambda >= 0 ? quality_lambda : 0);  // everything (or --quality's slope)
     if (rate_target > 0) {
-      const uint64_t target = uint64_t(rate_target * vertex_frames / 8.0);
+      // --rate is the geometry's: a carried texture image comes on top.
+      const uint64_t target = uint64_t(rate_target * vertex_frames / 8.0) + rep.bytes_texture;
       const uint64_t minimum = allocator.ExactBytes(allocator.SelectAt(INFINITY));
       if (minimum > target && targets.size() > 1) {
         rep_t.below_minimum = true;

@@ -15,7 +15,9 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <fstream>
 #include <functional>
+#include <iterator>
 #include <map>
 
 #include "file_bytes.h"
@@ -62,6 +64,9 @@ class GltfBaker {
     std::vector<std::vector<float>> targets; // POSITION deltas per morph target
     std::vector<std::vector<float>> joints, weights;  // per JOINTS_n / WEIGHTS_n set, 4 per vertex
     std::vector<uint32_t> indices;           // triangle list
+    // Static attributes carried to the stream (TEXCOORD_n, COLOR_0): components, values.
+    std::map<std::string, std::pair<int, std::vector<float>>> statics;
+    int material = -1;
   };
   struct NodePose {
     Vector3d t{0, 0, 0};
@@ -78,6 +83,8 @@ class GltfBaker {
   Status LoadChannels();
   Status LoadPrimitives();
   Status LoadPrimitive(int node, int mesh, int primitive);
+  void MergeStatics(Animation* anim) const;
+  void LoadTexture(Animation* anim) const;
   void SampleAt(const Sampler& s, double t, bool rotation, double* out) const;
   void PoseAt(double t, std::vector<NodePose>* poses) const;
   void WorldMatrices(const std::vector<NodePose>& poses, std::vector<Matrix4d>* world) const;
@@ -378,7 +385,7 @@ Status GltfBaker::LoadPrimitive(int node, int mesh_index, int prim_index) {
       src.mode != TINYGLTF_MODE_TRIANGLE_FAN && src.mode != -1)
     return Status::Ok();  // points and lines carry no surface
   const std::string what = "mesh " + std::to_string(mesh_index) + " primitive " + std::to_string(prim_index);
-  Primitive prim{node, mesh_index, prim_index, {}, {}, {}, {}, {}};
+  Primitive prim{node, mesh_index, prim_index, {}, {}, {}, {}, {}, {}, src.material};
   auto attr = src.attributes.find("POSITION");
   if (attr == src.attributes.end()) return Fail(what + ": no POSITION attribute");
   int comps = 0;
@@ -411,6 +418,19 @@ Status GltfBaker::LoadPrimitive(int node, int mesh_index, int prim_index) {
       return Fail(what + ": JOINTS/WEIGHTS set " + std::to_string(set) + " is not VEC4 per vertex");
     prim.joints.push_back(std::move(*joints));
     prim.weights.push_back(std::move(*weights));
+  }
+  for (const auto& [name, accessor] : src.attributes) {
+    const bool texcoord = name.rfind("TEXCOORD_", 0) == 0 && name.size() > 9 &&
+                          name.find_first_not_of("0123456789", 9) == std::string::npos;
+    if (!texcoord && name != "COLOR_0") continue;
+    int c = 0;
+    Result<std::vector<float>> values = ReadFloats(accessor, &c, what + " " + name);
+    if (!values.ok()) return values.status();
+    if ((texcoord && c != 2) || (!texcoord && c != 3 && c != 4) || values->size() != nv * size_t(c))
+      return Fail(what + ": " + name + " has " + std::to_string(c) + " components for " + std::to_string(nv) + " vertices");
+    for (float x : *values)
+      if (!std::isfinite(x)) return Fail(what + ": " + name + " holds a value that is not finite");
+    prim.statics[name] = {c, std::move(*values)};
   }
   std::vector<uint32_t> idx;
   if (src.indices >= 0) {
@@ -553,6 +573,8 @@ Status GltfBaker::Setup(Animation* shape, size_t* frame_count) {
     anim.vertex_count += part.vertex_count;
     anim.parts.push_back(part);
   }
+  MergeStatics(&anim);
+  LoadTexture(&anim);
   const double fps = options_.gltf_fps;
   if (!(fps > 0) || fps > 10000) return Status(StatusCode::kInvalidArgument, name_ + ": bad baking rate " + std::to_string(fps));
   const double frames_d = std::floor((t_end_ - t_begin_) * fps + 1e-6) + 1;
@@ -566,6 +588,61 @@ Status GltfBaker::Setup(Animation* shape, size_t* frame_count) {
   anim.start_time = t_begin_;
   *frame_count = frames;
   return Status::Ok();
+}
+
+// An attribute is kept when every primitive has it with the same component count.
+void GltfBaker::MergeStatics(Animation* anim) const {
+  for (const auto& [name, first] : prims_[0].statics) {
+    VertexAttribute a;
+    a.name = name;
+    a.components = uint32_t(first.first);
+    bool everywhere = true;
+    for (const Primitive& p : prims_) {
+      auto it = p.statics.find(name);
+      if (it == p.statics.end() || it->second.first != first.first) {
+        everywhere = false;
+        break;
+      }
+      a.values.insert(a.values.end(), it->second.second.begin(), it->second.second.end());
+    }
+    if (everywhere) anim->attributes.push_back(std::move(a));
+  }
+}
+
+// The base color texture, when every primitive's material uses the same
+// image, held in a buffer view or in a file beside the glTF.
+void GltfBaker::LoadTexture(Animation* anim) const {
+  int image = -1;
+  for (const Primitive& p : prims_) {
+    if (p.material < 0 || size_t(p.material) >= model_.materials.size()) return;
+    const int tex = model_.materials[size_t(p.material)].pbrMetallicRoughness.baseColorTexture.index;
+    if (tex < 0 || size_t(tex) >= model_.textures.size()) return;
+    const int source = model_.textures[size_t(tex)].source;
+    if (source < 0 || size_t(source) >= model_.images.size() || (image >= 0 && source != image)) return;
+    image = source;
+  }
+  const tinygltf::Image& img = model_.images[size_t(image)];
+  std::vector<uint8_t> bytes;
+  if (img.bufferView >= 0) {
+    const unsigned char* p = ViewBytes(model_, img.bufferView, 0, 1, 0, 0);
+    if (!p) return;
+    const tinygltf::BufferView& view = model_.bufferViews[size_t(img.bufferView)];
+    bytes.assign(p, p + view.byteLength);
+  } else if (!img.uri.empty() && img.uri.rfind("data:", 0) != 0) {
+    const size_t slash = name_.find_last_of('/');
+    const std::string path = (slash == std::string::npos ? std::string() : name_.substr(0, slash + 1)) + img.uri;
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return;
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  } else {
+    return;  // data URIs are not carried
+  }
+  std::string mime = img.mimeType;
+  if (bytes.size() >= 8 && bytes[0] == 0x89 && bytes[1] == 'P') mime = "image/png";
+  else if (bytes.size() >= 3 && bytes[0] == 0xff && bytes[1] == 0xd8) mime = "image/jpeg";
+  if (mime != "image/png" && mime != "image/jpeg") return;
+  anim->texture.mime_type = mime;
+  anim->texture.bytes = std::move(bytes);
 }
 
 Result<Animation> GltfBaker::Bake() {

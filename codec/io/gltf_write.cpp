@@ -2,7 +2,9 @@
 // frames, driven by a weights animation (one target at full weight at each
 // frame time, linear in between), with normals recomputed for every frame.
 // This is how vertex caches are baked into glTF for players that skin nothing:
-// three.js and Blender import it as a shape-key animation.
+// three.js and Blender import it as a shape-key animation. The input's static
+// attributes (TEXCOORD_n, COLOR_0) and its base color texture, when the
+// animation carries them, go on the same primitive and its material.
 #include <tiny_gltf.h>
 
 #include <algorithm>
@@ -41,11 +43,23 @@ void AreaWeightedNormals(const Animation& a, size_t frame, std::vector<float>* o
 class Builder {
  public:
   explicit Builder(tinygltf::Model* m) : m_(m) { m_->buffers.emplace_back(); }
+  // A view over raw bytes (an image), 4-byte aligned.
+  int AddView(const std::vector<uint8_t>& bytes) {
+    std::vector<unsigned char>& buf = m_->buffers[0].data;
+    while (buf.size() % 4) buf.push_back(0);
+    tinygltf::BufferView view;
+    view.buffer = 0;
+    view.byteOffset = buf.size();
+    view.byteLength = bytes.size();
+    buf.insert(buf.end(), bytes.begin(), bytes.end());
+    m_->bufferViews.push_back(view);
+    return int(m_->bufferViews.size() - 1);
+  }
   // A view and an accessor over `count` elements of `components` floats (or uint32 scalars).
   int Add(const void* data, size_t count, int type, int component_type, int target, bool min_max) {
     std::vector<unsigned char>& buf = m_->buffers[0].data;
     while (buf.size() % 4) buf.push_back(0);
-    const int components = type == TINYGLTF_TYPE_VEC3 ? 3 : 1;
+    const int components = type == TINYGLTF_TYPE_VEC4 ? 4 : type == TINYGLTF_TYPE_VEC3 ? 3 : type == TINYGLTF_TYPE_VEC2 ? 2 : 1;
     const size_t bytes = count * size_t(components) * 4;
     tinygltf::BufferView view;
     view.buffer = 0;
@@ -103,6 +117,30 @@ Status WriteGltf(const Animation& a, const std::string& path) {
                                       TINYGLTF_TARGET_ARRAY_BUFFER, true);
   prim.attributes["NORMAL"] = b.Add(normals0.data(), a.vertex_count, TINYGLTF_TYPE_VEC3, TINYGLTF_COMPONENT_TYPE_FLOAT,
                                     TINYGLTF_TARGET_ARRAY_BUFFER, false);
+  bool texcoord0 = false;
+  for (const VertexAttribute& at : a.attributes) {
+    if (at.values.size() != size_t(a.vertex_count) * at.components || at.components < 2 || at.components > 4) continue;
+    const int type = at.components == 2 ? TINYGLTF_TYPE_VEC2 : at.components == 3 ? TINYGLTF_TYPE_VEC3 : TINYGLTF_TYPE_VEC4;
+    prim.attributes[at.name] = b.Add(at.values.data(), a.vertex_count, type, TINYGLTF_COMPONENT_TYPE_FLOAT,
+                                     TINYGLTF_TARGET_ARRAY_BUFFER, false);
+    texcoord0 |= at.name == "TEXCOORD_0";
+  }
+  if (texcoord0 && !a.texture.empty()) {
+    tinygltf::Image image;
+    image.bufferView = b.AddView(a.texture.bytes);
+    image.mimeType = a.texture.mime_type;
+    m.images.push_back(image);
+    tinygltf::Texture texture;
+    texture.source = 0;
+    m.textures.push_back(texture);
+    tinygltf::Material material;
+    material.name = "meshwave";
+    material.pbrMetallicRoughness.baseColorTexture.index = 0;
+    material.pbrMetallicRoughness.metallicFactor = 0;
+    material.doubleSided = true;
+    m.materials.push_back(material);
+    prim.material = 0;
+  }
   // Target f - 1 moves frame 0 onto frame f.
   for (size_t f = 1; f < frames; ++f) {
     const float* p = a.frame(f);

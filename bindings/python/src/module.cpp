@@ -135,6 +135,8 @@ py::dict ReportDict(const EncodeReport& r) {
   d["bytes_header"] = r.bytes_header;
   d["bytes_base"] = r.bytes_base;
   d["bytes_original_connectivity"] = r.bytes_original;
+  d["bytes_attributes"] = r.bytes_attributes;
+  d["bytes_texture"] = r.bytes_texture;
   d["bytes_gops"] = r.bytes_gops;
   d["estimated_coding_rms_percent_diag"] = r.estimated_coding_rms;
   if (r.measured_rms >= 0) d["measured_rms_percent_diag"] = r.measured_rms;

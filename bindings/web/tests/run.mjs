@@ -64,6 +64,8 @@ function encode(input, output, options) {
 const horseIv = encode(path.join(data, 'horse-gallop.pc2'), path.join(work, 'horse-iv.mwv'), ['--mode', 'iv', '--rate', '2', '--gop', '16']);
 const horseIii = encode(path.join(data, 'horse-gallop.pc2'), path.join(work, 'horse-iii.mwv'), ['--mode', 'iii', '--rate', '2', '--gop', '32']);
 const samba = encode(path.join(data, 'samba.pc2'), path.join(work, 'samba.mwv'), ['--rate', '2']);
+// A textured glTF (UV seams, one JPEG): TEXCOORD_0 and the texture travel in ATTR.
+const cesium = encode(path.join(data, 'gltf', 'CesiumMan.gltf'), path.join(work, 'cesium.mwv'), ['--mode', 'iv', '--rate', '4', '--texture']);
 const cases = [
   [horseIv, ['--original-connectivity']],
   [horseIv, ['--original-connectivity', '--lod', '4']],
@@ -72,6 +74,7 @@ const cases = [
   [horseIii, ['--lod', '2']],
   [horseIii, ['--original-connectivity']],
   [samba, ['--original-connectivity']],
+  [cesium, ['--original-connectivity']],
 ];
 for (const [stream, options] of cases) {
   const n = native(stream, options);
@@ -85,6 +88,9 @@ for (const [stream, options] of cases) {
     `${name}: ${w.json.frames} frames of ${w.json.vertices} vertices, ${w.json.triangles} triangles (native ${n.frames}, ${n.vertices}, ${n.triangles})`);
   check(w.json.positions_fnv1a64 === n.positions_fnv1a64 && w.json.triangles_fnv1a64 === n.triangles_fnv1a64,
     `${name}: positions ${w.json.positions_fnv1a64} triangles ${w.json.triangles_fnv1a64} (native ${n.positions_fnv1a64} ${n.triangles_fnv1a64})`);
+  if (n.attributes.length || w.json.attributes.length)
+    check(JSON.stringify(w.json.attributes) === JSON.stringify(n.attributes) && w.json.texture_bytes === n.texture_bytes,
+      `${name}: attributes ${JSON.stringify(w.json.attributes)}, texture ${w.json.texture_bytes} bytes (native ${JSON.stringify(n.attributes)}, ${n.texture_bytes})`);
 }
 {
   const whole = readFileSync(horseIv);
@@ -166,6 +172,56 @@ async function browserTest() {
     const shot = path.join(work, 'player.png');
     await page.screenshot({ path: shot });
     console.log(`     screenshot: ${shot}; decode ${s.decodeMs.toFixed(1)} ms in the page`);
+
+    // The textured glTF source, on its own connectivity with its UVs and texture.
+    const cn = native(cesium, ['--original-connectivity']);
+    await page.goto(`${url}index.html?src=/data/${path.basename(cesium)}`);
+    await page.waitForFunction(() => window.meshwavePlayer && (window.meshwavePlayer.state === 'error' ||
+      (window.meshwavePlayer.state === 'done' && window.meshwavePlayer.texture && window.meshwavePlayer.texture.loaded)),
+      { timeout: 120000 }).catch(() => {});
+    const c = await page.evaluate(() => {
+      const p = window.meshwavePlayer;
+      return { ...p, nonBlank: p.nonBlankPixels() };
+    });
+    check(c.state === 'done' && c.vertices === cn.vertices && c.triangles === cn.triangles,
+      `player, CesiumMan: ${c.vertices} vertices, ${c.triangles} triangles (native ${cn.vertices}, ${cn.triangles})${c.error ? ', ' + c.error : ''}`);
+    const uv = cn.attributes.find((a) => a.name === 'TEXCOORD_0');
+    const puv = (c.attributes || []).find((a) => a.name === 'TEXCOORD_0');
+    check(uv && puv && puv.hash === uv.values_fnv1a64, `player, CesiumMan: TEXCOORD_0 ${puv && puv.hash} (native ${uv && uv.values_fnv1a64})`);
+    check(c.texture && c.texture.loaded && c.texture.bytes === cn.texture_bytes,
+      `player, CesiumMan: texture ${c.texture ? c.texture.mimeType + ', ' + c.texture.bytes + ' bytes, loaded ' + c.texture.loaded : 'none'}`);
+    check(c.nonBlank > 2000, `player, CesiumMan: ${c.nonBlank} pixels are not background`);
+    const textured = path.join(work, 'player-textured.png');
+    await page.screenshot({ path: textured });
+    console.log(`     screenshot: ${textured}`);
+
+    // decode -o .glb: three.js's GLTFLoader reads the input's mesh back, UVs and texture included.
+    const glb = path.join(work, 'cesium.glb');
+    execFileSync(cli, ['decode', cesium, '--original-connectivity', '-o', glb], { stdio: 'ignore' });
+    const g = await page.evaluate(async (src) => {
+      const { GLTFLoader } = await import('three/addons/loaders/GLTFLoader.js');
+      const { fnv1a64, fnvHex, bytesOf } = await import('./meshwave.mjs');
+      const gltf = await new GLTFLoader().loadAsync(src);
+      let mesh = null;
+      gltf.scene.traverse((o) => { if (o.isMesh && !mesh) mesh = o; });
+      if (!mesh) return { error: 'no mesh' };
+      const geo = mesh.geometry;
+      const uv = geo.getAttribute('uv');
+      return {
+        vertices: geo.getAttribute('position').count,
+        triangles: geo.index ? geo.index.count / 3 : 0,
+        uvHash: uv ? fnvHex(fnv1a64(bytesOf(uv.array))) : null,
+        morphTargets: (geo.morphAttributes.position || []).length,
+        animations: gltf.animations.length,
+        texture: !!(mesh.material && mesh.material.map && mesh.material.map.image),
+      };
+    }, `/data/${path.basename(glb)}`);
+    const src = JSON.parse(execFileSync(cli, ['info', path.join(data, 'gltf', 'CesiumMan.gltf'), '--json'], { encoding: 'utf8' }));
+    check(!g.error && g.vertices === src.input_mesh.vertices && g.triangles === src.input_mesh.triangles,
+      `GLTFLoader on decode -o .glb: ${g.vertices} vertices, ${g.triangles} triangles (input mesh ${src.input_mesh.vertices}, ${src.input_mesh.triangles})${g.error ? ', ' + g.error : ''}`);
+    check(g.uvHash === (uv && uv.values_fnv1a64), `GLTFLoader on decode -o .glb: TEXCOORD_0 ${g.uvHash} (decoder ${uv && uv.values_fnv1a64})`);
+    check(g.morphTargets === cn.frames - 1 && g.animations === 1 && g.texture,
+      `GLTFLoader on decode -o .glb: ${g.morphTargets} morph targets, ${g.animations} animation, texture ${g.texture}`);
   } finally {
     if (browser) await browser.close();
     server.kill();

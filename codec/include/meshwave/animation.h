@@ -22,6 +22,25 @@ struct InputPart {
   uint32_t triangle_count = 0;
 };
 
+// A static per-vertex attribute of the input (glTF TEXCOORD_n, COLOR_0):
+// `components` floats for every vertex of the input as read (the domain of
+// input_to_vertex when there is one), in the input's vertex order.
+struct VertexAttribute {
+  std::string name;  // the glTF semantic: TEXCOORD_0, TEXCOORD_1, ..., COLOR_0
+  uint32_t components = 0;
+  std::vector<float> values;
+  bool operator==(const VertexAttribute& o) const {
+    return name == o.name && components == o.components && values == o.values;
+  }
+};
+
+// The base color texture of the input's material, as its encoded file bytes.
+struct TextureImage {
+  std::string mime_type;  // image/png or image/jpeg; empty: none
+  std::vector<uint8_t> bytes;
+  bool empty() const { return bytes.empty(); }
+};
+
 struct Animation {
   uint32_t vertex_count = 0;
   std::vector<Triangle> triangles;
@@ -37,6 +56,9 @@ struct Animation {
   std::vector<uint32_t> input_to_vertex;
   std::vector<Triangle> input_triangles;  // the input's triangles when welded/split
   std::vector<InputPart> parts;
+  // Static attributes of the input's vertices and its texture (glTF inputs).
+  std::vector<VertexAttribute> attributes;
+  TextureImage texture;
 
   size_t frame_count() const {
     return vertex_count == 0 ? 0 : positions.size() / (size_t(vertex_count) * 3);

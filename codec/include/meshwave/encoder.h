@@ -68,6 +68,11 @@ struct EncoderSettings {
   bool original_connectivity = true;  // store the ORIG chunk (input triangles and the map onto the surface)
   uint32_t precision_bits = 16;  // finest quantizer step = diagonal * 2^-precision_bits
   uint32_t location_bits = 5;    // map precision inside a finest face (ORIG chunk)
+  // The input's static vertex attributes (glTF TEXCOORD_n, COLOR_0), with the
+  // original connectivity (ATTR chunk): bits per component over each
+  // attribute's box (0: float32 as is); texture: also the base color texture.
+  uint32_t attribute_bits = 16;
+  bool texture = false;
   // ORIG: each input vertex's mean offset from the resampled surface, in its
   // local frame (3 values per vertex, once): lowers the remeshing's KG floor.
   bool map_corrections = true;
@@ -108,6 +113,8 @@ struct EncodeReport {
   double bpvf = 0;
   double seconds = 0, seconds_remesh = 0, seconds_transform_coding = 0, seconds_allocation = 0;
   uint64_t bytes_header = 0, bytes_base = 0, bytes_original = 0, bytes_gops = 0;
+  uint64_t bytes_attributes = 0;  // ATTR: the input's vertex attributes and texture
+  uint64_t bytes_texture = 0;     // of which the texture image (outside --rate's target)
   uint32_t input_vertices = 0, frames = 0, semiregular_vertices = 0, base_vertices = 0;
   // Coding error against the (remeshed) signal, estimated from the kept passes:
   // RMS vertex error in % of the diagonal.

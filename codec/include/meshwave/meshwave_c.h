@@ -58,6 +58,19 @@ uint32_t mw_decoder_triangle_count(const mw_decoder* decoder);
 /* Copies triangle_count * 3 indices. */
 int mw_decoder_triangles(const mw_decoder* decoder, uint32_t* indices);
 double mw_decoder_frame_rate(const mw_decoder* decoder);
+/* The input's static vertex attributes (glTF TEXCOORD_n, COLOR_0), on the
+ * input's connectivity at the finest level, known once the first GOP is
+ * decoded: their number; the name of attribute i (valid until the decoder is
+ * destroyed; NULL when out of range) and its components per vertex; its
+ * vertex_count * components floats copied to out. */
+uint32_t mw_decoder_attribute_count(const mw_decoder* decoder);
+const char* mw_decoder_attribute_name(const mw_decoder* decoder, uint32_t index, uint32_t* components);
+int mw_decoder_attribute_values(const mw_decoder* decoder, uint32_t index, float* out);
+/* The input's base color texture when the stream carries it: its MIME type
+ * ("" when none), its size in bytes, and its bytes copied to out. */
+const char* mw_decoder_texture_mime_type(const mw_decoder* decoder);
+size_t mw_decoder_texture_size(const mw_decoder* decoder);
+int mw_decoder_texture_bytes(const mw_decoder* decoder, uint8_t* out);
 /* Spatial levels of the stream (lod 0 .. levels), known once the first GOP is decoded (0 before). */
 uint32_t mw_decoder_level_count(const mw_decoder* decoder);
 
