@@ -208,6 +208,13 @@ int RunDecode(DecodeArgs& a) {
   for (const VertexAttribute& at : shape.attributes)
     j["attributes"].push_back({{"name", at.name}, {"components", at.components},
                                {"values_fnv1a64", hex(fnv(kFnvOffset, at.values.data(), at.values.size() * sizeof(float)))}});
+  // Every attribute's name and float32 values, in order: what the conformance vectors record.
+  uint64_t attr_hash = kFnvOffset;
+  for (const VertexAttribute& at : shape.attributes) {
+    attr_hash = fnv(attr_hash, at.name.data(), at.name.size());
+    attr_hash = fnv(attr_hash, at.values.data(), at.values.size() * sizeof(float));
+  }
+  j["attributes_fnv1a64"] = hex(attr_hash);
   j["texture_bytes"] = shape.texture.bytes.size();
   if (a.json)
     std::printf("%s\n", j.dump(2).c_str());

@@ -9,14 +9,18 @@ void RegisterGenerate(CLI::App& app, int* exit_code) {
   struct Args {
     std::string output;
     uint32_t frames = 60, major = 64, minor = 24;
+    bool attributes = false;
   };
   auto args = std::make_shared<Args>();
-  cmd->add_option("output", args->output, "NAME.pc2 / NAME.mdd (mesh beside it) or a directory")->required();
+  cmd->add_option("output", args->output, "NAME.pc2 / NAME.mdd (mesh beside it), NAME.glb / NAME.gltf, or a directory")->required();
+  cmd->add_flag("--attributes", args->attributes, "Add TEXCOORD_0 and COLOR_0 (written by the glTF writer)");
   cmd->add_option("--frames", args->frames, "Frames at 30 fps")->check(CLI::Range(2u, 100000u))->capture_default_str();
   cmd->add_option("--major", args->major, "Grid steps around the ring")->check(CLI::Range(3u, 4096u))->capture_default_str();
   cmd->add_option("--minor", args->minor, "Grid steps around the tube")->check(CLI::Range(3u, 4096u))->capture_default_str();
   cmd->callback([args, exit_code]() {
-    Status s = WriteAnimation(MakeWavingTorus(args->major, args->minor, args->frames), args->output);
+    Animation torus = MakeWavingTorus(args->major, args->minor, args->frames);
+    if (args->attributes) AddTorusAttributes(args->major, args->minor, &torus);
+    Status s = WriteAnimation(torus, args->output);
     *exit_code = s.ok() ? kExitOk : ReportError(s);
   });
 }

@@ -1,6 +1,7 @@
 #include "attribute_chunk_parse.h"
 
 #include <cmath>
+#include <cstring>
 #include <string>
 
 #include <draco/compression/decode.h>
@@ -12,8 +13,30 @@
 namespace meshwave {
 namespace {
 
+// Draco sizes its buffers from counts in its own header: those are checked
+// first, so that what it allocates is bounded by vertex_count x components.
+// The layout is that of a sequential point cloud without metadata (spec 4.7):
+// "DRACO", version (2 bytes), geometry type 0, method 0, flags u16 0,
+// num_points i32, one attributes decoder, one attribute (type, data type,
+// components, normalized).
+Status CheckDracoHeader(ByteReader* r, const uint8_t* d, uint32_t size, uint32_t vertex_count, uint32_t components,
+                        const std::string& element) {
+  if (size < 21 || std::memcmp(d, "DRACO", 5) != 0) return r->Error(element, "not a Draco stream");
+  if (d[7] != 0 || d[8] != 0 || d[9] != 0 || d[10] != 0)
+    return r->Error(element, "not a sequential Draco point cloud without metadata");
+  int32_t points;
+  std::memcpy(&points, d + 11, 4);
+  if (points < 0 || uint32_t(points) != vertex_count)
+    return r->Error(element, "Draco point cloud of " + std::to_string(points) + " points, needs " + std::to_string(vertex_count));
+  if (d[15] != 1 || d[16] != 1) return r->Error(element, "Draco point cloud must hold exactly one attribute");
+  if (d[18] != uint8_t(draco::DT_FLOAT32) || d[19] != components)
+    return r->Error(element, "Draco attribute is not " + std::to_string(components) + " float32 components");
+  return Status::Ok();
+}
+
 Status DecodeValues(ByteReader* r, const uint8_t* data, uint32_t size, uint32_t vertex_count, const std::string& element,
                     VertexAttribute* a) {
+  MESHWAVE_RETURN_IF_ERROR(CheckDracoHeader(r, data, size, vertex_count, a->components, element));
   draco::DecoderBuffer buffer;
   buffer.Init(reinterpret_cast<const char*>(data), size);
   auto type = draco::Decoder::GetEncodedGeometryType(&buffer);

@@ -387,8 +387,9 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(FrameSource& input
         chosen = allocator.SelectAt(INFINITY);
       } else if (minimum > target) {
         return Status(StatusCode::kInvalidArgument,
-                      "encode: --rate " + std::to_string(rate_target) + " is below what the headers, base mesh and map need (" +
-                          std::to_string(double(minimum) * 8 / vertex_frames) + " bpvf)");
+                      "encode: --rate " + std::to_string(rate_target) + " is below what the headers, base mesh, map and attributes need (" +
+                          std::to_string(double(minimum - rep.bytes_texture) * 8 / vertex_frames) + " bpvf" +
+                          (rep.bytes_texture ? ", the texture aside" : "") + ")");
       } else {
         chosen = allocator.Allocate(target);
       }

@@ -14,6 +14,20 @@ void RepeatFrame0(Animation* a, uint32_t frames) {
 }
 }  // namespace
 
+void AddTorusAttributes(uint32_t major, uint32_t minor, Animation* a) {
+  VertexAttribute uv{"TEXCOORD_0", 2, {}}, color{"COLOR_0", 3, {}};
+  for (uint32_t i = 0; i < major; ++i)
+    for (uint32_t j = 0; j < minor; ++j) {
+      uv.values.push_back(float(i) / float(major));
+      uv.values.push_back(float(j) / float(minor));
+      const double u = 2 * kPi * i / major;
+      color.values.push_back(float(0.5 + 0.5 * std::cos(u)));
+      color.values.push_back(float(0.5 + 0.5 * std::sin(u)));
+      color.values.push_back(float(j) / float(minor));
+    }
+  a->attributes = {std::move(uv), std::move(color)};
+}
+
 Animation MakeWavingTorus(uint32_t major, uint32_t minor, uint32_t frames) {
   Animation a;
   a.vertex_count = major * minor;

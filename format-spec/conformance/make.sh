@@ -18,6 +18,10 @@ enc mode3-no-orig --mode iii --rate 4 --gop 12 --levels 2 --no-original-connecti
 enc mode4 --mode iv --rate 6 --gop 4 --vertex-base 24
 enc mode4-flat --mode iv --rate 6 --gop 4
 enc mode4-local-53 --mode iv --rate 6 --gop 8 --temporal-filter 53 --vertex-local-frames --vertex-blocks 2 --vertex-base 32
+# ATTR (4.7): the torus as glTF with TEXCOORD_0 and COLOR_0, 12 and 0 (float32) bits.
+"$mw" generate "$work/torus.glb" --frames 12 --major 24 --minor 8 --attributes > /dev/null
+"$mw" encode "$work/torus.glb" -o "$here/valid/mode4-attributes.mwv" --mode iv --rate 24 --gop 4 --vertex-base 24 --attribute-bits 12 > /dev/null
+"$mw" encode "$work/torus.glb" -o "$here/valid/mode1-attributes-float.mwv" --mode i --rate 32 --gop 4 --attribute-bits 0 > /dev/null
 # name, stream, decode options (space-separated, "-" for none)
 {
   echo -e "mode1-original\tmode1\t--original-connectivity"
@@ -39,13 +43,15 @@ enc mode4-local-53 --mode iv --rate 6 --gop 8 --temporal-filter 53 --vertex-loca
   echo -e "mode4-flat-original\tmode4-flat\t--original-connectivity"
   echo -e "mode4-local-53\tmode4-local-53\t--original-connectivity"
   echo -e "mode4-local-53-lod2\tmode4-local-53\t--lod 2"
+  echo -e "mode4-attributes\tmode4-attributes\t--original-connectivity"
+  echo -e "mode1-attributes-float\tmode1-attributes-float\t--original-connectivity"
 } > "$work/cases.tsv"
 {
-  echo -e "# name\tstream\toptions\tframes\tvertices\ttriangles\tpositions_fnv1a64\ttriangles_fnv1a64"
+  echo -e "# name\tstream\toptions\tframes\tvertices\ttriangles\tpositions_fnv1a64\ttriangles_fnv1a64\tattributes_fnv1a64"
   while IFS=$'\t' read -r name stream opts; do
     o=(); [ "$opts" != "-" ] && read -r -a o <<< "$opts"
     j=$("$mw" decode "$here/valid/$stream.mwv" "${o[@]}" --json)
-    /usr/bin/python3 -c 'import json,sys; j=json.loads(sys.argv[1]); print("\t".join([sys.argv[2], sys.argv[3], sys.argv[4], str(j["frames"]), str(j["vertices"]), str(j["triangles"]), j["positions_fnv1a64"], j["triangles_fnv1a64"]]))' "$j" "$name" "$stream" "$opts"
+    /usr/bin/python3 -c 'import json,sys; j=json.loads(sys.argv[1]); print("\t".join([sys.argv[2], sys.argv[3], sys.argv[4], str(j["frames"]), str(j["vertices"]), str(j["triangles"]), j["positions_fnv1a64"], j["triangles_fnv1a64"], j["attributes_fnv1a64"]]))' "$j" "$name" "$stream" "$opts"
   done < "$work/cases.tsv"
 } > "$here/valid.tsv"
 # Must-fail streams, made from mode3.mwv, with the error text a decoder reports.
@@ -124,11 +130,29 @@ head += struct.pack("<f", 1.0) * (2 * (tl + 1) * (31 + 1) - 2 * (tl + 1) * (sl +
 b = bytearray(src4[:hpos]) + b"HEAD" + struct.pack("<I", len(head)) + head + b"\0\0\0\0" + src4[hpos + 12 + hlen:]
 cases.append(("mode4-too-many-levels", repair(b), "HEAD.spatial_levels"))
 b = bytearray(src4); b[cs4[1][0] + 16] = 0; cases.append(("mode4-base-without-indices", repair(b), "mode 4 needs vertex indices"))
+# ATTR (4.7), read with the original connectivity: a forged component count,
+# a name that is not a glTF semantic, a byte after the last field, ATTR after TOC_.
+srca = open(f"{here}/valid/mode4-attributes.mwv", "rb").read()
+csa = chunks(srca)
+apos, _, alen = [c for c in csa if c[1] == b"ATTR"][0]
+name_len = srca[apos + 9]
+b = bytearray(srca); b[apos + 10 + name_len] = 1
+cases.append(("attr-components", repair(b), "ATTR.attribute[0].draco", "--original-connectivity"))
+b = bytearray(srca); b[apos + 10] = ord("t")
+cases.append(("attr-bad-name", repair(b), "ATTR.attribute[0].name", "--original-connectivity"))
+attr = srca[apos:apos + 12 + alen]
+grown = b"ATTR" + struct.pack("<I", alen + 1) + srca[apos + 8:apos + 8 + alen] + b"\0" + b"\0\0\0\0"
+b = srca[:apos] + grown + srca[apos + 12 + alen:]
+cases.append(("attr-trailing-byte", repair(b), "after the last field", "--original-connectivity"))
+tpos, _, tlen = [c for c in csa if c[1] == b"TOC_"][0]
+toc_chunk = srca[tpos:tpos + 12 + tlen]
+b = srca[:apos] + toc_chunk + attr + srca[tpos + 12 + tlen:]
+cases.append(("attr-after-toc", b, "out of place", "--original-connectivity"))
 with open(f"{here}/invalid.tsv", "w") as f:
-    f.write("# name\texpected error text\n")
-    for name, data, text in cases:
+    f.write("# name\texpected error text\tdecode options (optional)\n")
+    for name, data, text, *opts in cases:
         open(f"{here}/invalid/{name}.mwv", "wb").write(bytes(data))
-        f.write(f"{name}\t{text}\n")
+        f.write(f"{name}\t{text}" + (f"\t{opts[0]}" if opts else "") + "\n")
 PY
 # A segment of a segment-parallel encode (SEGM, 4.6): not a stream.
 "$mw" encode "$work/torus.pc2" -o "$here/invalid/segment.mwv" --mode iv --quality 70 --gop 4 --frames 4:8 > /dev/null

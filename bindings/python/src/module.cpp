@@ -158,9 +158,11 @@ void ApplySetting(EncoderSettings* s, const std::string& k, py::handle v) {
   else if (k == "original_connectivity") s->original_connectivity = v.cast<bool>();
   else if (k == "max_memory") s->max_memory = v.cast<uint64_t>();
   else if (k == "auto_remesh") s->auto_remeshed_mode = v.cast<bool>();
+  else if (k == "attribute_bits") s->attribute_bits = v.cast<uint32_t>();
+  else if (k == "texture") s->texture = v.cast<bool>();
   else throw py::type_error("encode: unknown setting '" + k +
                             "' (gop, threads, precision, levels, temporal_levels, vertex_base, vertex_blocks, "
-                            "original_connectivity, max_memory, auto_remesh)");
+                            "original_connectivity, max_memory, auto_remesh, attribute_bits, texture)");
 }
 
 py::bytes Encode(py::object animation_or_positions, py::object triangles, py::object rate, py::object quality,
@@ -319,6 +321,27 @@ PYBIND11_MODULE(_meshwave, m) {
       .def_property_readonly("fps", [](const PyAnimation& p) { return p.a->frame_rate; }, "frames per second")
       .def_property_readonly("frame_count", [](const PyAnimation& p) { return p.a->frame_count(); })
       .def_property_readonly("vertex_count", [](const PyAnimation& p) { return p.a->vertex_count; })
+      .def_property_readonly(
+          "attributes",
+          [](const PyAnimation& p) {
+            py::dict d;
+            for (const meshwave::VertexAttribute& at : p.a->attributes) {
+              const size_t n = at.components ? at.values.size() / at.components : 0;
+              py::array_t<float> arr({n, size_t(at.components)});
+              std::memcpy(arr.mutable_data(), at.values.data(), at.values.size() * sizeof(float));
+              d[py::str(at.name)] = arr;
+            }
+            return d;
+          },
+          "the input's static vertex attributes (glTF TEXCOORD_n, COLOR_0): name -> float32 (vertices, components)")
+      .def_property_readonly(
+          "texture",
+          [](const PyAnimation& p) -> py::object {
+            if (p.a->texture.empty()) return py::none();
+            return py::make_tuple(p.a->texture.mime_type,
+                                  py::bytes(reinterpret_cast<const char*>(p.a->texture.bytes.data()), p.a->texture.bytes.size()));
+          },
+          "the input's base color texture as (mime_type, bytes), or None")
       .def("__repr__", [](const PyAnimation& p) {
         return "<meshwave.Animation " + std::to_string(p.a->frame_count()) + " frames of " + std::to_string(p.a->vertex_count) +
                " vertices, " + std::to_string(p.a->triangles.size()) + " triangles>";

@@ -151,6 +151,27 @@ def test_gltf_source(tmp_path):
     assert meshwave.kg(anim, dec) < 1.0
 
 
+def test_gltf_attributes_and_texture_travel(tmp_path):
+    anim = meshwave.read_animation(data("gltf/CesiumMan.gltf"))
+    uv = anim.attributes["TEXCOORD_0"]
+    assert uv.shape == (anim.vertex_count, 2) and uv.dtype == np.float32
+    mime, image = anim.texture
+    assert mime == "image/jpeg" and len(image) > 1000
+    report = {}
+    mwv = meshwave.encode(anim, rate=8, mode="iv", texture=True, report=report)
+    assert report["bytes_texture"] == len(image)
+    dec = meshwave.decode(mwv, original_connectivity=True)
+    assert np.abs(dec.attributes["TEXCOORD_0"] - uv).max() < 1e-4
+    assert dec.texture == (mime, image)
+    exact = meshwave.decode(meshwave.encode(anim, rate=8, mode="iv", attribute_bits=0), original_connectivity=True)
+    assert np.array_equal(exact.attributes["TEXCOORD_0"], uv) and exact.texture is None
+    out = str(tmp_path / "out.glb")
+    meshwave.write_animation(out, dec)
+    back = meshwave.read_animation(out)
+    assert np.array_equal(back.attributes["TEXCOORD_0"], dec.attributes["TEXCOORD_0"])
+    assert back.texture == (mime, image)
+
+
 def test_help_shows_the_api():
     text = __import__("pydoc").render_doc(meshwave)
     for name in ("read_animation", "encode", "decode", "StreamDecoder", "surface_distance"):
