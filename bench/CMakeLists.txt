@@ -20,3 +20,7 @@ target_link_libraries(meshwave_codec_bench PRIVATE meshwave_encoder meshwave_dec
 # Where the bits of a mode (iv) stream go (bench/RESULTS-bits.md).
 add_executable(meshwave_bits bits.cpp)
 target_link_libraries(meshwave_bits PRIVATE meshwave_io meshwave_encoder meshwave_common meshwave_build_flags)
+
+# Native decode speed through the frame callback (bindings/web/bench.mjs compares it with WebAssembly).
+add_executable(meshwave_decode_speed decode_speed.cpp)
+target_link_libraries(meshwave_decode_speed PRIVATE meshwave_decoder meshwave_build_flags)

@@ -125,7 +125,7 @@ TEST(HostileStream, BitFlipsInTheUnweldTable) {
   s.mode = EncodeMode::kVertexHierarchy;
   s.auto_mode = false;
   s.gop = 8;
-  s.rate_bpvf = 8;
+  s.rate_bpvf = 12;  // 8 frames: the unweld table and the UVs (ATTR) alone take about 9 bpvf
   Result<std::vector<uint8_t>> full = Encoder(s).Encode(*input);
   ASSERT_TRUE(full.ok()) << full.status().ToString();
   const std::vector<ChunkAt> chunks = Chunks(*full);

@@ -14,7 +14,7 @@
 //    rendered canvas is not blank (a screenshot is written to the work folder).
 //    If Chromium cannot start, the test fails and says why.
 import { execFileSync, spawn, spawnSync } from 'node:child_process';
-import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
+import { copyFileSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 
@@ -195,10 +195,14 @@ async function browserTest() {
     await page.screenshot({ path: textured });
     console.log(`     screenshot: ${textured}`);
 
-    // decode -o .glb: three.js's GLTFLoader reads the input's mesh back, UVs and texture included.
+    // encode the glTF, decode -o .glb: three.js's GLTFLoader reads back the input's own mesh
+    // (vertex count, triangles, UVs bit for bit with --attribute-bits 0) and its texture.
+    const exact = encode(path.join(data, 'gltf', 'CesiumMan.gltf'), path.join(work, 'cesium-exact.mwv'),
+      ['--mode', 'iv', '--rate', '4', '--texture', '--attribute-bits', '0']);
     const glb = path.join(work, 'cesium.glb');
-    execFileSync(cli, ['decode', cesium, '--original-connectivity', '-o', glb], { stdio: 'ignore' });
-    const g = await page.evaluate(async (src) => {
+    execFileSync(cli, ['decode', exact, '--original-connectivity', '-o', glb], { stdio: 'ignore' });
+    copyFileSync(path.join(data, 'gltf', 'CesiumMan.gltf'), path.join(work, 'CesiumMan.gltf'));
+    const load = (src) => page.evaluate(async (src) => {
       const { GLTFLoader } = await import('three/addons/loaders/GLTFLoader.js');
       const { fnv1a64, fnvHex, bytesOf } = await import('./meshwave.mjs');
       const gltf = await new GLTFLoader().loadAsync(src);
@@ -215,13 +219,14 @@ async function browserTest() {
         animations: gltf.animations.length,
         texture: !!(mesh.material && mesh.material.map && mesh.material.map.image),
       };
-    }, `/data/${path.basename(glb)}`);
-    const src = JSON.parse(execFileSync(cli, ['info', path.join(data, 'gltf', 'CesiumMan.gltf'), '--json'], { encoding: 'utf8' }));
-    check(!g.error && g.vertices === src.input_mesh.vertices && g.triangles === src.input_mesh.triangles,
-      `GLTFLoader on decode -o .glb: ${g.vertices} vertices, ${g.triangles} triangles (input mesh ${src.input_mesh.vertices}, ${src.input_mesh.triangles})${g.error ? ', ' + g.error : ''}`);
-    check(g.uvHash === (uv && uv.values_fnv1a64), `GLTFLoader on decode -o .glb: TEXCOORD_0 ${g.uvHash} (decoder ${uv && uv.values_fnv1a64})`);
-    check(g.morphTargets === cn.frames - 1 && g.animations === 1 && g.texture,
-      `GLTFLoader on decode -o .glb: ${g.morphTargets} morph targets, ${g.animations} animation, texture ${g.texture}`);
+    }, src);
+    const g = await load(`/data/${path.basename(glb)}`);
+    const input = await load('/data/CesiumMan.gltf');
+    check(!g.error && !input.error && g.vertices === input.vertices && g.triangles === input.triangles,
+      `GLTFLoader: decode -o .glb has ${g.vertices} vertices, ${g.triangles} triangles; the input glTF ${input.vertices}, ${input.triangles}${g.error || input.error ? ', ' + (g.error || input.error) : ''}`);
+    check(g.uvHash && g.uvHash === input.uvHash, `GLTFLoader: decode -o .glb TEXCOORD_0 ${g.uvHash}, the input glTF ${input.uvHash}`);
+    check(g.morphTargets === cn.frames - 1 && g.animations === 1 && g.texture && input.texture,
+      `GLTFLoader: decode -o .glb has ${g.morphTargets} morph targets, ${g.animations} animation, texture ${g.texture}`);
   } finally {
     if (browser) await browser.close();
     server.kill();

@@ -1,0 +1,56 @@
+// Native decode speed as a player sees it: frames handed to a callback that
+// keeps nothing (no whole-sequence buffer), one thread, best of N runs; the
+// same measure as bench/rd.cpp's. Prints one JSON object.
+// Usage: meshwave_decode_speed IN.mwv [--original-connectivity] [--repeat N]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
+
+#include "meshwave/decoder.h"
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: %s IN.mwv [--original-connectivity] [--repeat N]\n", argv[0]);
+    return 2;
+  }
+  meshwave::DecodeOptions o;
+  o.threads = 1;
+  int repeat = 3;
+  for (int i = 2; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--original-connectivity")) o.original_connectivity = true;
+    else if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc) repeat = std::max(1, std::atoi(argv[++i]));
+  }
+  std::ifstream in(argv[1], std::ios::binary);
+  if (!in) {
+    std::fprintf(stderr, "%s: cannot open\n", argv[1]);
+    return 2;
+  }
+  const std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  double best = 1e30;
+  uint64_t frames = 0, vertices = 0;
+  for (int r = 0; r < repeat; ++r) {
+    frames = 0;
+    meshwave::DecodeInfo info;
+    const auto t = std::chrono::steady_clock::now();
+    auto a = meshwave::Decoder(o).DecodeFrames(bytes.data(), bytes.size(), [&](uint32_t, const float*) {
+      ++frames;
+      return true;
+    }, &info);
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+    if (!a.ok()) {
+      std::fprintf(stderr, "%s: %s\n", argv[1], a.status().ToString().c_str());
+      return 1;
+    }
+    vertices = info.output_vertices;
+    best = std::min(best, s);
+  }
+  std::printf("{\"frames\": %llu, \"vertices\": %llu, \"seconds\": %.6f, \"vertex_frames_per_second\": %.1f}\n",
+              static_cast<unsigned long long>(frames), static_cast<unsigned long long>(vertices), best,
+              double(frames) * double(vertices) / best);
+  return 0;
+}
