@@ -112,7 +112,7 @@ int main(int argc, char** argv) {
         std::printf("| %s | %llu | %s |\n", n.c_str(), (unsigned long long)x, Pct(x, br.total).c_str());
       };
       row("HEAD (weights included)", br.head);
-      row("BASE (the input's connectivity, Draco with vertex indices)", br.base);
+      row("BASE (the input's connectivity: Draco, and the vertex order)", br.base);
       row("GOP headers and pass tables", br.table);
       row("file header, TOC_, END_", br.other);
       if (per_level)

@@ -8,6 +8,7 @@ add_library(meshwave_common STATIC
   common/range_coder.cpp
   common/hierarchy.cpp
   common/vertex_hierarchy.cpp
+  common/vertex_order.cpp
   common/wavelet.cpp
   common/zerotree_decoder.cpp
   common/format.cpp)
@@ -56,6 +57,7 @@ add_library(meshwave_decoder STATIC
   decoder/orig_chunk_parse.cpp
   decoder/attribute_chunk_parse.cpp
   decoder/stages.cpp
+  decoder/prepared_stream.cpp
   decoder/output_map.cpp
   decoder/draco_connectivity.cpp
   decoder/c_api.cpp)
@@ -77,6 +79,7 @@ add_library(meshwave_decoder_shared SHARED
   decoder/orig_chunk_parse.cpp
   decoder/attribute_chunk_parse.cpp
   decoder/stages.cpp
+  decoder/prepared_stream.cpp
   decoder/output_map.cpp
   decoder/draco_connectivity.cpp
   decoder/c_api.cpp)

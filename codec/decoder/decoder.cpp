@@ -21,6 +21,7 @@
 #include "draco_connectivity.h"
 #include "orig_chunk_parse.h"
 #include "output_map.h"
+#include "prepared_stream.h"
 #include "stages.h"
 
 namespace meshwave {
@@ -35,99 +36,56 @@ Result<Animation> Decoder::DecodeFrames(const uint8_t* data, size_t size, const 
 }
 
 Result<Animation> Decoder::DecodeImpl(const uint8_t* data, size_t size, const FrameCallback* on_frame,
-                                      DecodeInfo* info_out, bool single_gop) const {
+                                      DecodeInfo* info_out, bool single_gop, std::unique_ptr<PreparedStream>* keep) const {
   const auto start = std::chrono::steady_clock::now();
   DecodeInfo local;
   DecodeInfo& info = info_out ? *info_out : local;
   info = DecodeInfo();
-  const DecodeOptions& opt = options_;
-  const size_t avail = opt.max_bytes ? size_t(std::min<uint64_t>(size, opt.max_bytes)) : size;
-  // Stages: the container (framing and CRCs), HEAD, BASE (the hierarchy),
-  // the chunks before the GOPs, then each GOP's synthesis and output.
+  const size_t avail = options_.max_bytes ? size_t(std::min<uint64_t>(size, options_.max_bytes)) : size;
+  // Stages: the container (framing and CRCs), the header chunks and what the
+  // options ask of them (PrepareStream), then each GOP's synthesis and output.
   std::vector<ChunkRef> chunks;
   bool ended = false;
   MESHWAVE_RETURN_IF_ERROR(ReadContainer(data, avail, &chunks, &ended));
+  auto p = std::make_unique<PreparedStream>();
+  std::vector<const ChunkRef*> gops;
+  MESHWAVE_RETURN_IF_ERROR(PrepareStream(data, chunks, options_, p.get(), &gops));
+  info = p->info;
   info.complete = ended;
-  if (chunks.empty() || chunks[0].type != kChunkHead || !chunks[0].complete)
-    return Status(StatusCode::kParseError, "stream: the first chunk must be a complete HEAD (needs more data?)");
-  SequenceHeader head;
-  {
-    ByteReader hr(data + chunks[0].offset, chunks[0].size, chunks[0].offset);
-    MESHWAVE_RETURN_IF_ERROR(ReadSequenceHeader(&hr, &head));
-  }
-  if (head.frame_count > opt.limits.max_frames)
-    return Status(StatusCode::kLimitExceeded, "HEAD.frame_count " + std::to_string(head.frame_count) + " above the frame limit");
-  if (chunks.size() < 2 || chunks[1].type != kChunkBase || !chunks[1].complete)
-    return Status(StatusCode::kParseError, "stream: a complete BASE chunk must follow HEAD (needs more data?)");
-  info.mode = int(head.mode);
-  info.frames_in_stream = head.frame_count;
-  info.input_vertex_count = head.input_vertex_count;
+  Result<Animation> out = DecodeGops(*p, data, gops, on_frame, &info, single_gop, true, start);
+  if (out.ok() && keep) *keep = std::move(p);
+  return out;
+}
 
-  // BASE.
-  const bool vertex_mode = head.mode == CodecMode::kVertexHierarchy;
-  BaseMesh base;
-  MESHWAVE_RETURN_IF_ERROR(ParseBase(chunks[1], data, head, opt.limits, &base));
-  const Hierarchy& h = base.h;
-  const VertexHierarchy& vh = base.vh;
-  const std::vector<uint32_t>& base_input_index = base.input_index;  // modes 1, 4: Draco vertex k is input vertex base_input_index[k]
-  info.base_vertices = h.base_count();
-  info.levels = h.levels;
-  info.level_vertices = h.level_vertices;
+Result<Animation> Decoder::DecodeNextGop(const PreparedStream& prep, const uint8_t* data, size_t size,
+                                         const FrameCallback& on_frame, DecodeInfo* info) const {
+  const auto start = std::chrono::steady_clock::now();
+  // The bytes are a file header, one GOP_ and END_; the header chunks are p's.
+  std::vector<ChunkRef> chunks;
+  bool ended = false;
+  MESHWAVE_RETURN_IF_ERROR(ReadContainer(data, size, &chunks, &ended));
+  if (chunks.size() != 2 || chunks[0].type != kChunkGop || !chunks[0].complete || chunks[1].type != kChunkEnd)
+    return Status(StatusCode::kInvalidArgument, "decode: not one GOP_ and END_");
+  *info = prep.info;
+  info->complete = ended;
+  return DecodeGops(prep, data, {&chunks[0]}, &on_frame, info, true, false, start);
+}
 
-  // ORIG and the GOPs. Modes 1 and 4 code the input mesh itself (BASE), 2 and 3 a remesh.
-  const bool remeshed = head.mode != CodecMode::kTemporal && !vertex_mode;
-  const uint32_t mesh_vertices = vertex_mode ? h.vertex_count() : h.base_count();
-  StreamChunks parts;
-  MESHWAVE_RETURN_IF_ERROR(ReadChunksBeforeGops(chunks, data, head, base, remeshed, opt, &parts));
-  const OrigData& orig = parts.orig;
-  const bool has_orig = parts.has_orig;
-  const std::vector<const ChunkRef*>& gop_chunks = parts.gops;
-  info.has_original_connectivity = !remeshed ? !base_input_index.empty() : has_orig;
-  if (opt.original_connectivity && !info.has_original_connectivity) {
-    // A prefix that ends inside ORIG is short, not a stream encoded without it.
-    for (size_t i = 2; i < chunks.size(); ++i)
-      if (chunks[i].type == kChunkOrig && !chunks[i].complete)
-        return Status(StatusCode::kParseError, "ORIG at byte " + std::to_string(chunks[i].offset - 8) +
-                                                   ": the stream was cut inside the original connectivity (needs more data)");
-    return Status(StatusCode::kInvalidArgument, "decode: the stream has no original connectivity (encoded without it)");
-  }
-  // Vertices of the prepared mesh, and of the output on the input's connectivity.
-  const uint32_t prepared_count = orig.has_map ? orig.vertex_count : mesh_vertices;
-  if (opt.original_connectivity) {
-    const uint32_t n = orig.has_unweld ? uint32_t(orig.input_to_vertex.size()) : prepared_count;
-    if (n != head.input_vertex_count)
-      return Status(StatusCode::kParseError, "ORIG: " + std::to_string(n) + " input vertices, HEAD.input_vertex_count says " +
-                                                 std::to_string(head.input_vertex_count));
-  }
-
-  // What to decode.
-  const uint32_t lod = opt.lod < 0 ? h.levels : uint32_t(std::min<int>(opt.lod, int(h.levels)));
-  const uint32_t first = opt.first_frame;
-  if (first >= head.frame_count) return Status(StatusCode::kInvalidArgument, "decode: first frame beyond the stream's frames");
-  const uint32_t last = opt.frame_count ? uint32_t(std::min<uint64_t>(head.frame_count, uint64_t(first) + opt.frame_count))
-                                        : head.frame_count;
-  const uint32_t tlevel = std::min<uint32_t>(opt.temporal_level, 30);
-  const uint32_t stride = 1u << tlevel;
-  const uint32_t nv_lod = h.level_vertices[lod];
-  const uint32_t nv = h.vertex_count();
-  const size_t width = size_t(nv) * 3;
-  // Modes 1 and 4 on the input's connectivity: hierarchy vertex -> output
-  // vertex. Below mode 4's finest level: that level's vertices, in input order.
-  std::vector<uint32_t> out_index;
-  const bool partial_mesh = vertex_mode && lod < h.levels;
-  if (opt.original_connectivity && !base_input_index.empty()) {
-    out_index.resize(nv_lod);
-    for (uint32_t v = 0; v < nv_lod; ++v) out_index[v] = base_input_index[vertex_mode ? vh.vertex_of[v] : v];
-    if (partial_mesh) {
-      std::vector<std::pair<uint32_t, uint32_t>> by_input;
-      for (uint32_t v = 0; v < nv_lod; ++v) by_input.emplace_back(out_index[v], v);
-      std::sort(by_input.begin(), by_input.end());
-      for (uint32_t r = 0; r < nv_lod; ++r) out_index[by_input[r].second] = r;
-    }
-  }
-  const bool unweld = opt.original_connectivity && orig.has_unweld && !partial_mesh;
-  const uint32_t out_vertices = opt.original_connectivity && !partial_mesh ? head.input_vertex_count : nv_lod;
-  info.output_vertices = out_vertices;
+Result<Animation> Decoder::DecodeGops(const PreparedStream& prep, const uint8_t* data, const std::vector<const ChunkRef*>& gop_chunks,
+                                      const FrameCallback* on_frame, DecodeInfo* info_out, bool single_gop, bool want_shape,
+                                      std::chrono::steady_clock::time_point start) const {
+  DecodeInfo& info = *info_out;
+  const DecodeOptions& opt = options_;
+  const SequenceHeader& head = prep.head;
+  const Hierarchy& h = prep.base.h;
+  const bool vertex_mode = prep.vertex_mode, spatial = prep.spatial, high_spatial = prep.high_spatial;
+  const uint32_t lod = prep.lod, first = prep.first, last = prep.last, tlevel = prep.tlevel, stride = prep.stride;
+  const uint32_t out_vertices = prep.out_vertices;
+  const size_t width = prep.width;
+  const std::vector<uint8_t>& levels = prep.levels;
+  const OutputMap& output = *prep.output;
+  const SpatialTransform& low_t = prep.low_t;
+  const SpatialTransform& high_t = prep.high_t;
   // Output frames: every stride-th frame of [first, last) measured from each GOP's start.
   struct GopJob {
     const ChunkRef* chunk;
@@ -194,34 +152,12 @@ Result<Animation> Decoder::DecodeImpl(const uint8_t* data, size_t size, const Fr
   out.frame_rate_known = head.frame_rate_known;
   out.start_time = head.start_time + double(first) / head.frame_rate;
   if (!on_frame) out.positions.assign(size_t(out_frame_count * out_vertices * 3), 0.f);  // below max_memory_bytes
+  if (want_shape) {
+    out.triangles = prep.triangles;
+    out.attributes = prep.parts.attributes.attributes;
+    out.texture = prep.parts.attributes.texture;
+  }
   std::atomic<bool> stopped{false};
-  if (opt.original_connectivity) {
-    if (unweld) {
-      out.triangles = orig.input_triangles;
-    } else if (!out_index.empty()) {
-      out.triangles = h.level_triangles[lod];
-      for (Triangle& t : out.triangles)
-        for (uint32_t& x : t) x = out_index[x];
-    } else {
-      out.triangles = orig.triangles;
-    }
-  } else {
-    out.triangles = h.level_triangles[lod];
-  }
-  // The input's static attributes belong to its own vertices: the finest level on its connectivity.
-  if (opt.original_connectivity && !partial_mesh) {
-    out.attributes = std::move(parts.attributes.attributes);
-    out.texture = std::move(parts.attributes.texture);
-  }
-
-  const std::vector<uint8_t> levels = VertexLevels(h);
-  const OutputMap output(head, h, lod, opt.original_connectivity, orig, std::move(out_index), unweld, prepared_count);
-  const bool spatial = head.mode == CodecMode::kSpatioTemporal || vertex_mode;
-  const SpatialTransform low_t = vertex_mode ? SpatialTransform{&h, vh.stencils, !head.global_frame_low_band}
-                                             : MakeSpatialTransform(h, head.spatial_filter, !head.global_frame_low_band);
-  // Mode 3's high bands only (mode 4's hierarchy has no parent edges to build stencils from).
-  const bool high_spatial = head.mode == CodecMode::kSpatioTemporal && head.spatial_high_bands;
-  const SpatialTransform high_t = high_spatial ? MakeSpatialTransform(h, head.spatial_filter, false) : SpatialTransform{};
   std::atomic<uint64_t> bytes_used{0};
   std::mutex error_mutex;
   Status first_error;
@@ -303,10 +239,7 @@ Result<Animation> Decoder::DecodeImpl(const uint8_t* data, size_t size, const Fr
   if (stopped) return Status(StatusCode::kCancelled, "decode: stopped by the frame callback");
   if (!first_error.ok()) return first_error;
   info.gops_decoded = uint32_t(jobs.size());
-  info.bytes_read = 12 + chunks[0].size + 12 + chunks[1].size + 12;  // file header, HEAD, BASE
-  for (size_t i = 2; i < chunks.size(); ++i)
-    if (chunks[i].type == kChunkOrig && opt.original_connectivity) info.bytes_read += chunks[i].size + 12;
-  info.bytes_read += bytes_used;
+  info.bytes_read = prep.header_bytes + bytes_used;
   info.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }
@@ -381,8 +314,9 @@ Status StreamDecoder::Push(const uint8_t* data, size_t size, const FrameCallback
         return Fail(Status(StatusCode::kParseError, "stream: a second " + FourCCName(type) + " at byte " + std::to_string(consumed_)));
       prefix_.insert(prefix_.end(), buffer_.begin(), buffer_.begin() + ptrdiff_t(total));
     } else if (type == kChunkGop) {
-      // Decode this GOP alone: the prefix chunks, the GOP, an END_.
-      std::vector<uint8_t> one(prefix_);
+      // Decode this GOP alone: the first with the header chunks (whose decoded
+      // state is kept), every later one with that state, a file header and END_.
+      std::vector<uint8_t> one(prefix_.begin(), prefix_.begin() + ptrdiff_t(prepared_ ? 12 : prefix_.size()));
       one.insert(one.end(), buffer_.begin(), buffer_.begin() + ptrdiff_t(total));
       ByteWriter end;
       WriteChunk(kChunkEnd, {}, &end);
@@ -404,7 +338,14 @@ Status StreamDecoder::Push(const uint8_t* data, size_t size, const FrameCallback
         }
         return true;
       };
-      Result<Animation> shape = Decoder(o).DecodeImpl(one.data(), one.size(), &forward, &gi, true);
+      Result<Animation> shape = Status(StatusCode::kCancelled, "not run");
+      if (prepared_) {
+        shape = Decoder(o).DecodeNextGop(*prepared_, one.data(), one.size(), forward, &gi);
+      } else {
+        std::unique_ptr<PreparedStream> keep;
+        shape = Decoder(o).DecodeImpl(one.data(), one.size(), &forward, &gi, true, &keep);
+        prepared_ = std::move(keep);
+      }
       if (stop) return Fail(Status(StatusCode::kCancelled, "decode: stopped by the frame callback"));
       if (!shape.ok()) return Fail(shape.status());
       if (!have_shape_) {

@@ -1,11 +1,13 @@
 #include "stages.h"
 
+#include <algorithm>
 #include <cstring>
 #include <string>
 #include <unordered_map>
 
 #include "../common/byte_io.h"
 #include "../common/edge_map.h"
+#include "../common/vertex_order.h"
 #include "draco_connectivity.h"
 
 namespace meshwave {
@@ -66,7 +68,8 @@ Status ParseBase(const ChunkRef& c, const uint8_t* data, const SequenceHeader& h
     uint32_t vcount, tcount;
     uint8_t bflags;
     if (!br.U32(&vcount) || !br.U32(&tcount) || !br.U8(&bflags)) return br.Error("BASE", "truncated");
-    if (bflags & ~1u) return br.Error("BASE.flags", "reserved bits set");
+    if (bflags & ~3u) return br.Error("BASE.flags", "reserved bits set");
+    if ((bflags & 3) == 2) return br.Error("BASE.flags", "a vertex order (bit 1) without vertex indices (bit 0)");
     if (vcount == 0) return br.Error("BASE.vertex_count", "0");
     if (vcount > limits.max_vertices)
       return Status(StatusCode::kLimitExceeded, "BASE.vertex_count " + std::to_string(vcount) + " at byte " + std::to_string(br.offset()) +
@@ -74,8 +77,19 @@ Status ParseBase(const ChunkRef& c, const uint8_t* data, const SequenceHeader& h
     if (tcount == 0 || tcount > 4 * uint64_t(vcount) + 16) return br.Error("BASE.triangle_count", "implausible for the vertex count");
     if (bool(bflags & 1) != (head.mode == CodecMode::kTemporal ? bool(bflags & 1) : vertex_mode))
       return br.Error("BASE.flags", vertex_mode ? "mode 4 needs vertex indices" : "vertex indices only in modes 1 and 4");
-    Result<DecodedConnectivity> conn = DecodeConnectivity(br.cursor(), br.remaining(), vcount, tcount, bflags & 1, "BASE.draco");
+    // Bit 1: the indices follow the Draco mesh as a vertex-order stream (3, vertex_order.h).
+    const bool order_stream = bflags & 2;
+    uint32_t draco_size = uint32_t(std::min<size_t>(br.remaining(), UINT32_MAX));
+    if (order_stream && (!br.U32(&draco_size) || draco_size > br.remaining()))
+      return br.Error("BASE.draco_size", "missing or past the chunk");
+    const uint8_t* draco = br.cursor();
+    const size_t order_offset = br.offset() + draco_size;
+    Result<DecodedConnectivity> conn =
+        DecodeConnectivity(draco, draco_size, vcount, tcount, (bflags & 1) && !order_stream, "BASE.draco");
     if (!conn.ok()) return conn.status();
+    if (order_stream)
+      MESHWAVE_RETURN_IF_ERROR(DecodeVertexOrder(draco + draco_size, br.remaining() - draco_size, order_offset, conn->triangles,
+                                                 vcount, "BASE.vertex_order", &conn->original_index));
     if (vertex_mode) {
       // The simplification holds each vertex's faces and every level's triangles.
       const uint64_t need = uint64_t(vcount) * 64 + uint64_t(tcount) * 12 * 6;
@@ -86,13 +100,15 @@ Status ParseBase(const ChunkRef& c, const uint8_t* data, const SequenceHeader& h
       MESHWAVE_RETURN_IF_ERROR(BuildVertexHierarchy(vcount, conn->triangles, head.spatial_levels, 0, &vh));
       h = std::move(vh.h);
     }
-    std::unordered_map<uint64_t, int> edges;
-    for (const Triangle& t : conn->triangles)
-      for (int k = 0; k < 3; ++k) edges[EdgeKey(t[size_t(k)], t[size_t((k + 1) % 3)])] = 1;
-    std::vector<uint64_t> counts;
-    if (!vertex_mode && !LevelCounts(vcount, edges.size(), tcount, head.spatial_levels, limits.max_vertices, &counts))
-      return Status(StatusCode::kLimitExceeded, "BASE: the finest level has more vertices than the limit");
-    if (!vertex_mode) h = BuildHierarchy(vcount, conn->triangles, head.spatial_levels);
+    if (!vertex_mode) {
+      std::unordered_map<uint64_t, int> edges;
+      for (const Triangle& t : conn->triangles)
+        for (int k = 0; k < 3; ++k) edges[EdgeKey(t[size_t(k)], t[size_t((k + 1) % 3)])] = 1;
+      std::vector<uint64_t> counts;
+      if (!LevelCounts(vcount, edges.size(), tcount, head.spatial_levels, limits.max_vertices, &counts))
+        return Status(StatusCode::kLimitExceeded, "BASE: the finest level has more vertices than the limit");
+      h = BuildHierarchy(vcount, conn->triangles, head.spatial_levels);
+    }
     out->input_index = std::move(conn->original_index);
   }
   return Status::Ok();

@@ -5,6 +5,8 @@
 #include <draco/compression/encode.h>
 #include <draco/mesh/mesh.h>
 
+#include "../common/vertex_order.h"
+
 namespace meshwave {
 namespace {
 
@@ -48,16 +50,25 @@ Result<EncodedConnectivity> EncodeConnectivity(uint32_t vertex_count, const std:
   if (!with.ok()) return Status(StatusCode::kInvalidData, "Draco does not keep this connectivity: " + with.status().message());
   EncodedConnectivity out;
   out.input_vertex = with->original_index;
-  if (with_index) {
-    out.bytes = std::move(*indexed);
-    out.decoded = std::move(*with);
-    return out;
-  }
   Result<std::vector<uint8_t>> plain = EncodeDraco(vertex_count, triangles, false);
   if (!plain.ok()) return plain.status();
   Result<DecodedConnectivity> without = DecodeConnectivity(plain->data(), plain->size(), vertex_count, tri_count, false,
                                                            "Draco connectivity check");
   if (!without.ok()) return Status(StatusCode::kInvalidData, "Draco does not keep this connectivity: " + without.status().message());
+  if (with_index) {
+    if (without->triangles == with->triangles) {
+      out.order = EncodeVertexOrder(with->triangles, with->original_index);
+      std::vector<uint32_t> check;
+      if (!DecodeVertexOrder(out.order.data(), out.order.size(), 0, with->triangles, vertex_count, "vertex order check", &check).ok() ||
+          check != with->original_index)
+        return Status(StatusCode::kInvalidData, "encode: the vertex order does not decode to itself");
+      out.bytes = std::move(*plain);
+    } else {
+      out.bytes = std::move(*indexed);  // Draco's order depends on the positions: the indices go inside
+    }
+    out.decoded = std::move(*with);
+    return out;
+  }
   if (without->triangles != with->triangles) {  // the order depends on more than connectivity: send the indices
     out.bytes = std::move(*indexed);
     out.decoded = std::move(*with);

@@ -5,16 +5,21 @@
 namespace meshwave {
 
 struct EncodedConnectivity {
-  std::vector<uint8_t> bytes;
+  std::vector<uint8_t> bytes;  // the Draco mesh
+  // With indices: when not empty, they are not in the Draco mesh but here
+  // (EncodeVertexOrder, BASE flags bit 1), which costs about half.
+  std::vector<uint8_t> order;
   // The connectivity as the decoder will see it (Draco's order), and for each
   // decoded vertex the vertex of the input it is.
   DecodedConnectivity decoded;
   std::vector<uint32_t> input_vertex;
 };
 
-// with_index: the stream itself carries the indices (for the ORIG chunk);
-// otherwise the indices are found by a second encode that carries them, whose
-// decoded faces must equal the first's (checked).
+// with_index: the stream carries the indices (BASE in modes 1 and 4), as a
+// vertex-order stream beside a Draco mesh without them when both give the same
+// canonical order (checked), else in the Draco mesh; otherwise the indices are
+// found by a second encode that carries them, whose decoded faces must equal
+// the first's (checked).
 Result<EncodedConnectivity> EncodeConnectivity(uint32_t vertex_count, const std::vector<Triangle>& triangles,
                                                bool with_index);
 

@@ -130,6 +130,13 @@ head += struct.pack("<f", 1.0) * (2 * (tl + 1) * (31 + 1) - 2 * (tl + 1) * (sl +
 b = bytearray(src4[:hpos]) + b"HEAD" + struct.pack("<I", len(head)) + head + b"\0\0\0\0" + src4[hpos + 12 + hlen:]
 cases.append(("mode4-too-many-levels", repair(b), "HEAD.spatial_levels"))
 b = bytearray(src4); b[cs4[1][0] + 16] = 0; cases.append(("mode4-base-without-indices", repair(b), "mode 4 needs vertex indices"))
+# BASE's vertex-order stream (3): bit 1 without bit 0, and bytes that are no permutation.
+b = bytearray(src4); b[cs4[1][0] + 16] = 2; cases.append(("base-order-without-indices", repair(b), "without vertex indices"))
+bpos, _, blen = cs4[1]
+draco_size = struct.unpack_from("<I", src4, bpos + 8 + 9)[0]
+order_at = bpos + 8 + 13 + draco_size
+b = bytearray(src4); b[order_at:bpos + 8 + blen] = b"\xff" * (bpos + 8 + blen - order_at)
+cases.append(("base-order-garbage", repair(b), "BASE.vertex_order"))
 # ATTR (4.7), read with the original connectivity: a forged component count,
 # a name that is not a glTF semantic, a byte after the last field, ATTR after TOC_.
 srca = open(f"{here}/valid/mode4-attributes.mwv", "rb").read()

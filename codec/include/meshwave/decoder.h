@@ -4,9 +4,11 @@
 // returned as values naming the syntax element and byte offset.
 #pragma once
 
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -60,6 +62,9 @@ struct DecodeInfo {
 // vertex_count * 3 positions, valid during the call. Returning false stops the decode.
 using FrameCallback = std::function<bool(uint32_t frame, const float* positions)>;
 
+struct PreparedStream;  // the decoder's state before the GOPs (decoder/prepared_stream.h)
+struct ChunkRef;
+
 class Decoder {
  public:
   explicit Decoder(DecodeOptions options = {}) : options_(std::move(options)) {
@@ -77,8 +82,15 @@ class Decoder {
 
  private:
   friend class StreamDecoder;
+  // keep: when set, receives the state built before the GOPs (for the next GOPs of a stream).
   Result<Animation> DecodeImpl(const uint8_t* data, size_t size, const FrameCallback* on_frame, DecodeInfo* info,
-                               bool single_gop) const;
+                               bool single_gop, std::unique_ptr<PreparedStream>* keep = nullptr) const;
+  // data: a file header, one GOP_ and END_, decoded with the header chunks of `p`.
+  Result<Animation> DecodeNextGop(const PreparedStream& p, const uint8_t* data, size_t size, const FrameCallback& on_frame,
+                                  DecodeInfo* info) const;
+  Result<Animation> DecodeGops(const PreparedStream& p, const uint8_t* data, const std::vector<const ChunkRef*>& gops,
+                               const FrameCallback* on_frame, DecodeInfo* info, bool single_gop, bool want_shape,
+                               std::chrono::steady_clock::time_point start) const;
   DecodeOptions options_;
 };
 
@@ -115,6 +127,7 @@ class StreamDecoder {
   uint64_t consumed_ = 0;
   Status error_;
   Animation shape_;
+  std::shared_ptr<const PreparedStream> prepared_;  // the header chunks, decoded with the first GOP
 };
 
 }  // namespace meshwave
