@@ -24,3 +24,8 @@ target_link_libraries(meshwave_bits PRIVATE meshwave_io meshwave_encoder meshwav
 # Native decode speed through the frame callback (bindings/web/bench.mjs compares it with WebAssembly).
 add_executable(meshwave_decode_speed decode_speed.cpp)
 target_link_libraries(meshwave_decode_speed PRIVATE meshwave_decoder meshwave_build_flags)
+
+# The experiment behind BASE's vertex-order stream (bench/RESULTS.md).
+add_executable(meshwave_vertex_order_estimate vertex_order_estimate.cpp)
+target_link_libraries(meshwave_vertex_order_estimate PRIVATE meshwave_io meshwave_encoder meshwave_decoder meshwave_common
+  draco::draco meshwave_build_flags)

@@ -1,7 +1,9 @@
 // Native decode speed as a player sees it: frames handed to a callback that
 // keeps nothing (no whole-sequence buffer), one thread, best of N runs; the
 // same measure as bench/rd.cpp's. Prints one JSON object.
-// Usage: meshwave_decode_speed IN.mwv [--original-connectivity] [--repeat N]
+// --stream: through StreamDecoder, the whole file pushed at once (GOP by GOP
+// inside), as a player fed by the network decodes.
+// Usage: meshwave_decode_speed IN.mwv [--original-connectivity] [--stream] [--repeat N]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -21,8 +23,10 @@ int main(int argc, char** argv) {
   meshwave::DecodeOptions o;
   o.threads = 1;
   int repeat = 3;
+  bool stream = false;
   for (int i = 2; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--original-connectivity")) o.original_connectivity = true;
+    else if (!std::strcmp(argv[i], "--stream")) stream = true;
     else if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc) repeat = std::max(1, std::atoi(argv[++i]));
   }
   std::ifstream in(argv[1], std::ios::binary);
@@ -36,17 +40,27 @@ int main(int argc, char** argv) {
   for (int r = 0; r < repeat; ++r) {
     frames = 0;
     meshwave::DecodeInfo info;
-    const auto t = std::chrono::steady_clock::now();
-    auto a = meshwave::Decoder(o).DecodeFrames(bytes.data(), bytes.size(), [&](uint32_t, const float*) {
+    const meshwave::FrameCallback count = [&](uint32_t, const float*) {
       ++frames;
       return true;
-    }, &info);
+    };
+    const auto t = std::chrono::steady_clock::now();
+    meshwave::Status st;
+    if (stream) {
+      meshwave::StreamDecoder d(o);
+      st = d.Push(bytes.data(), bytes.size(), count);
+      if (st.ok()) st = d.Finish();
+      vertices = d.vertex_count();
+    } else {
+      auto a = meshwave::Decoder(o).DecodeFrames(bytes.data(), bytes.size(), count, &info);
+      st = a.status();
+      vertices = info.output_vertices;
+    }
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-    if (!a.ok()) {
-      std::fprintf(stderr, "%s: %s\n", argv[1], a.status().ToString().c_str());
+    if (!st.ok()) {
+      std::fprintf(stderr, "%s: %s\n", argv[1], st.ToString().c_str());
       return 1;
     }
-    vertices = info.output_vertices;
     best = std::min(best, s);
   }
   std::printf("{\"frames\": %llu, \"vertices\": %llu, \"seconds\": %.6f, \"vertex_frames_per_second\": %.1f}\n",

@@ -23,7 +23,9 @@ src="$out/draco-src"
 if [ ! -f "$src/.complete" ]; then
   rm -rf "$src" "$out/draco-package"
   mkdir -p "$out/draco-package"
-  (cd "$out/draco-package" && apt-get source --download-only -qq draco) || {
+  # apt's sandbox user may not write here; its warning about that is noise, its errors are not.
+  (cd "$out/draco-package" && apt-get source --download-only -qq draco 2> apt.log) || {
+    cat "$out/draco-package/apt.log" >&2
     echo "build.sh: apt-get source draco failed: the apt sources need a deb-src entry (bash scripts/install-deps.sh adds one)" >&2
     exit 1
   }

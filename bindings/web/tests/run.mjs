@@ -169,6 +169,20 @@ async function browserTest() {
     check(s.firstFrameBytes > 0 && s.firstFrameBytes < s.totalBytes,
       `player: first frame shown after ${s.firstFrameBytes} of ${s.totalBytes} bytes`);
     check(s.nonBlank > 2000, `player: ${s.nonBlank} of 480000 pixels are not background`);
+    // The level and frame-rate menus decode the received bytes again.
+    const coarse = native(samba, ['--original-connectivity', '--lod', '3', '--temporal-level', '1']);
+    await page.select('#lod', '3');
+    await page.waitForFunction(() => window.meshwavePlayer.state === 'done', { timeout: 60000 }).catch(() => {});
+    await page.select('#tl', '1');
+    await page.waitForFunction(() => window.meshwavePlayer.state === 'done' && window.meshwavePlayer.frames < 100,
+      { timeout: 60000 }).catch(() => {});
+    const m = await page.evaluate(() => ({ ...window.meshwavePlayer }));
+    check(m.state === 'done' && m.vertices === coarse.vertices && m.frames === coarse.frames && m.triangles === coarse.triangles,
+      `player, level 3 at half rate: ${m.frames} frames of ${m.vertices} vertices, ${m.triangles} triangles (native ${coarse.frames}, ${coarse.vertices}, ${coarse.triangles})`);
+    await page.select('#lod', '-1');
+    await page.select('#tl', '0');
+    await page.waitForFunction(() => window.meshwavePlayer.state === 'done' && window.meshwavePlayer.frames > 100,
+      { timeout: 60000 }).catch(() => {});
     const shot = path.join(work, 'player.png');
     await page.screenshot({ path: shot });
     console.log(`     screenshot: ${shot}; decode ${s.decodeMs.toFixed(1)} ms in the page`);
