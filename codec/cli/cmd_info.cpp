@@ -81,6 +81,11 @@ void PrintText(const ordered_json& j) {
               m["max_displacement_percent_diag"].get<double>(), m["mean_displacement_percent_diag"].get<double>(),
               m["mean_step_percent_diag"].get<double>());
   for (const auto& p : j["parts"]) std::printf("part         %s\n", p.get<std::string>().c_str());
+  for (const auto& at : j["attributes"])
+    std::printf("attribute    %s, %d components per vertex\n", at["name"].get<std::string>().c_str(), at["components"].get<int>());
+  if (!j["texture"].is_null())
+    std::printf("texture      %s, %zu bytes (carried with encode --texture)\n", j["texture"]["mime_type"].get<std::string>().c_str(),
+                j["texture"]["bytes"].get<size_t>());
   for (const auto& w : j["warnings"]) std::printf("warning      %s\n", w.get<std::string>().c_str());
   for (const auto& e : j["errors"]) std::printf("error        %s\n", e.get<std::string>().c_str());
 }
@@ -142,6 +147,10 @@ int RunInfo(const std::string& path, ReadOptions read, bool json) {
   for (const InputPart& p : a.parts)
     j["parts"].push_back(p.name + ": " + std::to_string(p.vertex_count) + " vertices, " +
                          std::to_string(p.triangle_count) + " triangles");
+  // What the ATTR chunk would carry (format-spec 4.7).
+  j["attributes"] = ordered_json::array();
+  for (const VertexAttribute& at : a.attributes) j["attributes"].push_back({{"name", at.name}, {"components", at.components}});
+  j["texture"] = a.texture.empty() ? ordered_json() : ordered_json{{"mime_type", a.texture.mime_type}, {"bytes", a.texture.bytes.size()}};
   if (json) std::printf("%s\n", j.dump(2).c_str());
   else PrintText(j);
   return j["errors"].empty() ? kExitOk : kExitBadInput;

@@ -255,6 +255,18 @@ py::dict Info(py::bytes data) {
   return d;
 }
 
+// name -> float32 (vertices, components), copies.
+py::dict AttributesDict(const Animation& a) {
+  py::dict d;
+  for (const meshwave::VertexAttribute& at : a.attributes) {
+    const size_t n = at.components ? at.values.size() / at.components : 0;
+    py::array_t<float> arr({n, size_t(at.components)});
+    std::memcpy(arr.mutable_data(), at.values.data(), at.values.size() * sizeof(float));
+    d[py::str(at.name)] = arr;
+  }
+  return d;
+}
+
 class PyStreamDecoder {
  public:
   PyStreamDecoder(bool original_connectivity, int lod, uint32_t temporal_level, py::object limits, int threads)
@@ -292,6 +304,11 @@ class PyStreamDecoder {
     if (!s) return py::none();
     return TrianglesArray(s->triangles);
   }
+  py::object attributes() const {
+    const Animation* s = decoder_.shape();
+    if (!s) return py::none();
+    return AttributesDict(*s);
+  }
 
  private:
   StreamDecoder decoder_;
@@ -322,17 +339,7 @@ PYBIND11_MODULE(_meshwave, m) {
       .def_property_readonly("frame_count", [](const PyAnimation& p) { return p.a->frame_count(); })
       .def_property_readonly("vertex_count", [](const PyAnimation& p) { return p.a->vertex_count; })
       .def_property_readonly(
-          "attributes",
-          [](const PyAnimation& p) {
-            py::dict d;
-            for (const meshwave::VertexAttribute& at : p.a->attributes) {
-              const size_t n = at.components ? at.values.size() / at.components : 0;
-              py::array_t<float> arr({n, size_t(at.components)});
-              std::memcpy(arr.mutable_data(), at.values.data(), at.values.size() * sizeof(float));
-              d[py::str(at.name)] = arr;
-            }
-            return d;
-          },
+          "attributes", [](const PyAnimation& p) { return AttributesDict(*p.a); },
           "the input's static vertex attributes (glTF TEXCOORD_n, COLOR_0): name -> float32 (vertices, components)")
       .def_property_readonly(
           "texture",
@@ -404,7 +411,9 @@ PYBIND11_MODULE(_meshwave, m) {
       .def_property_readonly("ended", &PyStreamDecoder::ended)
       .def_property_readonly("frames_delivered", &PyStreamDecoder::frames_delivered)
       .def_property_readonly("vertex_count", &PyStreamDecoder::vertex_count)
-      .def_property_readonly("triangles", &PyStreamDecoder::triangles, "int32 (T, 3) once the header chunks are in, else None");
+      .def_property_readonly("triangles", &PyStreamDecoder::triangles, "int32 (T, 3) once the header chunks are in, else None")
+      .def_property_readonly("attributes", &PyStreamDecoder::attributes,
+                             "the input's static vertex attributes (name -> float32 (V, components)) after the first GOP, else None");
   m.def(
       "kg",
       [](const PyAnimation& ref, const PyAnimation& test) {

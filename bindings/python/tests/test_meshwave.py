@@ -163,6 +163,11 @@ def test_gltf_attributes_and_texture_travel(tmp_path):
     dec = meshwave.decode(mwv, original_connectivity=True)
     assert np.abs(dec.attributes["TEXCOORD_0"] - uv).max() < 1e-4
     assert dec.texture == (mime, image)
+    stream = meshwave.StreamDecoder(original_connectivity=True)
+    assert stream.attributes is None
+    stream.push(mwv)
+    stream.finish()
+    assert np.array_equal(stream.attributes["TEXCOORD_0"], dec.attributes["TEXCOORD_0"])
     exact = meshwave.decode(meshwave.encode(anim, rate=8, mode="iv", attribute_bits=0), original_connectivity=True)
     assert np.array_equal(exact.attributes["TEXCOORD_0"], uv) and exact.texture is None
     out = str(tmp_path / "out.glb")
