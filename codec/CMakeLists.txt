@@ -116,6 +116,7 @@ add_library(meshwave_encoder STATIC
   encoder/forward_transform.cpp
   encoder/zerotree_encoder.cpp
   encoder/location_coder.cpp
+  encoder/unweld_corners.cpp
   encoder/draco_connectivity_encoder.cpp
   encoder/orig_chunk.cpp
   encoder/attribute_chunk.cpp

@@ -14,16 +14,13 @@
 #include "meshwave/io.h"
 #include "meshwave/meshwave_c.h"
 #include "meshwave/procedural.h"
+#include "meshwave/topology.h"
 #include "test_support.h"
 
 namespace meshwave {
 namespace {
 
-Animation Torus() {
-  Animation a = MakeWavingTorus(16, 8, 9);
-  AddTorusAttributes(16, 8, &a);
-  return a;
-}
+Animation Torus() { return MakeTexturedTorus(16, 8, 9); }
 
 EncoderSettings Settings(EncodeMode mode, uint32_t bits) {
   EncoderSettings s;
@@ -174,7 +171,7 @@ TEST(Attributes, TexturedGltfRoundTripsThroughTheStreamAndGltf) {
   Result<Animation> out = Decoder(Original()).Decode(*bytes);
   ASSERT_TRUE(out.ok()) << out.status().ToString();
   ASSERT_EQ(out->vertex_count, input->vertex_count);
-  EXPECT_EQ(out->triangles, input->triangles);
+  EXPECT_TRUE(SameTriangleSet(out->triangles, input->triangles));  // BASE's order (the unweld table by corners)
   EXPECT_LE(MaxError(out->attributes, input->attributes), 1e-4);
   EXPECT_EQ(out->texture.bytes, input->texture.bytes);
   EXPECT_EQ(out->texture.mime_type, "image/jpeg");

@@ -139,28 +139,37 @@ TEST(VertexMode, MeshSmallerThanTheBaseRoundTrips) {
 }
 
 // A glTF split at its UV seams comes back with the input's own vertex list
-// and triangles (the ORIG unweld table), at the finest level.
+// and triangles (the ORIG unweld table), at the finest level: in the input's
+// order with keep_triangle_order, else the same oriented triangles in BASE's
+// order from a table that codes only each seam corner's copy (much smaller).
 TEST(VertexMode, SeamSplitGltfComesBackWithItsOwnVertices) {
   MESHWAVE_REQUIRE_DATA();
   Result<Animation> input = ReadAnimation(test::DataPath("gltf/CesiumMan.gltf"));
   ASSERT_TRUE(input.ok()) << input.status().ToString();
   for (EncodeMode mode : {EncodeMode::kVertexHierarchy, EncodeMode::kTemporal}) {
-    EncoderSettings s;
-    s.mode = mode;
-    s.auto_mode = false;
-    s.rate_bpvf = 4;
-    EncodeReport rep;
-    Result<std::vector<uint8_t>> bytes = Encoder(s).Encode(*input, &rep);
-    ASSERT_TRUE(bytes.ok()) << bytes.status().ToString();
-    EXPECT_GT(rep.bytes_original, 0u);  // the unweld table
-    DecodeOptions o;
-    o.original_connectivity = true;
-    Result<Animation> dec = Decoder(o).Decode(*bytes);
-    ASSERT_TRUE(dec.ok()) << dec.status().ToString();
-    ASSERT_EQ(dec->vertex_count, input->vertex_count);
-    EXPECT_EQ(dec->triangles, input->triangles);  // the input's own list, in its order
-    // Measured 0.017 % (mode iv) and 0.165 % (mode i) when this test was written.
-    EXPECT_LT(*KarniGotsmanError(*input, *dec), mode == EncodeMode::kVertexHierarchy ? 0.05 : 0.3) << int(mode);
+    uint64_t ordered_bytes = 0;
+    for (bool keep_order : {true, false}) {
+      EncoderSettings s;
+      s.mode = mode;
+      s.auto_mode = false;
+      s.rate_bpvf = 4;
+      s.keep_triangle_order = keep_order;
+      EncodeReport rep;
+      Result<std::vector<uint8_t>> bytes = Encoder(s).Encode(*input, &rep);
+      ASSERT_TRUE(bytes.ok()) << bytes.status().ToString();
+      EXPECT_GT(rep.bytes_original, 0u);  // the unweld table
+      if (keep_order) ordered_bytes = rep.bytes_original;
+      else EXPECT_LT(rep.bytes_original * 3, ordered_bytes) << "the table by corners";  // measured 2288 against 11286
+      DecodeOptions o;
+      o.original_connectivity = true;
+      Result<Animation> dec = Decoder(o).Decode(*bytes);
+      ASSERT_TRUE(dec.ok()) << dec.status().ToString();
+      ASSERT_EQ(dec->vertex_count, input->vertex_count);
+      if (keep_order) EXPECT_EQ(dec->triangles, input->triangles);  // the input's own list, in its order
+      else EXPECT_TRUE(SameTriangleSet(dec->triangles, input->triangles));
+      // Measured 0.017 % (mode iv) and 0.165 % (mode i) when this test was written.
+      EXPECT_LT(*KarniGotsmanError(*input, *dec), mode == EncodeMode::kVertexHierarchy ? 0.05 : 0.3) << int(mode);
+    }
   }
 }
 

@@ -278,6 +278,8 @@ void RegisterCodec(CLI::App& app, int* exit_code) {
   enc->add_option("--attribute-bits", ea->settings.attribute_bits,
                   "Bits per component of the input's vertex attributes (glTF TEXCOORD_n, COLOR_0); 0: float32 as is")
       ->check(CLI::Range(0u, 24u))->capture_default_str();
+  enc->add_flag("--keep-triangle-order", ea->settings.keep_triangle_order,
+                "On a welded input (seams), keep the input's triangle order (a larger unweld table)");
   enc->add_flag("--texture", ea->settings.texture, "Also carry the input's base color texture (glTF), for players and glTF output");
   enc->add_option("--threads", ea->settings.threads, "Worker threads (0 = all cores)")->capture_default_str();
   enc->add_flag("--json", ea->json, "Print one JSON object");

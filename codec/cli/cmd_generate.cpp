@@ -13,13 +13,14 @@ void RegisterGenerate(CLI::App& app, int* exit_code) {
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("output", args->output, "NAME.pc2 / NAME.mdd (mesh beside it), NAME.glb / NAME.gltf, or a directory")->required();
-  cmd->add_flag("--attributes", args->attributes, "Add TEXCOORD_0 and COLOR_0 (written by the glTF writer)");
+  cmd->add_flag("--attributes", args->attributes,
+                "A textured torus: UV seams, TEXCOORD_0 and COLOR_0 (written by the glTF writer)");
   cmd->add_option("--frames", args->frames, "Frames at 30 fps")->check(CLI::Range(2u, 100000u))->capture_default_str();
   cmd->add_option("--major", args->major, "Grid steps around the ring")->check(CLI::Range(3u, 4096u))->capture_default_str();
   cmd->add_option("--minor", args->minor, "Grid steps around the tube")->check(CLI::Range(3u, 4096u))->capture_default_str();
   cmd->callback([args, exit_code]() {
-    Animation torus = MakeWavingTorus(args->major, args->minor, args->frames);
-    if (args->attributes) AddTorusAttributes(args->major, args->minor, &torus);
+    const Animation torus = args->attributes ? MakeTexturedTorus(args->major, args->minor, args->frames)
+                                             : MakeWavingTorus(args->major, args->minor, args->frames);
     Status s = WriteAnimation(torus, args->output);
     *exit_code = s.ok() ? kExitOk : ReportError(s);
   });

@@ -116,8 +116,9 @@ Status ParseMap(ByteReader& r, uint32_t frames, uint32_t levels, uint32_t base_f
   return Status::Ok();
 }
 
+// by_corners (flags bit 2): the triangles are the prepared ones, each corner's copy coded.
 Status ParseUnweld(ByteReader& r, uint32_t prepared_count, const std::vector<Triangle>& prepared_triangles,
-                   uint64_t max_vertices, OrigData* o) {
+                   uint64_t max_vertices, bool by_corners, OrigData* o) {
   uint32_t n, tris, size;
   if (!r.U32(&n) || !r.U32(&tris) || !r.U32(&size)) return r.Error("ORIG.unweld", "truncated");
   if (n == 0) return r.Error("ORIG.unweld.vertex_count", "0");
@@ -138,8 +139,28 @@ Status ParseUnweld(ByteReader& r, uint32_t prepared_count, const std::vector<Tri
     v = uint32_t(x);
     top = std::max(top, x);
   }
-  // Triangles, through the prepared mesh (format-spec 4.3).
   const UnweldContext ctx = MakeUnweldContext(prepared_count, prepared_triangles, o->input_to_vertex);
+  if (by_corners) {
+    if (tris != prepared_triangles.size())
+      return r.Error("ORIG.unweld.triangle_count", std::to_string(tris) + ", the prepared mesh has " +
+                                                       std::to_string(prepared_triangles.size()));
+    o->input_triangles.resize(tris);
+    for (size_t t = 0; t < prepared_triangles.size(); ++t)
+      for (int c = 0; c < 3; ++c) {
+        const uint32_t p = prepared_triangles[t][size_t(c)];
+        if (p >= prepared_count) return r.Error("ORIG.unweld.corners", "a prepared vertex out of range");
+        const uint32_t k = ctx.copy_begin[p + 1] - ctx.copy_begin[p];
+        if (k == 0) return r.Error("ORIG.unweld.corners", "a corner whose prepared vertex no input vertex maps to");
+        uint64_t rank = 0;
+        if (k > 1 && (!DecodeExpGolomb(rc, m.rank_unary, &rank) || rank >= k))
+          return r.Error("ORIG.unweld.corners", "copy rank out of range");
+        o->input_triangles[t][size_t(c)] = ctx.copies[ctx.copy_begin[p] + size_t(rank)];  // rank < k
+      }
+    r.Skip(size);
+    o->has_unweld = true;
+    return Status::Ok();
+  }
+  // Triangles, through the prepared mesh (format-spec 4.3).
   o->input_triangles.resize(tris);
   int64_t last = 0;
   for (Triangle& t : o->input_triangles) {
@@ -185,7 +206,8 @@ Status ParseOrig(const ChunkRef& c, const uint8_t* file, uint32_t frames, uint32
   ByteReader r(file + c.offset, c.size, c.offset);
   uint8_t flags;
   if (!r.U8(&flags)) return r.Error("ORIG.flags", "truncated");
-  if (flags & ~3u) return r.Error("ORIG.flags", "reserved bits set");
+  if (flags & ~7u) return r.Error("ORIG.flags", "reserved bits set");
+  if ((flags & 6) == 4) return r.Error("ORIG.flags", "the corner form (bit 2) without an unweld table (bit 1)");
   if (mode_one == bool(flags & 1)) return r.Error("ORIG.flags", mode_one ? "no map in mode 1" : "modes 2 and 3 need the map");
   if (flags & 1) {
     MESHWAVE_RETURN_IF_ERROR(ParseMap(r, frames, levels, base_faces, max_vertices, o));
@@ -193,7 +215,7 @@ Status ParseOrig(const ChunkRef& c, const uint8_t* file, uint32_t frames, uint32
   }
   if (flags & 2)
     MESHWAVE_RETURN_IF_ERROR(ParseUnweld(r, o->has_map ? o->vertex_count : base_count, o->has_map ? o->triangles : input_mesh,
-                                         max_vertices, o));
+                                         max_vertices, flags & 4, o));
   if (r.remaining() != 0) return r.Error("ORIG", "unexpected bytes at the end");
   return Status::Ok();
 }

@@ -23,6 +23,7 @@
 #include "draco_connectivity_encoder.h"
 #include "forward_transform.h"
 #include "location_coder.h"
+#include "unweld_corners.h"
 #include "gop_coding.h"
 #include "gop_signal.h"
 #include "memory_budget.h"
@@ -170,9 +171,18 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(FrameSource& input
                                                 shape.input_triangles != shape.triangles);
   for (size_t v = 0; v < shape.input_to_vertex.size() && !changed; ++v) changed = shape.input_to_vertex[v] != v;
   const bool orig_unweld = s.original_connectivity && changed;
+  // Modes 1 and 4: the unweld table by corners, unless the input's triangle
+  // order is to be kept (or the input's triangles are not the prepared ones).
+  std::vector<uint8_t> corner_table;
+  if (orig_unweld && !remeshed && !s.keep_triangle_order) {
+    std::vector<Triangle> canonical = h.level_triangles[h.levels];  // as the decoder builds it (ParseOrig's input mesh)
+    for (Triangle& t : canonical)
+      for (uint32_t& x : t) x = base->input_vertex[vm.vh.vertex_of.empty() ? x : vm.vh.vertex_of[x]];
+    corner_table = EncodeUnweldByCorners(shape.input_to_vertex, shape.input_triangles, shape.vertex_count, canonical);
+  }
   if (orig_map || orig_unweld) {
     ByteWriter w;
-    w.U8(uint8_t((orig_map ? 1 : 0) | (orig_unweld ? 2 : 0)));
+    w.U8(uint8_t((orig_map ? 1 : 0) | (orig_unweld ? 2 : 0) | (corner_table.empty() ? 0 : 4)));
     if (orig_map) {
       std::vector<float> centred(sample.positions), resampled;
       for (size_t i = 0; i < centred.size(); ++i) centred[i] -= center[i % 3];
@@ -185,8 +195,8 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(FrameSource& input
                                               s.map_corrections ? float(head.step * 4) : 0.f, &prepared, center, &w));
     }
     if (orig_unweld) {
-      const std::vector<uint8_t> table =
-          EncodeUnweld(shape.input_to_vertex, shape.input_triangles, shape.vertex_count, shape.triangles);
+      const std::vector<uint8_t> table = !corner_table.empty() ? std::move(corner_table)
+          : EncodeUnweld(shape.input_to_vertex, shape.input_triangles, shape.vertex_count, shape.triangles);
       w.U32(uint32_t(shape.input_to_vertex.size()));
       w.U32(uint32_t(shape.input_triangles.size()));
       w.U32(uint32_t(table.size()));

@@ -14,10 +14,25 @@ void RepeatFrame0(Animation* a, uint32_t frames) {
 }
 }  // namespace
 
-void AddTorusAttributes(uint32_t major, uint32_t minor, Animation* a) {
-  VertexAttribute uv{"TEXCOORD_0", 2, {}}, color{"COLOR_0", 3, {}};
+Animation MakeTexturedTorus(uint32_t major, uint32_t minor, uint32_t frames) {
+  const Animation welded = MakeWavingTorus(major, minor, frames);
+  Animation a = EmptyLike(welded);
+  const uint32_t cols = minor + 1;
+  a.vertex_count = (major + 1) * cols;
   for (uint32_t i = 0; i < major; ++i)
     for (uint32_t j = 0; j < minor; ++j) {
+      const uint32_t v00 = i * cols + j, v10 = (i + 1) * cols + j, v11 = (i + 1) * cols + j + 1, v01 = i * cols + j + 1;
+      a.triangles.push_back({v00, v10, v11});
+      a.triangles.push_back({v00, v11, v01});
+    }
+  a.positions.resize(size_t(frames) * a.vertex_count * 3);
+  for (uint32_t f = 0; f < frames; ++f)
+    for (uint32_t i = 0; i <= major; ++i)
+      for (uint32_t j = 0; j <= minor; ++j)
+        std::copy_n(welded.vertex(f, (i % major) * minor + j % minor), 3, a.frame(f) + 3 * size_t(i * cols + j));
+  VertexAttribute uv{"TEXCOORD_0", 2, {}}, color{"COLOR_0", 3, {}};
+  for (uint32_t i = 0; i <= major; ++i)
+    for (uint32_t j = 0; j <= minor; ++j) {
       uv.values.push_back(float(i) / float(major));
       uv.values.push_back(float(j) / float(minor));
       const double u = 2 * kPi * i / major;
@@ -25,7 +40,8 @@ void AddTorusAttributes(uint32_t major, uint32_t minor, Animation* a) {
       color.values.push_back(float(0.5 + 0.5 * std::sin(u)));
       color.values.push_back(float(j) / float(minor));
     }
-  a->attributes = {std::move(uv), std::move(color)};
+  a.attributes = {std::move(uv), std::move(color)};
+  return a;
 }
 
 Animation MakeWavingTorus(uint32_t major, uint32_t minor, uint32_t frames) {

@@ -155,6 +155,10 @@ tpos, _, tlen = [c for c in csa if c[1] == b"TOC_"][0]
 toc_chunk = srca[tpos:tpos + 12 + tlen]
 b = srca[:apos] + toc_chunk + attr + srca[tpos + 12 + tlen:]
 cases.append(("attr-after-toc", b, "out of place", "--original-connectivity"))
+# ORIG's unweld table by corners (bit 2) without the table (bit 1): the textured torus has seams.
+opos = [c for c in csa if c[1] == b"ORIG"][0][0]
+b = bytearray(srca); b[opos + 8] = 4
+cases.append(("orig-corners-without-unweld", repair(b), "without an unweld table", "--original-connectivity"))
 with open(f"{here}/invalid.tsv", "w") as f:
     f.write("# name\texpected error text\tdecode options (optional)\n")
     for name, data, text, *opts in cases:

@@ -160,9 +160,10 @@ void ApplySetting(EncoderSettings* s, const std::string& k, py::handle v) {
   else if (k == "auto_remesh") s->auto_remeshed_mode = v.cast<bool>();
   else if (k == "attribute_bits") s->attribute_bits = v.cast<uint32_t>();
   else if (k == "texture") s->texture = v.cast<bool>();
+  else if (k == "keep_triangle_order") s->keep_triangle_order = v.cast<bool>();
   else throw py::type_error("encode: unknown setting '" + k +
                             "' (gop, threads, precision, levels, temporal_levels, vertex_base, vertex_blocks, "
-                            "original_connectivity, max_memory, auto_remesh, attribute_bits, texture)");
+                            "original_connectivity, max_memory, auto_remesh, attribute_bits, texture, keep_triangle_order)");
 }
 
 py::bytes Encode(py::object animation_or_positions, py::object triangles, py::object rate, py::object quality,

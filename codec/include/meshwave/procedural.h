@@ -11,9 +11,11 @@ namespace meshwave {
 // A torus (genus 1, closed) swept by a travelling wave and a slow twist.
 // major x minor grid, `frames` frames at 30 fps.
 Animation MakeWavingTorus(uint32_t major = 64, uint32_t minor = 24, uint32_t frames = 60);
-// The torus's static attributes: TEXCOORD_0 = (i / major, j / minor) and a
-// COLOR_0 (RGB) from the ring angle, for glTF outputs and the ATTR chunk.
-void AddTorusAttributes(uint32_t major, uint32_t minor, Animation* torus);
+// The same torus as a textured asset has it: UV seams along i = 0 and j = 0
+// (the (major + 1) x (minor + 1) grid, its last row and column at the same
+// positions as the first), TEXCOORD_0 = (i / major, j / minor) and a COLOR_0
+// (RGB) from the ring angle. Welding gives MakeWavingTorus's mesh back.
+Animation MakeTexturedTorus(uint32_t major = 64, uint32_t minor = 24, uint32_t frames = 60);
 
 // A flat grid of (nx + 1) x (ny + 1) vertices over [0, sx] x [0, sy] at height z:
 // one boundary loop, genus 0. `frames` identical frames.
