@@ -5,6 +5,7 @@
 
 #include "../common/attribute_format.h"
 #include "../common/byte_io.h"
+#include "../common/format.h"
 
 namespace meshwave {
 namespace {
@@ -67,6 +68,18 @@ Result<std::vector<uint8_t>> EncodeAttributeChunk(const Animation& input, uint32
     w.Bytes(input.texture.bytes);
   }
   return std::move(w.bytes());
+}
+
+Status AppendAttributeChunk(const Animation& input, const AttributeChunkOptions& options, ByteWriter* prefix,
+                            uint64_t* bytes, uint64_t* texture_bytes) {
+  Result<std::vector<uint8_t>> attr = EncodeAttributeChunk(input, input.vertex_count, options);
+  if (!attr.ok()) return attr.status();
+  const size_t before = prefix->size();
+  if (!attr->empty()) WriteChunk(kChunkAttr, *attr, prefix);
+  *bytes = prefix->size() - before;
+  const bool texture = options.texture && !input.texture.empty() && ValidTextureMime(input.texture.mime_type);
+  *texture_bytes = texture && !attr->empty() ? input.texture.bytes.size() : 0;
+  return Status::Ok();
 }
 
 }  // namespace meshwave

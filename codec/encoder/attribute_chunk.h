@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "../common/byte_io.h"
 #include "meshwave/animation.h"
 #include "meshwave/status.h"
 
@@ -21,5 +22,11 @@ struct AttributeChunkOptions {
 // there is nothing to carry.
 Result<std::vector<uint8_t>> EncodeAttributeChunk(const Animation& input, uint32_t vertex_count,
                                                   const AttributeChunkOptions& options);
+
+// Appends the ATTR chunk of `input` (its own vertices) to the stream's header
+// chunks when there is something to carry; `bytes`: the chunk's, framing
+// included; `texture_bytes`: the texture image's inside it.
+Status AppendAttributeChunk(const Animation& input, const AttributeChunkOptions& options, ByteWriter* prefix,
+                            uint64_t* bytes, uint64_t* texture_bytes);
 
 }  // namespace meshwave

@@ -11,7 +11,6 @@
 #include <memory>
 #include <mutex>
 
-#include "../common/attribute_format.h"
 #include "../common/byte_io.h"
 #include "../common/edge_map.h"
 #include "../common/format.h"
@@ -171,18 +170,13 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(FrameSource& input
                                                 shape.input_triangles != shape.triangles);
   for (size_t v = 0; v < shape.input_to_vertex.size() && !changed; ++v) changed = shape.input_to_vertex[v] != v;
   const bool orig_unweld = s.original_connectivity && changed;
-  // Modes 1 and 4: the unweld table by corners, unless the input's triangle
-  // order is to be kept (or the input's triangles are not the prepared ones).
-  std::vector<uint8_t> corner_table;
-  if (orig_unweld && !remeshed && !s.keep_triangle_order) {
-    std::vector<Triangle> canonical = h.level_triangles[h.levels];  // as the decoder builds it (ParseOrig's input mesh)
-    for (Triangle& t : canonical)
-      for (uint32_t& x : t) x = base->input_vertex[vm.vh.vertex_of.empty() ? x : vm.vh.vertex_of[x]];
-    corner_table = EncodeUnweldByCorners(shape.input_to_vertex, shape.input_triangles, shape.vertex_count, canonical);
-  }
+  // Modes 1 and 4: the table by corners unless the input's triangle order is kept.
+  const UnweldTable unweld = orig_unweld ? EncodeUnweldTable(shape, remeshed || s.keep_triangle_order ? nullptr : &h.level_triangles[h.levels],
+                                                             vm.vh.vertex_of, base->input_vertex)
+                                         : UnweldTable{};
   if (orig_map || orig_unweld) {
     ByteWriter w;
-    w.U8(uint8_t((orig_map ? 1 : 0) | (orig_unweld ? 2 : 0) | (corner_table.empty() ? 0 : 4)));
+    w.U8(uint8_t((orig_map ? 1 : 0) | (orig_unweld ? 2 : 0) | (unweld.by_corners ? 4 : 0)));
     if (orig_map) {
       std::vector<float> centred(sample.positions), resampled;
       for (size_t i = 0; i < centred.size(); ++i) centred[i] -= center[i % 3];
@@ -195,12 +189,10 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(FrameSource& input
                                               s.map_corrections ? float(head.step * 4) : 0.f, &prepared, center, &w));
     }
     if (orig_unweld) {
-      const std::vector<uint8_t> table = !corner_table.empty() ? std::move(corner_table)
-          : EncodeUnweld(shape.input_to_vertex, shape.input_triangles, shape.vertex_count, shape.triangles);
       w.U32(uint32_t(shape.input_to_vertex.size()));
       w.U32(uint32_t(shape.input_triangles.size()));
-      w.U32(uint32_t(table.size()));
-      w.Bytes(table);
+      w.U32(uint32_t(unweld.bytes.size()));
+      w.Bytes(unweld.bytes);
     }
     orig_payload = std::move(w.bytes());
   }
@@ -216,16 +208,9 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(FrameSource& input
   rep.bytes_base = prefix.size() - rep.bytes_header;
   if (!orig_payload.empty()) WriteChunk(kChunkOrig, orig_payload, &prefix);
   rep.bytes_original = prefix.size() - rep.bytes_header - rep.bytes_base;
-  if (s.original_connectivity) {
-    Result<std::vector<uint8_t>> attr = EncodeAttributeChunk(input.shape(), input.shape().vertex_count,
-                                                             AttributeChunkOptions{s.attribute_bits, s.texture});
-    if (!attr.ok()) return attr.status();
-    const size_t before = prefix.size();
-    if (!attr->empty()) WriteChunk(kChunkAttr, *attr, &prefix);
-    rep.bytes_attributes = prefix.size() - before;
-    const TextureImage& tex = input.shape().texture;
-    if (s.texture && !tex.empty() && ValidTextureMime(tex.mime_type)) rep.bytes_texture = tex.bytes.size();
-  }
+  if (s.original_connectivity)
+    MESHWAVE_RETURN_IF_ERROR(AppendAttributeChunk(input.shape(), AttributeChunkOptions{s.attribute_bits, s.texture}, &prefix,
+                                                  &rep.bytes_attributes, &rep.bytes_texture));
   if (segment) WriteSegmentChunk(first_gop, end_gop - first_gop, gop_count, &prefix);
 
   // Transform and code the GOPs, a bounded number at a time. A GOP's pass

@@ -6,6 +6,7 @@
 
 #include "../common/location_model.h"
 #include "../common/range_coder.h"
+#include "location_coder.h"
 
 namespace meshwave {
 
@@ -56,6 +57,20 @@ std::vector<uint8_t> EncodeUnweldByCorners(const std::vector<uint32_t>& input_to
       if (k > 1) EncodeExpGolomb(rc, m.rank_unary, uint64_t(std::lower_bound(copies, copies + k, out[t][size_t(c)]) - copies));
     }
   return rc.Finish();
+}
+
+UnweldTable EncodeUnweldTable(const Animation& shape, const std::vector<Triangle>* finest, const std::vector<uint32_t>& vertex_of,
+                              const std::vector<uint32_t>& input_vertex) {
+  UnweldTable out;
+  if (finest) {
+    std::vector<Triangle> canonical = *finest;  // as the decoder builds it (ParseOrig's input mesh)
+    for (Triangle& t : canonical)
+      for (uint32_t& x : t) x = input_vertex[vertex_of.empty() ? x : vertex_of[x]];
+    out.bytes = EncodeUnweldByCorners(shape.input_to_vertex, shape.input_triangles, shape.vertex_count, canonical);
+    out.by_corners = !out.bytes.empty();
+  }
+  if (!out.by_corners) out.bytes = EncodeUnweld(shape.input_to_vertex, shape.input_triangles, shape.vertex_count, shape.triangles);
+  return out;
 }
 
 }  // namespace meshwave

@@ -19,4 +19,16 @@ std::vector<uint8_t> EncodeUnweldByCorners(const std::vector<uint32_t>& input_to
                                            const std::vector<Triangle>& input_triangles, uint32_t prepared_count,
                                            const std::vector<Triangle>& canonical);
 
+// ORIG's unweld table for a prepared animation `shape` (its provenance map):
+// by corners when `finest` is given (modes 1 and 4: the hierarchy's finest
+// triangles, hierarchy numbering; vertex_of: hierarchy vertex -> Draco vertex,
+// empty for the identity; input_vertex: Draco vertex -> prepared vertex) and
+// the input's triangles allow it, else per triangle (EncodeUnweld).
+struct UnweldTable {
+  std::vector<uint8_t> bytes;
+  bool by_corners = false;  // ORIG flags bit 2
+};
+UnweldTable EncodeUnweldTable(const Animation& shape, const std::vector<Triangle>* finest, const std::vector<uint32_t>& vertex_of,
+                              const std::vector<uint32_t>& input_vertex);
+
 }  // namespace meshwave
