@@ -28,7 +28,7 @@ target_link_libraries(meshwave_decode_speed PRIVATE meshwave_decoder meshwave_bu
 # The experiment behind BASE's vertex-order stream (bench/RESULTS.md).
 add_executable(meshwave_vertex_order_estimate vertex_order_estimate.cpp)
 target_link_libraries(meshwave_vertex_order_estimate PRIVATE meshwave_io meshwave_encoder meshwave_decoder meshwave_common
-  draco::draco meshwave_build_flags)
+  meshwave_build_flags)
 
 # Where the bytes of ORIG's unweld table go (the estimate behind its next format).
 add_executable(meshwave_unweld_estimate unweld_estimate.cpp)

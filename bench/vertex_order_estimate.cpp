@@ -5,38 +5,14 @@
 #include <algorithm>
 #include <cstdio>
 
-#include <draco/compression/encode.h>
-#include <draco/mesh/mesh.h>
 
 #include "../codec/common/location_model.h"
 #include "../codec/common/range_coder.h"
+#include "../codec/common/vertex_order.h"
 #include "../codec/encoder/draco_connectivity_encoder.h"
 #include "meshwave/io.h"
 
 namespace mw = meshwave;
-
-// Draco with each vertex's index as its position's x (the other way BASE can carry them).
-size_t DracoWithIndices(uint32_t n, const std::vector<mw::Triangle>& triangles) {
-  draco::Mesh mesh;
-  mesh.set_num_points(n);
-  draco::GeometryAttribute ga;
-  ga.Init(draco::GeometryAttribute::POSITION, nullptr, 3, draco::DT_FLOAT32, false, 12, 0);
-  const int id = mesh.AddAttribute(ga, true, n);
-  for (uint32_t v = 0; v < n; ++v) {
-    const float x[3] = {float(v), 0.f, 0.f};
-    mesh.attribute(id)->SetAttributeValue(draco::AttributeValueIndex(v), x);
-  }
-  for (const mw::Triangle& t : triangles)
-    mesh.AddFace({draco::PointIndex(t[0]), draco::PointIndex(t[1]), draco::PointIndex(t[2])});
-  draco::Encoder encoder;
-  encoder.SetEncodingMethod(draco::MESH_EDGEBREAKER_ENCODING);
-  encoder.SetSpeedOptions(0, 0);
-  int bits = 1;
-  while (bits < 30 && double((1u << bits) - 1) < 2.0 * double(n)) ++bits;
-  encoder.SetAttributeQuantization(draco::GeometryAttribute::POSITION, bits);
-  draco::EncoderBuffer buffer;
-  return encoder.EncodeMeshToBuffer(mesh, &buffer).ok() ? buffer.size() : 0;
-}
 
 int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
@@ -51,11 +27,9 @@ int main(int argc, char** argv) {
     if (!plain.ok() || !indexed.ok()) return 1;
     const std::vector<uint32_t>& p = indexed->decoded.original_index;
     const std::vector<mw::Triangle>& t = indexed->decoded.triangles;
-    std::vector<uint32_t> latest(n, UINT32_MAX);
-    for (const mw::Triangle& f : t)
-      for (uint32_t v : f)
-        for (uint32_t u : f)
-          if (u < v && (latest[v] == UINT32_MAX || u > latest[v])) latest[v] = u;
+    const std::vector<uint32_t> latest = mw::LatestDecodedNeighbour(t, n);
+    mw::Result<std::vector<uint8_t>> with_indices = mw::EncodeDraco(n, a->triangles, true);
+    if (!with_indices.ok()) return 1;
     // variant 0: previous vertex; 1: latest neighbour (the format); 2, 3: three context sets.
     size_t bytes[4];
     for (int variant = 0; variant < 4; ++variant) {
@@ -74,7 +48,7 @@ int main(int argc, char** argv) {
     }
     std::printf("%s: %u vertices; Draco with the indices %zu bytes, without %zu; vertex order: previous vertex %zu, "
                 "latest neighbour %zu (the format: %zu), with contexts %zu / %zu\n",
-                argv[i], n, DracoWithIndices(n, a->triangles), plain->bytes.size(), bytes[0],
+                argv[i], n, with_indices->size(), plain->bytes.size(), bytes[0],
                 bytes[1], indexed->order.size(), bytes[2], bytes[3]);
   }
   return 0;

@@ -7,11 +7,8 @@
 #include "range_coder.h"
 
 namespace meshwave {
-namespace {
 
-// For each canonical vertex, its largest neighbour below it (UINT32_MAX: none):
-// the neighbour decoded last, whose input index + 1 predicts its own.
-std::vector<uint32_t> LatestNeighbour(const std::vector<Triangle>& triangles, uint32_t n) {
+std::vector<uint32_t> LatestDecodedNeighbour(const std::vector<Triangle>& triangles, uint32_t n) {
   std::vector<uint32_t> latest(n, UINT32_MAX);
   for (const Triangle& t : triangles)
     for (int a = 0; a < 3; ++a)
@@ -21,6 +18,8 @@ std::vector<uint32_t> LatestNeighbour(const std::vector<Triangle>& triangles, ui
       }
   return latest;
 }
+
+namespace {
 
 int64_t Predict(const std::vector<uint32_t>& latest, const std::vector<uint32_t>& index, uint32_t k) {
   if (latest[k] != UINT32_MAX) return int64_t(index[latest[k]]) + 1;
@@ -33,7 +32,7 @@ constexpr int kUnaryModels = 34;
 
 std::vector<uint8_t> EncodeVertexOrder(const std::vector<Triangle>& triangles, const std::vector<uint32_t>& input_index) {
   const uint32_t n = uint32_t(input_index.size());
-  const std::vector<uint32_t> latest = LatestNeighbour(triangles, n);
+  const std::vector<uint32_t> latest = LatestDecodedNeighbour(triangles, n);
   RangeEncoder rc;
   BitModel unary[kUnaryModels];
   for (uint32_t k = 0; k < n; ++k)
@@ -44,7 +43,7 @@ std::vector<uint8_t> EncodeVertexOrder(const std::vector<Triangle>& triangles, c
 Status DecodeVertexOrder(const uint8_t* data, size_t size, size_t offset, const std::vector<Triangle>& triangles, uint32_t n,
                          const std::string& element, std::vector<uint32_t>* input_index) {
   ByteReader at(data, size, offset);
-  const std::vector<uint32_t> latest = LatestNeighbour(triangles, n);
+  const std::vector<uint32_t> latest = LatestDecodedNeighbour(triangles, n);
   RangeDecoder rc(data, size);
   BitModel unary[kUnaryModels];
   input_index->assign(n, 0);

@@ -15,6 +15,10 @@
 
 namespace meshwave {
 
+// For each canonical vertex, its largest neighbour below it (UINT32_MAX:
+// none): the neighbour decoded last, whose input index + 1 predicts its own.
+std::vector<uint32_t> LatestDecodedNeighbour(const std::vector<Triangle>& triangles, uint32_t n);
+
 // input_index[k]: the input vertex of canonical vertex k (a permutation of
 // 0..n-1); triangles: the canonical connectivity.
 std::vector<uint8_t> EncodeVertexOrder(const std::vector<Triangle>& triangles, const std::vector<uint32_t>& input_index);

@@ -32,7 +32,8 @@ Result<std::vector<uint8_t>> EncodeValues(const VertexAttribute& a, uint32_t ver
 }  // namespace
 
 Result<std::vector<uint8_t>> EncodeAttributeChunk(const Animation& input, uint32_t vertex_count,
-                                                  const AttributeChunkOptions& options) {
+                                                  const AttributeChunkOptions& options, uint64_t* texture_bytes) {
+  *texture_bytes = 0;
   if (options.bits > kMaxAttributeBits)
     return Status(StatusCode::kInvalidArgument, "attribute bits " + std::to_string(options.bits) + " above " +
                                                     std::to_string(kMaxAttributeBits) + " (0: float32 as is)");
@@ -62,6 +63,7 @@ Result<std::vector<uint8_t>> EncodeAttributeChunk(const Animation& input, uint32
   }
   w.U8(texture ? 1 : 0);
   if (texture) {
+    *texture_bytes = input.texture.bytes.size();
     w.U8(uint8_t(input.texture.mime_type.size()));
     w.Bytes(reinterpret_cast<const uint8_t*>(input.texture.mime_type.data()), input.texture.mime_type.size());
     w.U32(uint32_t(input.texture.bytes.size()));
@@ -72,13 +74,11 @@ Result<std::vector<uint8_t>> EncodeAttributeChunk(const Animation& input, uint32
 
 Status AppendAttributeChunk(const Animation& input, const AttributeChunkOptions& options, ByteWriter* prefix,
                             uint64_t* bytes, uint64_t* texture_bytes) {
-  Result<std::vector<uint8_t>> attr = EncodeAttributeChunk(input, input.vertex_count, options);
+  Result<std::vector<uint8_t>> attr = EncodeAttributeChunk(input, input.vertex_count, options, texture_bytes);
   if (!attr.ok()) return attr.status();
   const size_t before = prefix->size();
   if (!attr->empty()) WriteChunk(kChunkAttr, *attr, prefix);
   *bytes = prefix->size() - before;
-  const bool texture = options.texture && !input.texture.empty() && ValidTextureMime(input.texture.mime_type);
-  *texture_bytes = texture && !attr->empty() ? input.texture.bytes.size() : 0;
   return Status::Ok();
 }
 

@@ -19,9 +19,9 @@ struct AttributeChunkOptions {
 };
 
 // `input` holds the attributes for `vertex_count` input vertices. Empty when
-// there is nothing to carry.
+// there is nothing to carry; texture_bytes: the texture image's bytes in it.
 Result<std::vector<uint8_t>> EncodeAttributeChunk(const Animation& input, uint32_t vertex_count,
-                                                  const AttributeChunkOptions& options);
+                                                  const AttributeChunkOptions& options, uint64_t* texture_bytes);
 
 // Appends the ATTR chunk of `input` (its own vertices) to the stream's header
 // chunks when there is something to carry; `bytes`: the chunk's, framing

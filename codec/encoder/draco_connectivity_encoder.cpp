@@ -8,7 +8,6 @@
 #include "../common/vertex_order.h"
 
 namespace meshwave {
-namespace {
 
 Result<std::vector<uint8_t>> EncodeDraco(uint32_t vertex_count, const std::vector<Triangle>& triangles, bool with_index) {
   draco::Mesh mesh;
@@ -37,8 +36,6 @@ Result<std::vector<uint8_t>> EncodeDraco(uint32_t vertex_count, const std::vecto
   if (!s.ok()) return Status(StatusCode::kInvalidData, "Draco connectivity encoding: " + s.error_msg_string());
   return std::vector<uint8_t>(buffer.data(), buffer.data() + buffer.size());
 }
-
-}  // namespace
 
 Result<EncodedConnectivity> EncodeConnectivity(uint32_t vertex_count, const std::vector<Triangle>& triangles,
                                                bool with_index) {

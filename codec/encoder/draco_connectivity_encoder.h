@@ -15,6 +15,10 @@ struct EncodedConnectivity {
   std::vector<uint32_t> input_vertex;
 };
 
+// The Draco mesh (edgebreaker, constant positions, or with_index: each
+// vertex's index as its position's x, exact).
+Result<std::vector<uint8_t>> EncodeDraco(uint32_t vertex_count, const std::vector<Triangle>& triangles, bool with_index);
+
 // with_index: the stream carries the indices (BASE in modes 1 and 4), as a
 // vertex-order stream beside a Draco mesh without them when both give the same
 // canonical order (checked), else in the Draco mesh; otherwise the indices are

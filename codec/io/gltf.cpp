@@ -15,9 +15,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
-#include <fstream>
 #include <functional>
-#include <iterator>
 #include <map>
 
 #include "file_bytes.h"
@@ -631,9 +629,9 @@ void GltfBaker::LoadTexture(Animation* anim) const {
   } else if (!img.uri.empty() && img.uri.rfind("data:", 0) != 0) {
     const size_t slash = name_.find_last_of('/');
     const std::string path = (slash == std::string::npos ? std::string() : name_.substr(0, slash + 1)) + img.uri;
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return;
-    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    Result<std::string> file = ReadFileBytes(path);
+    if (!file.ok()) return;
+    bytes.assign(file->begin(), file->end());
   } else {
     return;  // data URIs are not carried
   }
