@@ -11,6 +11,7 @@
 
 #include "../codec/common/byte_io.h"
 #include "../codec/common/format.h"
+#include "../codec/common/gop_temporal.h"
 #include "../codec/common/wavelet.h"
 #include "meshwave/encoder.h"
 #include "meshwave/io.h"
@@ -48,12 +49,14 @@ bool Analyze(const std::vector<uint8_t>& b, Breakdown* out) {
       mw::GopHeader g;
       if (!mw::ReadGopHeader(&r, head.gop_size, head.level_groups(), &g).ok()) return false;
       out->table += r.position() + 12;
-      const mw::TemporalBands bands = mw::MakeTemporalBands(g.frame_count, head.temporal_levels);
+      const mw::TemporalBands bands = mw::MakeGopBands(g.frame_count, head.temporal_levels, head.period);
       const uint32_t groups = head.level_groups();
       for (const mw::GopPass& p : g.passes) {
         const uint32_t row = p.block / (3 * groups), comp = (p.block / groups) % 3, group = p.block % groups;
         const uint32_t band = bands.band_of_row[row];
-        const std::string name = band == 0 ? "L" + std::to_string(bands.depth[0]) : "H" + std::to_string(bands.depth[band]);
+        const std::string name = band == 0                ? "L" + std::to_string(bands.depth[0])
+                                 : bands.depth[band] == 0 ? std::string("R (repeats)")
+                                                          : "H" + std::to_string(bands.depth[band]);
         static const char* const kComp[] = {"normal", "tangent", "bitangent"};
         out->by_band[name + " " + kComp[comp]] += p.size;
         const mw::LevelBand lb = head.GroupBand(group);

@@ -10,6 +10,7 @@ add_library(meshwave_common STATIC
   common/vertex_hierarchy.cpp
   common/vertex_order.cpp
   common/wavelet.cpp
+  common/gop_temporal.cpp
   common/zerotree_decoder.cpp
   common/format.cpp)
 add_library(meshwave::common ALIAS meshwave_common)
@@ -128,6 +129,7 @@ add_library(meshwave_encoder STATIC
   encoder/memory_budget.cpp
   encoder/spill_file.cpp
   encoder/stream_setup.cpp
+  encoder/period_detect.cpp
   encoder/encoder.cpp)
 add_library(meshwave::encoder ALIAS meshwave_encoder)
 set_target_properties(meshwave_encoder PROPERTIES EXPORT_NAME encoder POSITION_INDEPENDENT_CODE ON)

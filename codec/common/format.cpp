@@ -21,7 +21,8 @@ void WriteSequenceHeader(const SequenceHeader& h, ByteWriter* w) {
   w->U8(uint8_t(h.mode));
   w->U8(uint8_t(h.temporal_filter));
   w->U8(uint8_t(h.spatial_filter));
-  w->U8(uint8_t((h.spatial_high_bands ? 1 : 0) | (h.frame_rate_known ? 2 : 0) | (h.global_frame_low_band ? 4 : 0)));
+  w->U8(uint8_t((h.spatial_high_bands ? 1 : 0) | (h.frame_rate_known ? 2 : 0) | (h.global_frame_low_band ? 4 : 0) |
+                    (h.period ? 8 : 0)));
   w->U8(h.temporal_levels);
   w->U8(h.spatial_levels);
   w->U8(h.level_split);
@@ -33,6 +34,7 @@ void WriteSequenceHeader(const SequenceHeader& h, ByteWriter* w) {
   w->F32(h.step);
   for (float c : h.center) w->F32(c);
   w->F32(h.reconstruction_offset);
+  if (h.period) w->U16(h.period);
   for (float x : h.weights) w->F32(x);
 }
 
@@ -42,7 +44,7 @@ Status ReadSequenceHeader(ByteReader* r, SequenceHeader* h) {
   if (mode < 1 || mode > 4) return r->Error("HEAD.mode", "must be 1..4, is " + std::to_string(mode));
   if (tf > 2) return r->Error("HEAD.temporal_filter", "must be 0..2, is " + std::to_string(tf));
   if (sf > 2) return r->Error("HEAD.spatial_filter", "must be 0..2, is " + std::to_string(sf));
-  if (flags & ~7u) return r->Error("HEAD.flags", "reserved bits set");
+  if (flags & ~15u) return r->Error("HEAD.flags", "reserved bits set");
   h->mode = CodecMode(mode);
   h->temporal_filter = TemporalFilter(tf);
   h->spatial_filter = SpatialFilter(sf);
@@ -72,6 +74,13 @@ Status ReadSequenceHeader(ByteReader* r, SequenceHeader* h) {
     if (!std::isfinite(c)) return r->Error("HEAD.center", "must be finite");
   if (!(h->reconstruction_offset >= 0 && h->reconstruction_offset < 1))
     return r->Error("HEAD.reconstruction_offset", "must be in [0, 1)");
+  h->period = 0;
+  if (flags & 8) {
+    if (!r->U16(&h->period)) return r->Error("HEAD.period", "truncated");
+    if (h->period == 0 || h->period >= h->gop_size)
+      return r->Error("HEAD.period", "must be 1 .. gop_size - 1 (" + std::to_string(h->gop_size - 1) + "), is " +
+                                         std::to_string(h->period));
+  }
   h->weights.resize(h->weight_count());
   for (float& x : h->weights)
     if (!r->F32(&x)) return r->Error("HEAD.weights", "truncated");

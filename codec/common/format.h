@@ -62,6 +62,9 @@ struct SequenceHeader {
   float step = 1;                    // quantizer step, in position units
   std::array<float, 3> center{0, 0, 0};  // added back to every decoded position
   float reconstruction_offset = 0.5f;
+  // Frames repeat with this period (flags bit 3; 0 = no period): a GOP of more
+  // than `period` frames is its key cycle and a repeat band (common/gop_temporal.h).
+  uint16_t period = 0;
   // Coefficient of band kind b (0 = low band of temporal depth d, 1 = high band
   // of depth d) at spatial level j is stored multiplied by
   // weight[(b * (temporal_levels + 1) + d) * (spatial_levels + 1) + j].

@@ -11,6 +11,7 @@
 
 #include "../common/byte_io.h"
 #include "../common/format.h"
+#include "../common/gop_temporal.h"
 #include "../common/hierarchy.h"
 #include "../common/vertex_hierarchy.h"
 #include "../common/location_model.h"
@@ -165,9 +166,9 @@ Result<Animation> Decoder::DecodeGops(const PreparedStream& prep, const uint8_t*
     if (stopped) return;
     GopJob& j = jobs[ji];
     const uint32_t n = j.header.frame_count;
-    const TemporalBands bands = MakeTemporalBands(n, head.temporal_levels);
-    const uint32_t stop = std::min(tlevel, bands.levels);
-    // Rows needed: bands of depth > stop (the low band always).
+    const TemporalBands bands = MakeGopBands(n, head.temporal_levels, head.period);
+    const uint32_t stop = GopStopLevel(bands, n, head.period, tlevel);
+    // Rows needed: bands of depth > stop (the low band and the repeat band always).
     thread_local std::vector<float> rows;
     rows.assign(size_t(n) * width, 0.f);
     // Segment positions per block, in stream order, cut at the prefix.
@@ -182,7 +183,7 @@ Result<Animation> Decoder::DecodeGops(const PreparedStream& prep, const uint8_t*
       if (pos + p.size > c.size) break;  // the prefix ends inside this segment
       const uint32_t row = p.block / (3 * groups);
       const uint32_t band = bands.band_of_row[row];
-      const bool needed = (band == 0 || bands.depth[band] > stop) && head.GroupBand(p.block % groups).lo <= lod;
+      const bool needed = GopBandNeeded(bands, band, stop) && head.GroupBand(p.block % groups).lo <= lod;
       if (needed) {
         spans[p.block].push_back({data + c.offset + pos, p.size});
         used += p.size;
@@ -196,7 +197,7 @@ Result<Animation> Decoder::DecodeGops(const PreparedStream& prep, const uint8_t*
     for (uint32_t row = 0; row < n; ++row) {
       const uint32_t band = bands.band_of_row[row];
       const bool high = band > 0;
-      if (high && bands.depth[band] <= stop) continue;
+      if (!GopBandNeeded(bands, band, stop)) continue;
       float* dst = rows.data() + size_t(row) * width;
       float scale[kMaxVertexLevels + 1];
       for (uint32_t j2 = 0; j2 <= h.levels; ++j2) scale[j2] = head.step / head.weights[head.WeightIndex(high, bands.depth[band], j2)];
@@ -218,7 +219,7 @@ Result<Animation> Decoder::DecodeGops(const PreparedStream& prep, const uint8_t*
       if (spatial && !vertex_mode && !high) InverseSpatial(low_t, dst, lod);
       if (high && high_spatial) InverseSpatial(high_t, dst, lod);
     }
-    InverseTemporal(rows.data(), n, width, head.temporal_filter, head.temporal_levels, stop);
+    InverseGopTemporal(rows.data(), n, width, head.temporal_filter, head.temporal_levels, head.period, stop);
     // Row i of the result is frame gf + i * 2^stop; keep every 2^(tlevel - stop)-th.
     const uint32_t sub = 1u << (tlevel - stop);
     uint32_t k = 0;

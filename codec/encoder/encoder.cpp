@@ -140,7 +140,7 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(FrameSource& input
   const uint32_t nv = h.vertex_count();
   GopSignal signal(&prepared, remeshed ? &old_mesh : nullptr, shape.triangles, old_of_new, center, std::move(remeshed_frames));
 
-  const SequenceHeader head = MakeSequenceHeader(s, shape, frames, input.shape().vertex_count, levels,
+  const SequenceHeader head = MakeSequenceHeader(s, prepared, input.shape().vertex_count, levels,
                                                  vertex_mode ? int(vm.level_split) : -1, diagonal, center);
   // Weights: square roots of the synthesis gains, so that equal steps in every
   // block mean equal output error.
@@ -425,6 +425,7 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(FrameSource& input
     rep_t.frames = uint32_t(segment_end - s.segment_first);
     rep_t.semiregular_vertices = nv;
     rep_t.base_vertices = vertex_mode ? h.base_count() : base_count;  // mode (iv): the hierarchy's base
+    rep_t.period = head.period;
     rep_t.seconds = SecondsSince(start);
     rep_t.peak_memory_bytes = PeakResidentBytes();
     outs.push_back(std::move(out));

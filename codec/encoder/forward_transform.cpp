@@ -29,6 +29,16 @@ void ForwardTemporal(float* rows, uint32_t n, size_t width, TemporalFilter filte
   }
 }
 
+void ForwardGopTemporal(float* rows, uint32_t n, size_t width, TemporalFilter filter, uint32_t levels, uint32_t period) {
+  if (!HasRepeatBand(n, period)) return ForwardTemporal(rows, n, width, filter, levels);
+  for (uint32_t t = n; t-- > period;) {
+    float* x = rows + size_t(t) * width;
+    const float* key = rows + size_t(t % period) * width;
+    for (size_t c = 0; c < width; ++c) x[c] -= key[c];
+  }
+  ForwardTemporal(rows, period, width, filter, levels);
+}
+
 namespace {
 
 // The inverse of InverseSpatialWithUpdate, finest level first: details from
@@ -92,14 +102,14 @@ void ForwardSpatial(const SpatialTransform& t, float* p) {
   }
 }
 
-std::vector<double> TemporalBandGains(uint32_t n, TemporalFilter filter, uint32_t levels) {
-  const TemporalBands bands = MakeTemporalBands(n, levels);
+std::vector<double> TemporalBandGains(uint32_t n, TemporalFilter filter, uint32_t levels, uint32_t period) {
+  const TemporalBands bands = MakeGopBands(n, levels, period);
   std::vector<double> gains(bands.first.size(), 0.0);
   std::vector<float> signal(n);
   for (uint32_t r = 0; r < n; ++r) {
     std::fill(signal.begin(), signal.end(), 0.f);
     signal[r] = 1.f;
-    InverseTemporal(signal.data(), n, 1, filter, levels);
+    InverseGopTemporal(signal.data(), n, 1, filter, levels, period, 0);
     double e = 0;
     for (float x : signal) e += double(x) * x;
     gains[bands.band_of_row[r]] += e / bands.count[bands.band_of_row[r]];

@@ -110,8 +110,8 @@ GopCode GopCoder::Code(uint32_t first_frame, uint32_t frame_count, std::vector<f
   const uint32_t nv = h->vertex_count();
   const size_t width = size_t(nv) * 3;
   for (uint32_t r = 0; spatial_first && r < frame_count; ++r) ForwardSpatial(*low_transform, rows.data() + size_t(r) * width);
-  ForwardTemporal(rows.data(), frame_count, width, head->temporal_filter, head->temporal_levels);
-  const TemporalBands bands = MakeTemporalBands(frame_count, head->temporal_levels);
+  ForwardGopTemporal(rows.data(), frame_count, width, head->temporal_filter, head->temporal_levels, head->period);
+  const TemporalBands bands = MakeGopBands(frame_count, head->temporal_levels, head->period);
   std::vector<float> block(nv);
   for (uint32_t r = 0; r < frame_count; ++r) {
     const uint32_t band = bands.band_of_row[r];

@@ -11,6 +11,7 @@
 #include "../common/wavelet.h"
 #include "forward_transform.h"
 #include "memory_budget.h"
+#include "period_detect.h"
 #include "meshwave/decoder.h"
 #include "meshwave/metrics.h"
 
@@ -29,6 +30,9 @@ Status CheckSettings(const EncoderSettings& s, const std::vector<double>& target
   if (s.quality > 100 || !std::isfinite(s.quality) || (s.quality < 0 && s.quality != -1))
     return Status(StatusCode::kInvalidArgument, "encode: --quality must be 0..100");
   if (s.gop < 1 || s.gop > 1024) return Status(StatusCode::kInvalidArgument, "encode: GOP size must be 1..1024");
+  if (s.period < -1 || (s.period > 0 && uint32_t(s.period) >= s.gop))
+    return Status(StatusCode::kInvalidArgument, "encode: --period must be auto, 0 or 1 .. GOP size - 1 (" +
+                                                    std::to_string(s.gop - 1) + "), is " + std::to_string(s.period));
   if (s.precision_bits < 4 || s.precision_bits > 24) return Status(StatusCode::kInvalidArgument, "encode: precision must be 4..24 bits");
   if (s.location_bits > 16) return Status(StatusCode::kInvalidArgument, "encode: location bits must be at most 16");
   if ((s.segment_first || s.segment_end) && s.max_error > 0)
@@ -37,8 +41,10 @@ Status CheckSettings(const EncoderSettings& s, const std::vector<double>& target
   return Status::Ok();
 }
 
-SequenceHeader MakeSequenceHeader(const EncoderSettings& s, const Animation& shape, size_t frames, uint32_t input_vertices,
-                                  uint32_t levels, int level_split, double diagonal, const std::array<float, 3>& center) {
+SequenceHeader MakeSequenceHeader(const EncoderSettings& s, FrameSource& source, uint32_t input_vertices, uint32_t levels,
+                                  int level_split, double diagonal, const std::array<float, 3>& center) {
+  const Animation& shape = source.shape();
+  const size_t frames = source.frame_count();
   const bool vertex_mode = s.mode == EncodeMode::kVertexHierarchy;
   SequenceHeader head;
   head.mode = s.mode;
@@ -63,6 +69,7 @@ SequenceHeader MakeSequenceHeader(const EncoderSettings& s, const Animation& sha
   head.step = float(diagonal * std::ldexp(1.0, -int(s.precision_bits)));
   head.center = center;
   head.reconstruction_offset = s.reconstruction_offset;
+  head.period = uint16_t(ChoosePeriod(s, source));
   return head;
 }
 
@@ -72,8 +79,8 @@ void SetWeights(const EncoderSettings& s, size_t frames, const std::vector<doubl
   if (frames % s.gop && frames > s.gop) lengths.push_back(uint32_t(frames % s.gop));
   std::vector<uint8_t> set(head->weight_count(), 0);
   for (uint32_t n : lengths) {
-    const TemporalBands bands = MakeTemporalBands(n, head->temporal_levels);
-    const std::vector<double> tgain = TemporalBandGains(n, head->temporal_filter, head->temporal_levels);
+    const TemporalBands bands = MakeGopBands(n, head->temporal_levels, head->period);
+    const std::vector<double> tgain = TemporalBandGains(n, head->temporal_filter, head->temporal_levels, head->period);
     for (size_t b = 0; b < tgain.size(); ++b) {
       const bool high = b > 0;
       const bool sp = spatial && (!high || head->spatial_high_bands);

@@ -24,10 +24,10 @@ constexpr size_t kRemeshSampleFrames = 128;
 
 Status CheckSettings(const EncoderSettings& s, const std::vector<double>& targets);
 
-// HEAD without its weights. level_split < 0: from the settings.
-SequenceHeader MakeSequenceHeader(const EncoderSettings& s, const Animation& prepared_shape, size_t frames,
-                                  uint32_t input_vertices, uint32_t levels, int level_split, double diagonal,
-                                  const std::array<float, 3>& center);
+// HEAD without its weights, from the prepared source (its period from the
+// first GOP's frames, encoder/period_detect.h). level_split < 0: from the settings.
+SequenceHeader MakeSequenceHeader(const EncoderSettings& s, FrameSource& prepared, uint32_t input_vertices,
+                                  uint32_t levels, int level_split, double diagonal, const std::array<float, 3>& center);
 // Weights: square roots of the synthesis gains (temporal bands of every GOP
 // length the sequence has, times the spatial gains where a spatial step runs).
 void SetWeights(const EncoderSettings& s, size_t frames, const std::vector<double>& spatial_gains, bool spatial,

@@ -55,6 +55,12 @@ struct EncoderSettings {
   // for smaller files.
   uint32_t gop = 128;
   uint32_t temporal_levels = 0;  // 0: log2(gop)
+  // Frames that repeat with a period P (a loop baked twice, a cycle exported
+  // more than once) are coded as residuals against the first P frames of their
+  // GOP (HEAD.period): -1 finds P in the first GOP (encoder/period_detect.h),
+  // 0 never, P > 0 (below gop) always. horse-gallop, one 24-frame cycle twice:
+  // KG at 2.5 bpvf 0.194 % without, see bench/RESULTS.md with.
+  int period = -1;
   TemporalWavelet temporal_filter = TemporalWavelet::kCdf97;
   // Linear beats butterfly on MAPS remeshes (horse-gallop at 4 bpvf: KG 0.258 % vs 0.310 %):
   // the semiregular vertices sit at parameter midpoints, which is what it predicts.
@@ -120,6 +126,7 @@ struct EncodeReport {
   uint64_t bytes_attributes = 0;  // ATTR: the input's vertex attributes and texture
   uint64_t bytes_texture = 0;     // of which the texture image (outside --rate's target)
   uint32_t input_vertices = 0, frames = 0, semiregular_vertices = 0, base_vertices = 0;
+  uint32_t period = 0;  // HEAD.period (0: none)
   // Coding error against the (remeshed) signal, estimated from the kept passes:
   // RMS vertex error in % of the diagonal.
   double estimated_coding_rms = 0;
