@@ -18,6 +18,19 @@ enc mode3-no-orig --mode iii --rate 4 --gop 12 --levels 2 --no-original-connecti
 enc mode4 --mode iv --rate 6 --gop 4 --vertex-base 24
 enc mode4-flat --mode iv --rate 6 --gop 4
 enc mode4-local-53 --mode iv --rate 6 --gop 8 --temporal-filter 53 --vertex-local-frames --vertex-blocks 2 --vertex-base 32
+# HEAD.period (6): the torus's first 6 frames twice, found by the encoder (period 6) in
+# mode 4, and given in mode 1 with a GOP that ends inside the second cycle.
+/usr/bin/python3 - "$work/torus.pc2" "$work/loop.pc2" <<'PY'
+import struct, sys
+b = open(sys.argv[1], "rb").read()
+n = struct.unpack_from("<i", b, 16)[0]
+head = bytearray(b[:32]); struct.pack_into("<i", head, 28, 12)
+cycle = b[32:32 + 6 * n * 12]
+open(sys.argv[2], "wb").write(bytes(head) + cycle + cycle)
+PY
+cp "$work/torus.obj" "$work/loop.obj"
+"$mw" encode "$work/loop.pc2" -o "$here/valid/mode4-period.mwv" --mode iv --rate 3 --gop 12 --vertex-base 24 > /dev/null
+"$mw" encode "$work/loop.pc2" -o "$here/valid/mode1-period.mwv" --mode i --rate 3 --gop 8 --period 6 > /dev/null
 # ATTR (4.7): the torus as glTF with TEXCOORD_0 and COLOR_0, 12 and 0 (float32) bits.
 "$mw" generate "$work/torus.glb" --frames 12 --major 24 --minor 8 --attributes > /dev/null
 "$mw" encode "$work/torus.glb" -o "$here/valid/mode4-attributes.mwv" --mode iv --rate 24 --gop 4 --vertex-base 24 --attribute-bits 12 > /dev/null
@@ -45,6 +58,10 @@ enc mode4-local-53 --mode iv --rate 6 --gop 8 --temporal-filter 53 --vertex-loca
   echo -e "mode4-local-53-lod2\tmode4-local-53\t--lod 2"
   echo -e "mode4-attributes\tmode4-attributes\t--original-connectivity"
   echo -e "mode1-attributes-float\tmode1-attributes-float\t--original-connectivity"
+  echo -e "mode4-period\tmode4-period\t--original-connectivity"
+  echo -e "mode4-period-temporal1\tmode4-period\t--original-connectivity --temporal-level 1"
+  echo -e "mode4-period-frames\tmode4-period\t--original-connectivity --frames 5:9"
+  echo -e "mode1-period\tmode1-period\t--original-connectivity"
 } > "$work/cases.tsv"
 {
   echo -e "# name\tstream\toptions\tframes\tvertices\ttriangles\tpositions_fnv1a64\ttriangles_fnv1a64\tattributes_fnv1a64"
@@ -159,6 +176,12 @@ cases.append(("attr-after-toc", b, "out of place", "--original-connectivity"))
 opos = [c for c in csa if c[1] == b"ORIG"][0][0]
 b = bytearray(srca); b[opos + 8] = 4
 cases.append(("orig-corners-without-unweld", repair(b), "without an unweld table", "--original-connectivity"))
+# HEAD.period (2, after the 53 bytes up to reconstruction_offset) equal to gop_size.
+srcp = open(f"{here}/valid/mode4-period.mwv", "rb").read()
+ppos = chunks(srcp)[0][0]
+assert srcp[ppos + 8 + 3] & 8
+b = bytearray(srcp); struct.pack_into("<H", b, ppos + 8 + 53, struct.unpack_from("<H", b, ppos + 8 + 7)[0])
+cases.append(("head-period-gop", repair(b), "HEAD.period"))
 with open(f"{here}/invalid.tsv", "w") as f:
     f.write("# name\texpected error text\tdecode options (optional)\n")
     for name, data, text, *opts in cases:

@@ -131,6 +131,7 @@ py::dict ReportDict(const EncodeReport& r) {
   d["frames"] = r.frames;
   d["input_vertices"] = r.input_vertices;
   d["base_vertices"] = r.base_vertices;
+  d["period"] = r.period;
   d["semiregular_vertices"] = r.semiregular_vertices;
   d["bytes_header"] = r.bytes_header;
   d["bytes_base"] = r.bytes_base;
@@ -161,9 +162,10 @@ void ApplySetting(EncoderSettings* s, const std::string& k, py::handle v) {
   else if (k == "attribute_bits") s->attribute_bits = v.cast<uint32_t>();
   else if (k == "texture") s->texture = v.cast<bool>();
   else if (k == "keep_triangle_order") s->keep_triangle_order = v.cast<bool>();
+  else if (k == "period") s->period = v.cast<int>();
   else throw py::type_error("encode: unknown setting '" + k +
                             "' (gop, threads, precision, levels, temporal_levels, vertex_base, vertex_blocks, "
-                            "original_connectivity, max_memory, auto_remesh, attribute_bits, texture, keep_triangle_order)");
+                            "original_connectivity, max_memory, auto_remesh, attribute_bits, texture, keep_triangle_order, period)");
 }
 
 py::bytes Encode(py::object animation_or_positions, py::object triangles, py::object rate, py::object quality,
@@ -394,7 +396,8 @@ PYBIND11_MODULE(_meshwave, m) {
         "Give at most one of rate (bits per vertex per frame), quality (0-100) and max_error (RMS surface\n"
         "distance, % of the diagonal). `report`: a dict that receives the encoder's report (the keys of\n"
         "`meshwave encode --json`). Settings: gop, threads, precision, levels, temporal_levels, vertex_base,\n"
-        "vertex_blocks, original_connectivity, max_memory, auto_remesh.");
+        "vertex_blocks, original_connectivity, max_memory, auto_remesh, attribute_bits, texture,\n"
+        "keep_triangle_order, period (-1: found by the encoder, the default; 0: none; P: frames repeat every P).");
   m.def("decode", &Decode, py::arg("data"), py::arg("original_connectivity") = false, py::arg("lod") = -1,
         py::arg("frames") = py::none(), py::arg("temporal_level") = 0, py::arg("max_bytes") = 0, py::arg("limits") = py::none(),
         py::arg("threads") = 0,

@@ -58,8 +58,8 @@ struct EncoderSettings {
   // Frames that repeat with a period P (a loop baked twice, a cycle exported
   // more than once) are coded as residuals against the first P frames of their
   // GOP (HEAD.period): -1 finds P in the first GOP (encoder/period_detect.h),
-  // 0 never, P > 0 (below gop) always. horse-gallop, one 24-frame cycle twice:
-  // KG at 2.5 bpvf 0.194 % without, see bench/RESULTS.md with.
+  // 0 never, P > 0 (below gop) always. horse-gallop, one 24-frame cycle twice,
+  // mode (iv) at 2.5 bpvf on its own connectivity: KG 0.194 % without, 0.078 % with.
   int period = -1;
   TemporalWavelet temporal_filter = TemporalWavelet::kCdf97;
   // Linear beats butterfly on MAPS remeshes (horse-gallop at 4 bpvf: KG 0.258 % vs 0.310 %):
