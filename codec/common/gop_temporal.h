@@ -17,6 +17,11 @@ namespace meshwave {
 // Whether a GOP of n frames has a repeat band under `period` (0 = none).
 inline bool HasRepeatBand(uint32_t n, uint32_t period) { return period > 0 && n > period; }
 
+// The key frame of row t once synthesized (a frame of the repeat band), or UINT32_MAX.
+inline uint32_t RepeatKey(uint32_t n, uint32_t period, uint32_t t) {
+  return HasRepeatBand(n, period) && t >= period && t < n ? t % period : UINT32_MAX;
+}
+
 // Band layout: the key cycle's bands (MakeTemporalBands of P frames), then the
 // repeat band, which is a high band of depth 0 (its weight index is (1, 0, j)).
 // Without a repeat band, MakeTemporalBands(n, levels).

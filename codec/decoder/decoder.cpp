@@ -194,6 +194,9 @@ Result<Animation> Decoder::DecodeGops(const PreparedStream& prep, const uint8_t*
     thread_local ZerotreeWorkspace ws;
     thread_local std::vector<uint32_t> sig;
     thread_local std::vector<float> val;
+    thread_local std::vector<uint8_t> coded, synthesized;  // rows with a coefficient; mode 4 rows already synthesized
+    coded.assign(n, 0);
+    synthesized.assign(n, 0);
     for (uint32_t row = 0; row < n; ++row) {
       const uint32_t band = bands.band_of_row[row];
       const bool high = band > 0;
@@ -214,6 +217,7 @@ Result<Animation> Decoder::DecodeGops(const PreparedStream& prep, const uint8_t*
             return;
           }
           for (size_t i = 0; i < sig.size(); ++i) dst[size_t(sig[i]) * 3 + size_t(comp)] = val[i] * scale[levels[sig[i]]];
+          coded[row] |= !sig.empty();
         }
       }
       if (spatial && !vertex_mode && !high) InverseSpatial(low_t, dst, lod);
@@ -226,7 +230,12 @@ Result<Animation> Decoder::DecodeGops(const PreparedStream& prep, const uint8_t*
     for (uint32_t i = 0; i * (1u << stop) < n; i += sub, ++k) {
       if (k >= j.out_frames.size() || j.out_frames[k] == UINT32_MAX) continue;
       float* src = rows.data() + size_t(i) * width;
-      if (vertex_mode) InverseSpatial(low_t, src, lod);  // mode 4 was spatial first
+      if (vertex_mode) {  // mode 4 was spatial first; a repeat with no coefficient is its key frame
+        const uint32_t key = RepeatKey(n, head.period, i);
+        if (key != UINT32_MAX && !coded[i] && synthesized[key]) std::memcpy(src, rows.data() + size_t(key) * width, width * sizeof(float));
+        else InverseSpatial(low_t, src, lod);
+        synthesized[i] = 1;
+      }
       thread_local std::vector<float> frame_buffer;
       if (on_frame) frame_buffer.resize(size_t(out_vertices) * 3);
       float* frame_out = on_frame ? frame_buffer.data() : out.positions.data() + size_t(j.out_frames[k]) * out_vertices * 3;
