@@ -63,6 +63,8 @@ function encode(input, output, options) {
 // ---- 1. node against native ----
 const horseIv = encode(path.join(data, 'horse-gallop.pc2'), path.join(work, 'horse-iv.mwv'), ['--mode', 'iv', '--rate', '2', '--gop', '16']);
 const horseIii = encode(path.join(data, 'horse-gallop.pc2'), path.join(work, 'horse-iii.mwv'), ['--mode', 'iii', '--rate', '2', '--gop', '32']);
+// GOP 128: the encoder finds horse's 24-frame period (a repeat band, format-spec 6).
+const horsePeriod = encode(path.join(data, 'horse-gallop.pc2'), path.join(work, 'horse-period.mwv'), ['--mode', 'iv', '--rate', '2']);
 const samba = encode(path.join(data, 'samba.pc2'), path.join(work, 'samba.mwv'), ['--rate', '2']);
 // A textured glTF (UV seams, one JPEG): TEXCOORD_0 and the texture travel in ATTR.
 const cesium = encode(path.join(data, 'gltf', 'CesiumMan.gltf'), path.join(work, 'cesium.mwv'), ['--mode', 'iv', '--rate', '4', '--texture']);
@@ -73,6 +75,8 @@ const cases = [
   [horseIii, []],
   [horseIii, ['--lod', '2']],
   [horseIii, ['--original-connectivity']],
+  [horsePeriod, ['--original-connectivity']],
+  [horsePeriod, ['--original-connectivity', '--temporal-level', '1']],
   [samba, ['--original-connectivity']],
   [cesium, ['--original-connectivity']],
 ];
