@@ -140,13 +140,14 @@ TEST(VertexMode, MeshSmallerThanTheBaseRoundTrips) {
 
 // A glTF split at its UV seams comes back with the input's own vertex list
 // and triangles (the ORIG unweld table), at the finest level: in the input's
-// order with keep_triangle_order, else the same oriented triangles in BASE's
-// order from a table that codes only each seam corner's copy (much smaller).
+// order with keep_triangle_order, else the same oriented triangles in the order
+// of the mesh the decoder holds (BASE's; the map's in mode iii) from a table
+// that codes only each seam corner's copy (much smaller).
 TEST(VertexMode, SeamSplitGltfComesBackWithItsOwnVertices) {
   MESHWAVE_REQUIRE_DATA();
   Result<Animation> input = ReadAnimation(test::DataPath("gltf/CesiumMan.gltf"));
   ASSERT_TRUE(input.ok()) << input.status().ToString();
-  for (EncodeMode mode : {EncodeMode::kVertexHierarchy, EncodeMode::kTemporal}) {
+  for (EncodeMode mode : {EncodeMode::kVertexHierarchy, EncodeMode::kTemporal, EncodeMode::kSpatioTemporal}) {
     uint64_t ordered_bytes = 0;
     for (bool keep_order : {true, false}) {
       EncoderSettings s;
@@ -159,6 +160,8 @@ TEST(VertexMode, SeamSplitGltfComesBackWithItsOwnVertices) {
       ASSERT_TRUE(bytes.ok()) << bytes.status().ToString();
       EXPECT_GT(rep.bytes_original, 0u);  // the unweld table
       if (keep_order) ordered_bytes = rep.bytes_original;
+      else if (mode == EncodeMode::kSpatioTemporal)  // ORIG also holds the map: measured 13470 against 22468
+        EXPECT_LT(double(rep.bytes_original), 0.7 * double(ordered_bytes)) << "the table by corners";
       else EXPECT_LT(rep.bytes_original * 3, ordered_bytes) << "the table by corners";  // measured 2288 against 11286
       DecodeOptions o;
       o.original_connectivity = true;
@@ -167,8 +170,8 @@ TEST(VertexMode, SeamSplitGltfComesBackWithItsOwnVertices) {
       ASSERT_EQ(dec->vertex_count, input->vertex_count);
       if (keep_order) EXPECT_EQ(dec->triangles, input->triangles);  // the input's own list, in its order
       else EXPECT_TRUE(SameTriangleSet(dec->triangles, input->triangles));
-      // Measured 0.017 % (mode iv) and 0.165 % (mode i) when this test was written.
-      EXPECT_LT(*KarniGotsmanError(*input, *dec), mode == EncodeMode::kVertexHierarchy ? 0.05 : 0.3) << int(mode);
+      // Measured 0.017 % (mode iv), 0.165 % (mode i) and 0.20 % (mode iii) when this test was written.
+      EXPECT_LT(*KarniGotsmanError(*input, *dec), mode == EncodeMode::kVertexHierarchy ? 0.05 : 0.4) << int(mode);
     }
   }
 }

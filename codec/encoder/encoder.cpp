@@ -170,8 +170,8 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(FrameSource& input
                                                 shape.input_triangles != shape.triangles);
   for (size_t v = 0; v < shape.input_to_vertex.size() && !changed; ++v) changed = shape.input_to_vertex[v] != v;
   const bool orig_unweld = s.original_connectivity && changed;
-  // Modes 1 and 4: the table by corners unless the input's triangle order is kept.
-  const UnweldTable unweld = orig_unweld ? EncodeUnweldTable(shape, remeshed || s.keep_triangle_order ? nullptr : &h.level_triangles[h.levels],
+  // The table by corners unless the input's triangle order is kept.
+  const UnweldTable unweld = orig_unweld ? EncodeUnweldTable(shape, s.keep_triangle_order, orig_map, h.level_triangles[h.levels],
                                                              vm.vh.vertex_of, base->input_vertex)
                                          : UnweldTable{};
   if (orig_map || orig_unweld) {

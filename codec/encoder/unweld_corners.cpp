@@ -6,6 +6,7 @@
 
 #include "../common/location_model.h"
 #include "../common/range_coder.h"
+#include "draco_connectivity_encoder.h"
 #include "location_coder.h"
 
 namespace meshwave {
@@ -59,13 +60,24 @@ std::vector<uint8_t> EncodeUnweldByCorners(const std::vector<uint32_t>& input_to
   return rc.Finish();
 }
 
-UnweldTable EncodeUnweldTable(const Animation& shape, const std::vector<Triangle>* finest, const std::vector<uint32_t>& vertex_of,
-                              const std::vector<uint32_t>& input_vertex) {
+UnweldTable EncodeUnweldTable(const Animation& shape, bool keep_order, bool map, const std::vector<Triangle>& finest,
+                              const std::vector<uint32_t>& vertex_of, const std::vector<uint32_t>& input_vertex) {
   UnweldTable out;
-  if (finest) {
-    std::vector<Triangle> canonical = *finest;  // as the decoder builds it (ParseOrig's input mesh)
+  // The prepared mesh as the decoder builds it, in prepared numbering.
+  std::vector<Triangle> canonical;
+  if (map) {  // ParseMap's triangles (a failing encode fails again, and is reported, in BuildOrigChunk)
+    Result<EncodedConnectivity> conn = EncodeConnectivity(shape.vertex_count, shape.triangles, false);
+    if (conn.ok()) {
+      canonical = conn->decoded.triangles;
+      for (Triangle& t : canonical)
+        for (uint32_t& x : t) x = conn->input_vertex[x];
+    }
+  } else {  // ParseOrig's input mesh: BASE's finest level in input numbering
+    canonical = finest;
     for (Triangle& t : canonical)
       for (uint32_t& x : t) x = input_vertex[vertex_of.empty() ? x : vertex_of[x]];
+  }
+  if (!keep_order && !canonical.empty()) {
     out.bytes = EncodeUnweldByCorners(shape.input_to_vertex, shape.input_triangles, shape.vertex_count, canonical);
     out.by_corners = !out.bytes.empty();
   }

@@ -35,6 +35,8 @@ cp "$work/torus.obj" "$work/loop.obj"
 "$mw" generate "$work/torus.glb" --frames 12 --major 24 --minor 8 --attributes > /dev/null
 "$mw" encode "$work/torus.glb" -o "$here/valid/mode4-attributes.mwv" --mode iv --rate 24 --gop 4 --vertex-base 24 --attribute-bits 12 > /dev/null
 "$mw" encode "$work/torus.glb" -o "$here/valid/mode1-attributes-float.mwv" --mode i --rate 32 --gop 4 --attribute-bits 0 > /dev/null
+# The seamed torus in mode 3: ORIG's map and its unweld table by corners over the map's mesh.
+"$mw" encode "$work/torus.glb" -o "$here/valid/mode3-seams.mwv" --mode iii --rate 24 --gop 4 --levels 1 > /dev/null
 # name, stream, decode options (space-separated, "-" for none)
 {
   echo -e "mode1-original\tmode1\t--original-connectivity"
@@ -58,6 +60,7 @@ cp "$work/torus.obj" "$work/loop.obj"
   echo -e "mode4-local-53-lod2\tmode4-local-53\t--lod 2"
   echo -e "mode4-attributes\tmode4-attributes\t--original-connectivity"
   echo -e "mode1-attributes-float\tmode1-attributes-float\t--original-connectivity"
+  echo -e "mode3-seams\tmode3-seams\t--original-connectivity"
   echo -e "mode4-period\tmode4-period\t--original-connectivity"
   echo -e "mode4-period-temporal1\tmode4-period\t--original-connectivity --temporal-level 1"
   echo -e "mode4-period-frames\tmode4-period\t--original-connectivity --frames 5:9"

@@ -79,9 +79,10 @@ struct EncoderSettings {
   // attribute's box (0: float32 as is); texture: also the base color texture.
   uint32_t attribute_bits = 16;
   bool texture = false;
-  // Modes (i) and (iv) on a welded input: keep the input's triangle order in
-  // ORIG's unweld table (the per-triangle table). Off: the table codes only
-  // which copy each corner uses, and the triangles come in BASE's order.
+  // A welded input: keep the input's triangle order in ORIG's unweld table
+  // (the per-triangle table). Off: the table codes only which copy each corner
+  // uses, and the triangles come in the order of the mesh the decoder holds
+  // (BASE's in modes i and iv, the map's Draco mesh in modes ii and iii).
   bool keep_triangle_order = false;
   // ORIG: each input vertex's mean offset from the resampled surface, in its
   // local frame (3 values per vertex, once): lowers the remeshing's KG floor.
