@@ -139,6 +139,22 @@ TEST(PeriodStream, FoundAndCheaperInEveryMode) {
   }
 }
 
+TEST(PeriodStream, EveryGopMustRepeat) {
+  // GOPs of 16: a 4-frame loop throughout, then a loop followed by motion that never repeats.
+  const Animation looped = Looped(4, 32);
+  EXPECT_EQ(Encode(looped, EncodeMode::kTemporal, -1, 8, 16).report.period, 4u);
+  Animation mixed = Looped(4, 16);
+  const Animation wave = MakeWavingTorus(16, 8, 16);
+  mixed.positions.insert(mixed.positions.end(), wave.positions.begin(), wave.positions.end());
+  ASSERT_EQ(mixed.frame_count(), 32u);
+  EXPECT_EQ(Encode(mixed, EncodeMode::kTemporal, -1, 8, 16).report.period, 0u);
+  // A last GOP no longer than the period has no repeat band and does not count.
+  Animation tail = Looped(4, 16);
+  tail.positions.insert(tail.positions.end(), wave.positions.begin(), wave.positions.begin() + ptrdiff_t(3 * 3 * tail.vertex_count));
+  ASSERT_EQ(tail.frame_count(), 19u);
+  EXPECT_EQ(Encode(tail, EncodeMode::kTemporal, -1, 8, 16).report.period, 4u);
+}
+
 TEST(PeriodStream, EveryDecoderPathAgrees) {
   // Two GOPs: one of 20 frames (key cycle of 6 and a repeat band), one of 10.
   const Animation a = Looped(6, 30);

@@ -4,11 +4,15 @@
 #include <vector>
 
 namespace meshwave {
+namespace {
 
-uint32_t DetectPeriod(const float* positions, uint32_t n, uint32_t vertex_count) {
-  if (n < 2 || vertex_count == 0) return 0;
-  const uint32_t stride = std::max<uint32_t>(1, vertex_count / kPeriodSampleVertices);
-  auto distance2 = [&](uint32_t a, uint32_t b) {
+// Mean squared distances over the sampled vertices: between consecutive
+// frames (motion) and, for period p, between frame t and key frame t mod p.
+struct FrameDistances {
+  const float* positions;
+  uint32_t n, vertex_count, stride;
+
+  double Distance2(uint32_t a, uint32_t b) const {
     const float* x = positions + size_t(a) * vertex_count * 3;
     const float* y = positions + size_t(b) * vertex_count * 3;
     double d = 0;
@@ -18,27 +22,57 @@ uint32_t DetectPeriod(const float* positions, uint32_t n, uint32_t vertex_count)
         d += e * e;
       }
     return d;
-  };
-  double motion = 0;
-  for (uint32_t t = 1; t < n; ++t) motion += distance2(t, t - 1);
-  motion /= double(n - 1);
-  // A period leaves at least one whole repeat of the cycle.
-  for (uint32_t p = 1; 2 * p <= n; ++p) {
-    double residual = 0;
-    for (uint32_t t = p; t < n; ++t) residual += distance2(t, t % p);
-    residual /= double(n - p);
-    if (residual <= kPeriodTolerance * motion) return p;
   }
+  double Motion() const {
+    double m = 0;
+    for (uint32_t t = 1; t < n; ++t) m += Distance2(t, t - 1);
+    return m / double(n - 1);
+  }
+  double Residual(uint32_t p) const {
+    double r = 0;
+    for (uint32_t t = p; t < n; ++t) r += Distance2(t, t % p);
+    return r / double(n - p);
+  }
+};
+
+FrameDistances Distances(const float* positions, uint32_t n, uint32_t vertex_count) {
+  return {positions, n, vertex_count, std::max<uint32_t>(1, vertex_count / kPeriodSampleVertices)};
+}
+
+}  // namespace
+
+uint32_t DetectPeriod(const float* positions, uint32_t n, uint32_t vertex_count) {
+  if (n < 2 || vertex_count == 0) return 0;
+  const FrameDistances d = Distances(positions, n, vertex_count);
+  const double motion = d.Motion();
+  // A period leaves at least one whole repeat of the cycle.
+  for (uint32_t p = 1; 2 * p <= n; ++p)
+    if (d.Residual(p) <= kPeriodTolerance * motion) return p;
   return 0;
+}
+
+bool RepeatsWithPeriod(const float* positions, uint32_t n, uint32_t vertex_count, uint32_t period) {
+  if (n <= period || vertex_count == 0) return true;  // no repeat band
+  const FrameDistances d = Distances(positions, n, vertex_count);
+  return d.Residual(period) <= kPeriodTolerance * d.Motion();
 }
 
 uint32_t ChoosePeriod(const EncoderSettings& s, FrameSource& source) {
   if (s.period >= 0) return uint32_t(s.period);
-  const uint32_t n = uint32_t(std::min<size_t>(source.frame_count(), s.gop));
+  const size_t frames = source.frame_count();
   const uint32_t nv = source.shape().vertex_count;
-  std::vector<float> frames(size_t(n) * nv * 3);
-  if (!source.Read(0, n, frames.data()).ok()) return 0;
-  return DetectPeriod(frames.data(), n, nv);
+  std::vector<float> gop(size_t(std::min<size_t>(frames, s.gop)) * nv * 3);
+  uint32_t period = 0;
+  // The first GOP proposes the period; every later GOP must repeat with it too
+  // (read only for a period, one GOP at a time).
+  for (size_t first = 0; first < frames; first += s.gop) {
+    const uint32_t n = uint32_t(std::min<size_t>(frames - first, s.gop));
+    if (!source.Read(first, n, gop.data()).ok()) return 0;
+    if (first == 0) period = DetectPeriod(gop.data(), n, nv);
+    else if (!RepeatsWithPeriod(gop.data(), n, nv, period)) return 0;
+    if (period == 0) return 0;
+  }
+  return period;
 }
 
 }  // namespace meshwave

@@ -57,7 +57,8 @@ struct EncoderSettings {
   uint32_t temporal_levels = 0;  // 0: log2(gop)
   // Frames that repeat with a period P (a loop baked twice, a cycle exported
   // more than once) are coded as residuals against the first P frames of their
-  // GOP (HEAD.period): -1 finds P in the first GOP (encoder/period_detect.h),
+  // GOP (HEAD.period): -1 finds P in the first GOP and checks it in every
+  // later one (encoder/period_detect.h),
   // 0 never, P > 0 (below gop) always. horse-gallop, one 24-frame cycle twice,
   // mode (iv) at 2.5 bpvf on its own connectivity: KG 0.194 % without, 0.078 % with.
   int period = -1;
