@@ -11,7 +11,6 @@
 
 #include "../common/byte_io.h"
 #include "../common/format.h"
-#include "../common/gop_temporal.h"
 #include "../common/hierarchy.h"
 #include "../common/vertex_hierarchy.h"
 #include "../common/location_model.h"
@@ -23,6 +22,7 @@
 #include "orig_chunk_parse.h"
 #include "output_map.h"
 #include "prepared_stream.h"
+#include "repeat_rows.h"
 #include "stages.h"
 
 namespace meshwave {
@@ -113,21 +113,7 @@ Result<Animation> Decoder::DecodeGops(const PreparedStream& prep, const uint8_t*
       return st;
     }
     job.header_size = gr.position();
-    if (c->complete) {
-      uint64_t segments = 0;
-      for (const GopPass& p : job.header.passes) segments += p.size;
-      if (segments != c->size - job.header_size)
-        return Status(StatusCode::kParseError, "GOP_.pass.size at byte " + std::to_string(c->offset) + ": the segments take " +
-                                                   std::to_string(segments) + " bytes, the chunk holds " +
-                                                   std::to_string(c->size - job.header_size));
-    }
-    if (job.header.first_frame != expected_first)
-      return Status(StatusCode::kParseError, "GOP_.first_frame " + std::to_string(job.header.first_frame) + " at byte " +
-                                                 std::to_string(c->offset) + ": expected " + std::to_string(expected_first));
-    if (uint64_t(job.header.first_frame) + job.header.frame_count > head.frame_count)
-      return Status(StatusCode::kParseError, "GOP_.frame_count at byte " + std::to_string(c->offset) + ": beyond HEAD.frame_count");
-    if (job.header.frame_count != head.gop_size && uint64_t(job.header.first_frame) + job.header.frame_count != head.frame_count)
-      return Status(StatusCode::kParseError, "GOP_.frame_count at byte " + std::to_string(c->offset) + ": only the last GOP may be short");
+    MESHWAVE_RETURN_IF_ERROR(CheckGopHeader(*c, head, expected_first, job.header, job.header_size));
     expected_first += job.header.frame_count;
     const uint32_t gf = job.header.first_frame, gl = gf + job.header.frame_count;
     if (gl <= first || gf >= last) continue;
@@ -194,9 +180,8 @@ Result<Animation> Decoder::DecodeGops(const PreparedStream& prep, const uint8_t*
     thread_local ZerotreeWorkspace ws;
     thread_local std::vector<uint32_t> sig;
     thread_local std::vector<float> val;
-    thread_local std::vector<uint8_t> coded, synthesized;  // rows with a coefficient; mode 4 rows already synthesized
-    coded.assign(n, 0);
-    synthesized.assign(n, 0);
+    thread_local RepeatRows repeats;
+    repeats.Begin(n, head.period);
     for (uint32_t row = 0; row < n; ++row) {
       const uint32_t band = bands.band_of_row[row];
       const bool high = band > 0;
@@ -217,7 +202,7 @@ Result<Animation> Decoder::DecodeGops(const PreparedStream& prep, const uint8_t*
             return;
           }
           for (size_t i = 0; i < sig.size(); ++i) dst[size_t(sig[i]) * 3 + size_t(comp)] = val[i] * scale[levels[sig[i]]];
-          coded[row] |= !sig.empty();
+          repeats.Coded(row, !sig.empty());
         }
       }
       if (spatial && !vertex_mode && !high) InverseSpatial(low_t, dst, lod);
@@ -230,12 +215,7 @@ Result<Animation> Decoder::DecodeGops(const PreparedStream& prep, const uint8_t*
     for (uint32_t i = 0; i * (1u << stop) < n; i += sub, ++k) {
       if (k >= j.out_frames.size() || j.out_frames[k] == UINT32_MAX) continue;
       float* src = rows.data() + size_t(i) * width;
-      if (vertex_mode) {  // mode 4 was spatial first; a repeat with no coefficient is its key frame
-        const uint32_t key = RepeatKey(n, head.period, i);
-        if (key != UINT32_MAX && !coded[i] && synthesized[key]) std::memcpy(src, rows.data() + size_t(key) * width, width * sizeof(float));
-        else InverseSpatial(low_t, src, lod);
-        synthesized[i] = 1;
-      }
+      if (vertex_mode) repeats.Output(i, rows.data(), width, [&](float* row) { InverseSpatial(low_t, row, lod); });  // spatial first
       thread_local std::vector<float> frame_buffer;
       if (on_frame) frame_buffer.resize(size_t(out_vertices) * 3);
       float* frame_out = on_frame ? frame_buffer.data() : out.positions.data() + size_t(j.out_frames[k]) * out_vertices * 3;

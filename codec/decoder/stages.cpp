@@ -180,4 +180,24 @@ Status ReadChunksBeforeGops(const std::vector<ChunkRef>& chunks, const uint8_t* 
   return Status::Ok();
 }
 
+Status CheckGopHeader(const ChunkRef& c, const SequenceHeader& head, uint64_t expected_first, const GopHeader& g,
+                      size_t header_size) {
+  if (c.complete) {
+    uint64_t segments = 0;
+    for (const GopPass& p : g.passes) segments += p.size;
+    if (segments != c.size - header_size)
+      return Status(StatusCode::kParseError, "GOP_.pass.size at byte " + std::to_string(c.offset) + ": the segments take " +
+                                                 std::to_string(segments) + " bytes, the chunk holds " +
+                                                 std::to_string(c.size - header_size));
+  }
+  if (g.first_frame != expected_first)
+    return Status(StatusCode::kParseError, "GOP_.first_frame " + std::to_string(g.first_frame) + " at byte " +
+                                               std::to_string(c.offset) + ": expected " + std::to_string(expected_first));
+  if (uint64_t(g.first_frame) + g.frame_count > head.frame_count)
+    return Status(StatusCode::kParseError, "GOP_.frame_count at byte " + std::to_string(c.offset) + ": beyond HEAD.frame_count");
+  if (g.frame_count != head.gop_size && uint64_t(g.first_frame) + g.frame_count != head.frame_count)
+    return Status(StatusCode::kParseError, "GOP_.frame_count at byte " + std::to_string(c.offset) + ": only the last GOP may be short");
+  return Status::Ok();
+}
+
 }  // namespace meshwave

@@ -43,4 +43,10 @@ struct StreamChunks {
 Status ReadChunksBeforeGops(const std::vector<ChunkRef>& chunks, const uint8_t* data, const SequenceHeader& head,
                             const BaseMesh& base, bool remeshed, const DecodeOptions& opt, StreamChunks* out);
 
+// A GOP_ header read from chunk c (header_size bytes): its segments fill the
+// chunk (when complete), it starts at expected_first, and only the last GOP
+// of the sequence is short.
+Status CheckGopHeader(const ChunkRef& c, const SequenceHeader& head, uint64_t expected_first, const GopHeader& g,
+                      size_t header_size);
+
 }  // namespace meshwave
