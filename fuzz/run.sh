@@ -27,6 +27,10 @@ for mode in i ii iii iv; do
     { printf "\\x$opt"; cat "$seeds/$mode.mwv"; } > "$seeds/$mode-$opt.seed"
   done
 done
+for mode in i iv; do  # HEAD.period: a repeat band in both GOPs
+  "$mw" encode "$seeds/torus.pc2" -o "$seeds/period-$mode.mwv" --mode "$mode" --rate 6 --gop 8 --period 3 > /dev/null
+  for opt in 00 01 03 41; do { printf "\\x$opt"; cat "$seeds/period-$mode.mwv"; } > "$seeds/period-$mode-$opt.seed"; done
+done
 "$mw" generate "$seeds/torus.glb" --frames 12 --major 24 --minor 8 --attributes > /dev/null
 "$mw" encode "$seeds/torus.glb" -o "$seeds/attr.mwv" --mode iv --rate 24 --gop 4 --vertex-base 24 --attribute-bits 12 > /dev/null
 for opt in 00 01 03 41; do { printf "\\x$opt"; cat "$seeds/attr.mwv"; } > "$seeds/attr-$opt.seed"; done

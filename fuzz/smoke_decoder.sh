@@ -14,6 +14,11 @@ for mode in i ii iii iv auto; do
     { printf "\\x$opt"; cat "$work/$mode.mwv"; } > "$work/$mode-$opt.seed"
   done
 done
+# HEAD.period (a repeat band in both GOPs), modes iv and i.
+for mode in i iv; do
+  "$mw" encode "$work/torus.pc2" -o "$work/period-$mode.mwv" --mode "$mode" --rate 6 --gop 8 --period 3 > /dev/null
+  for opt in 00 01 03 41; do { printf "\\x$opt"; cat "$work/period-$mode.mwv"; } > "$work/period-$mode-$opt.seed"; done
+done
 # ATTR (4.7): the torus as glTF with TEXCOORD_0 and COLOR_0.
 "$mw" generate "$work/torus.glb" --frames 12 --major 24 --minor 8 --attributes > /dev/null
 "$mw" encode "$work/torus.glb" -o "$work/attr.mwv" --mode iv --rate 24 --gop 4 --vertex-base 24 --attribute-bits 12 > /dev/null
