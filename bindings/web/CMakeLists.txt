@@ -1,7 +1,7 @@
 # The decoder as a WebAssembly module with an ES module API (configured with
 # Emscripten by bindings/web/build.sh). Everything a page or node needs ends up
 # in ${MESHWAVE_WEB_OUTPUT_DIR}: meshwave.mjs (the API), meshwave_wasm.mjs and
-# meshwave_wasm.wasm (the module), and the player (index.html, player.mjs).
+# meshwave_wasm.wasm (the module), and the player (index.html, player.mjs, frame_cache.mjs).
 set(MESHWAVE_WEB_OUTPUT_DIR "${CMAKE_BINARY_DIR}/web" CACHE PATH "Where the WebAssembly decoder and the player are written")
 
 add_executable(meshwave_wasm web_api.cpp)
@@ -20,6 +20,6 @@ target_link_options(meshwave_wasm PRIVATE
   "-sEXPORTED_RUNTIME_METHODS=['UTF8ToString']")
 set_target_properties(meshwave_wasm PROPERTIES SUFFIX ".mjs" RUNTIME_OUTPUT_DIRECTORY "${MESHWAVE_WEB_OUTPUT_DIR}")
 
-foreach(f meshwave.mjs index.html player.mjs)
+foreach(f meshwave.mjs index.html player.mjs frame_cache.mjs)
   configure_file(${f} "${MESHWAVE_WEB_OUTPUT_DIR}/${f}" COPYONLY)
 endforeach()

@@ -1,14 +1,18 @@
 // The meshwave player: streams a .mwv with fetch(), decodes it in WebAssembly
 // as the bytes arrive, and plays the frames with three.js as soon as the first
 // GOP is in. Query parameters: src (URL), lod, tl (temporal level), oc (0:
-// semiregular mesh instead of the input's connectivity).
+// semiregular mesh instead of the input's connectivity), maxMB (memory for
+// decoded frames, default 512: a longer stream keeps only the frames nearest
+// ahead of the playhead and decodes the others again from the bytes received).
 //
 // window.meshwavePlayer exposes the state for scripts (the browser test reads
 // it): { state, frames, vertices, triangles, levels, bytes, firstFrameBytes,
-// firstFrameHash, decodeMs, error, nonBlankPixels() }.
+// firstFrameHash, decodeMs, error, cachedFrames, cacheCapacity, replays, shown,
+// nonBlankPixels() }.
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { loadMeshwave, fnv1a64, fnvHex, bytesOf } from './meshwave.mjs';
+import { FrameCache } from './frame_cache.mjs';
 
 const $ = (id) => document.getElementById(id);
 const params = new URLSearchParams(location.search);
@@ -32,12 +36,14 @@ let mesh = null;
 const status = {
   state: 'idle', attributes: [], texture: null, frames: 0, vertices: 0, triangles: 0, levels: 0, bytes: 0, totalBytes: 0,
   firstFrameBytes: 0, firstFrameHash: null, decodeMs: 0, error: null,
-  nonBlankPixels,
+  cachedFrames: 0, cacheCapacity: 0, replays: 0, shown: -1, nonBlankPixels,
 };
 window.meshwavePlayer = status;
 
 const meshwave = await loadMeshwave({ wasmUrl: new URL('./meshwave_wasm.wasm', import.meta.url).href });
-let frames = [];        // Float32Array per decoded frame (copies)
+const frameMemory = (Number(params.get('maxMB')) || 512) * 2 ** 20;
+let frames = new FrameCache(Infinity);  // Float32Array per decoded frame (copies), bounded in setupMesh
+let replaying = false;  // a decode of the kept bytes refilling the cache
 let frameRate = 25;
 let chunks = [];        // the bytes received, to decode again with another level or frame rate
 let playing = true;
@@ -91,6 +97,8 @@ function setupMesh(decoder) {
   material.needsUpdate = true;
   mesh = new THREE.Mesh(geometry, material);
   scene.add(mesh);
+  frames.resize(frameMemory / (decoder.vertexCount * 12));
+  status.cacheCapacity = frames.capacity;
   status.vertices = decoder.vertexCount;
   status.triangles = decoder.triangleCount;
   status.levels = decoder.levelCount;
@@ -105,9 +113,9 @@ function setupMesh(decoder) {
 }
 
 function showFrame(i, fit) {
-  if (!mesh || !frames[i]) return;
+  if (!mesh || !frames.get(i)) return false;
   const attribute = mesh.geometry.getAttribute('position');
-  attribute.array.set(frames[i]);
+  attribute.array.set(frames.get(i));
   attribute.needsUpdate = true;
   mesh.geometry.computeVertexNormals();
   mesh.geometry.computeBoundingSphere();
@@ -120,11 +128,38 @@ function showFrame(i, fit) {
     camera.updateProjectionMatrix();
     controls.update();
   }
+  return true;
+}
+
+// Frame i left the cache: decode the kept bytes again, keeping what the cache
+// wants (the frames nearest ahead of the playhead), until the chunks in hand
+// have given frame i and a cache's worth after it.
+async function replay(i, generation) {
+  if (replaying) return;
+  replaying = true;
+  ++status.replays;
+  const decoder = meshwave.createStreamDecoder(options());
+  try {
+    let last = -1;
+    for (let c = 0; c < chunks.length && last < i + frames.capacity - 1; ++c) {
+      if (generation !== load) return;
+      decoder.push(chunks[c], (frame, view) => {
+        if (frames.wants(frame)) frames.put(frame, view.slice());
+        last = frame;
+      });
+      await new Promise((resolve) => setTimeout(resolve, 0));  // let frames render meanwhile
+    }
+  } catch (e) {
+    showError(e);
+  } finally {
+    decoder.destroy();
+    replaying = false;
+  }
 }
 
 // Decodes bytes as they come: from the network (a reader) or from chunks kept.
 async function decodeStream(source, generation) {
-  frames = [];
+  frames = new FrameCache(frames.capacity);
   status.frames = 0;
   status.decodeMs = 0;
   status.firstFrameHash = null;
@@ -139,16 +174,17 @@ async function decodeStream(source, generation) {
       received += chunk.length;
       const t = performance.now();
       decoder.push(chunk, (frame, view) => {
-        if (frames.length === 0) {
+        if (frame === 0) {
           status.firstFrameHash = fnvHex(fnv1a64(bytesOf(view)));
           status.firstFrameBytes = received;
         }
-        frames.push(view.slice());
+        if (frames.wants(frame)) frames.put(frame, view.slice());
+        frames.total = Math.max(frames.total, frame + 1);
       });
       status.decodeMs += performance.now() - t;
-      status.frames = frames.length;
+      status.frames = frames.total;
       // The shape (counts, triangles) is known once push has returned from the first GOP.
-      if (frames.length && status.state === 'loading') {
+      if (frames.total && status.state === 'loading') {
         setupMesh(decoder);
         status.state = 'playing';
         showFrame(0, true);
@@ -252,13 +288,16 @@ const clock = new THREE.Clock();
 let shown = -1;
 function tick() {
   requestAnimationFrame(tick);
-  if (frames.length) {
+  if (frames.total) {
     const rate = frameRate / (1 << Number($('tl').value));
-    const i = playing ? Math.floor(clock.getElapsedTime() * rate) % frames.length : Math.max(shown, 0);
+    const i = playing ? Math.floor(clock.getElapsedTime() * rate) % frames.total : Math.max(shown, 0);
+    frames.playhead = i;
     if (i !== shown) {
-      showFrame(i, false);
-      shown = i;
+      if (showFrame(i, false)) shown = i;
+      else replay(i, load);  // shown stays on the last frame in hand
     }
+    status.shown = shown;
+    status.cachedFrames = frames.size;
   }
   controls.update();
   renderer.render(scene, camera);

@@ -191,6 +191,18 @@ async function browserTest() {
     await page.screenshot({ path: shot });
     console.log(`     screenshot: ${shot}; decode ${s.decodeMs.toFixed(1)} ms in the page`);
 
+    // Bounded memory: 4 MiB holds 35 of samba's 175 frames; frames left out are
+    // decoded again from the kept bytes when the playhead wraps to them.
+    await page.goto(`${url}index.html?src=/data/${path.basename(samba)}&maxMB=4`);
+    await page.waitForFunction(() => window.meshwavePlayer && (window.meshwavePlayer.state === 'error' ||
+      (window.meshwavePlayer.state === 'done' && window.meshwavePlayer.replays > 0 && window.meshwavePlayer.shown >= 0 &&
+       window.meshwavePlayer.shown < 10)), { timeout: 60000 }).catch(() => {});
+    const b = await page.evaluate(() => ({ ...window.meshwavePlayer }));
+    check(b.state === 'done' && b.frames === n.frames && b.cacheCapacity === Math.floor(4 * 2 ** 20 / (n.vertices * 12)) &&
+      b.cachedFrames <= b.cacheCapacity && b.replays > 0 && b.shown < 10 && b.firstFrameHash === first.positions_fnv1a64,
+      `player with 4 MiB for frames: ${b.frames} frames, at most ${b.cacheCapacity} kept (${b.cachedFrames}), ` +
+      `${b.replays} decodes of the kept bytes, back at frame ${b.shown} (state ${b.state}${b.error ? ', ' + b.error : ''})`);
+
     // The textured glTF source, on its own connectivity with its UVs and texture.
     const cn = native(cesium, ['--original-connectivity']);
     await page.goto(`${url}index.html?src=/data/${path.basename(cesium)}`);
