@@ -28,10 +28,13 @@ struct FrameDistances {
     for (uint32_t t = 1; t < n; ++t) m += Distance2(t, t - 1);
     return m / double(n - 1);
   }
-  double Residual(uint32_t p) const {
+  // Whether the mean residual at period p is at most `limit`; stops as soon
+  // as the sum passes it (a non-repeating sequence costs a frame or two per p).
+  bool ResidualAtMost(uint32_t p, double limit) const {
+    const double total = limit * double(n - p);
     double r = 0;
-    for (uint32_t t = p; t < n; ++t) r += Distance2(t, t % p);
-    return r / double(n - p);
+    for (uint32_t t = p; t < n && r <= total; ++t) r += Distance2(t, t % p);
+    return r <= total;
   }
 };
 
@@ -47,14 +50,14 @@ uint32_t DetectPeriod(const float* positions, uint32_t n, uint32_t vertex_count)
   const double motion = d.Motion();
   // A period leaves at least one whole repeat of the cycle.
   for (uint32_t p = 1; 2 * p <= n; ++p)
-    if (d.Residual(p) <= kPeriodTolerance * motion) return p;
+    if (d.ResidualAtMost(p, kPeriodTolerance * motion)) return p;
   return 0;
 }
 
 bool RepeatsWithPeriod(const float* positions, uint32_t n, uint32_t vertex_count, uint32_t period) {
   if (n <= period || vertex_count == 0) return true;  // no repeat band
   const FrameDistances d = Distances(positions, n, vertex_count);
-  return d.Residual(period) <= kPeriodTolerance * d.Motion();
+  return d.ResidualAtMost(period, kPeriodTolerance * d.Motion());
 }
 
 uint32_t ChoosePeriod(const EncoderSettings& s, FrameSource& source) {
