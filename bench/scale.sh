@@ -66,6 +66,7 @@ echo
 echo "## Generated animations: 100,000 vertices (meshwave generate --major 500 --minor 200)"
 echo
 echo "Mode (iv), then the default (auto). Memory at 2000 frames against 250 is the target (within 15 %)."
+echo "The generator's wave repeats every 60 frames, so these encodes find HEAD.period 60 (--period auto)."
 echo
 echo "| frames | settings | encode s | s per frame | encode peak MiB | vs 250 frames | GOPs spilled | decode to .pc2 s (1 thread) | decode peak MiB |"
 echo "|---|---|---|---|---|---|---|---|---|"
