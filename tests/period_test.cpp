@@ -139,6 +139,20 @@ TEST(PeriodStream, FoundAndCheaperInEveryMode) {
   }
 }
 
+TEST(PeriodStream, AutoModeFindsItOnceForEveryCandidate) {
+  const Animation a = Looped(8, 32);
+  EncoderSettings s;  // --mode auto: modes iv and i, the lower KG kept
+  s.gop = 32;
+  s.rate_bpvf = 4;
+  s.vertex_base_vertices = 24;
+  EncodeReport rep;
+  Result<std::vector<uint8_t>> b = Encoder(s).Encode(a, &rep);
+  ASSERT_TRUE(b.ok()) << b.status().ToString();
+  EXPECT_EQ(rep.period, 8u);
+  EXPECT_TRUE(rep.mode == 1 || rep.mode == 4);
+  EXPECT_NEAR(Kg(a, *b), rep.kg_percent, 1e-9);
+}
+
 TEST(PeriodStream, EveryGopMustRepeat) {
   // GOPs of 16: a 4-frame loop throughout, then a loop followed by motion that never repeats.
   const Animation looped = Looped(4, 32);

@@ -9,6 +9,7 @@
 #include "meshwave/encoder.h"
 #include "meshwave/frame_source.h"
 #include "meshwave/metrics.h"
+#include "period_detect.h"
 #include "stream_setup.h"
 
 namespace meshwave {
@@ -42,6 +43,10 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeAuto(FrameSource& input
   if (!settings_.original_connectivity || settings_.max_error > 0 || settings_.mode == EncodeMode::kTemporal ||
       settings_.mode == EncodeMode::kVertexHierarchy)
     return EncodeImpl(input, targets, reports, sink);
+  // One period for every candidate and for the full encode, found once on the
+  // whole input (the trial excerpt alone could find one its later GOPs break).
+  EncoderSettings shared = settings_;
+  shared.period = int(ChoosePeriod(settings_, input));
   const size_t frames = input.frame_count();
   const bool whole = frames <= kAutoTrialFrames && !settings_.segment_first && !settings_.segment_end;
   std::unique_ptr<FrameSource> trial = ExcerptSource(input, 0, std::min(frames, kAutoTrialFrames));
@@ -57,7 +62,7 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeAuto(FrameSource& input
   };
   std::vector<Candidate> c(modes.size());
   for (size_t m = 0; m < modes.size(); ++m) {
-    EncoderSettings one = settings_;
+    EncoderSettings one = shared;
     one.auto_mode = false;
     one.mode = modes[m];
     one.segment_first = one.segment_end = 0;
@@ -104,7 +109,7 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeAuto(FrameSource& input
         out.back().clear();
       }
     } else {
-      EncoderSettings one = settings_;
+      EncoderSettings one = shared;
       one.auto_mode = false;
       one.mode = modes[pick];
       std::vector<EncodeReport> full_reports;
