@@ -1,7 +1,7 @@
 // meshwave encode IN -o OUT.mwv, meshwave decode IN.mwv -o OUT.
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
+#include <map>
 #include <fstream>
 #include <iterator>
 #include <nlohmann/json.hpp>
@@ -17,8 +17,7 @@ namespace meshwave::cli {
 namespace {
 
 struct EncodeArgs {
-  std::string input, output, mode = "auto", temporal = "97", spatial = "linear", tracking = "surface", frames, max_memory,
-              period = "auto";
+  std::string input, output, mode = "auto", temporal = "97", spatial = "linear", tracking = "surface", frames, max_memory;
   ReadOptions read;
   EncoderSettings settings;
   bool json = false, no_original = false;
@@ -34,13 +33,6 @@ int RunEncode(EncodeArgs& a) {
     Result<uint64_t> m = ParseByteSize(a.max_memory);
     if (!m.ok()) return ReportError(Status(m.status().code(), "--max-memory: " + m.status().message()));
     s.max_memory = *m;
-  }
-  if (a.period != "auto") {
-    char* end = nullptr;
-    const long p = std::strtol(a.period.c_str(), &end, 10);
-    if (a.period.empty() || *end != 0 || p < 0 || p > 65535)
-      return ReportError(Status(StatusCode::kInvalidArgument, "--period: 'auto', 0 (none) or a frame count, is '" + a.period + "'"));
-    s.period = int(p);
   }
   Result<std::unique_ptr<FrameSource>> input = OpenFrameSource(a.input, a.read);
   if (!input.ok()) return ReportError(input.status());
@@ -260,9 +252,11 @@ void RegisterCodec(CLI::App& app, int* exit_code) {
       ->capture_default_str();
   enc->add_flag("--auto-remesh", ea->settings.auto_remeshed_mode, "--mode auto also tries mode iii");
   enc->add_option("--gop", ea->settings.gop, "Frames per independently decodable group")->check(CLI::Range(1u, 1024u))->capture_default_str();
-  enc->add_option("--period", ea->period,
+  enc->add_option("--period", ea->settings.period,
                   "Frames repeat every N frames: code the repeats against the first cycle of each GOP (auto: find N, 0: never)")
-      ->capture_default_str();
+      ->transform(CLI::Transformer(std::map<std::string, int>{{"auto", -1}}))
+      ->check(CLI::Range(-1, 65535))
+      ->default_str("auto");
   enc->add_option("--temporal-levels", ea->settings.temporal_levels, "Temporal levels (0: log2 of the GOP)")->capture_default_str();
   enc->add_option("--levels", ea->settings.remesh.levels, "Subdivision levels")->check(CLI::Range(0u, 8u))->capture_default_str();
   enc->add_option("--base-vertices", ea->settings.remesh.base_vertices, "Target base-mesh vertices");

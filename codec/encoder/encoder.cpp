@@ -170,9 +170,11 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(FrameSource& input
                                                 shape.input_triangles != shape.triangles);
   for (size_t v = 0; v < shape.input_to_vertex.size() && !changed; ++v) changed = shape.input_to_vertex[v] != v;
   const bool orig_unweld = s.original_connectivity && changed;
-  // The table by corners unless the input's triangle order is kept.
-  const UnweldTable unweld = orig_unweld ? EncodeUnweldTable(shape, s.keep_triangle_order, orig_map, h.level_triangles[h.levels],
-                                                             vm.vh.vertex_of, base->input_vertex)
+  // The map's Draco mesh of the input (ORIG's map and its unweld table); the table by corners unless the order is kept.
+  Result<EncodedConnectivity> map_mesh = orig_map ? EncodeConnectivity(shape.vertex_count, shape.triangles, false) : EncodedConnectivity{};
+  if (!map_mesh.ok()) return map_mesh.status();
+  const UnweldTable unweld = orig_unweld ? EncodeUnweldTable(shape, s.keep_triangle_order, orig_map ? &*map_mesh : nullptr,
+                                                             h.level_triangles[h.levels], vm.vh.vertex_of, base->input_vertex)
                                          : UnweldTable{};
   if (orig_map || orig_unweld) {
     ByteWriter w;
@@ -185,7 +187,7 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(FrameSource& input
         MESHWAVE_RETURN_IF_ERROR(signal.Read(f, 1, &row));
         resampled.insert(resampled.end(), row.begin(), row.end());
       }
-      MESHWAVE_RETURN_IF_ERROR(BuildOrigChunk(sample, old_mesh, old_h, new_of_old, h, s.location_bits, centred, resampled,
+      MESHWAVE_RETURN_IF_ERROR(BuildOrigChunk(sample, *map_mesh, old_mesh, old_h, new_of_old, h, s.location_bits, centred, resampled,
                                               s.map_corrections ? float(head.step * 4) : 0.f, &prepared, center, &w));
     }
     if (orig_unweld) {

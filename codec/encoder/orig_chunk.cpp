@@ -33,12 +33,10 @@ void ToBaseBary(uint32_t levels, uint32_t face, const std::array<float, 3>& bary
 
 }  // namespace
 
-Status BuildOrigChunk(const Animation& prepared, const SemiregularMesh& old_mesh, const Hierarchy& old_h,
+Status BuildOrigChunk(const Animation& prepared, const EncodedConnectivity& map_mesh, const SemiregularMesh& old_mesh, const Hierarchy& old_h,
                       const std::vector<uint32_t>& new_of_old, const Hierarchy& new_h, uint32_t location_bits,
                       const std::vector<float>& centred_input, const std::vector<float>& positions, float correction_step,
                       FrameSource* all_frames, const std::array<float, 3>& center, ByteWriter* out) {
-  Result<EncodedConnectivity> conn = EncodeConnectivity(prepared.vertex_count, prepared.triangles, false);
-  if (!conn.ok()) return conn.status();
   const uint32_t levels = new_h.levels;
   const uint32_t bits = levels + location_bits;
   const double scale = double(1u << bits);
@@ -52,7 +50,7 @@ Status BuildOrigChunk(const Animation& prepared, const SemiregularMesh& old_mesh
   std::vector<SurfaceLocation> locations(prepared.vertex_count);
   std::vector<uint32_t> unlocated;
   for (uint32_t k = 0; k < prepared.vertex_count; ++k) {
-    const uint32_t i = conn->input_vertex[k];
+    const uint32_t i = map_mesh.input_vertex[k];
     const uint32_t face = old_mesh.original_face[i];
     if (face == UINT32_MAX) {
       unlocated.push_back(i);
@@ -83,11 +81,11 @@ Status BuildOrigChunk(const Animation& prepared, const SemiregularMesh& old_mesh
   ByteWriter& w = *out;
   w.U32(prepared.vertex_count);
   w.U32(uint32_t(prepared.triangles.size()));
-  w.U32(uint32_t(conn->bytes.size()));
-  w.Bytes(conn->bytes);
+  w.U32(uint32_t(map_mesh.bytes.size()));
+  w.Bytes(map_mesh.bytes);
   w.U8(uint8_t(location_bits));
-  const std::vector<uint8_t> loc = EncodeLocations(conn->input_vertex, locations,
-                                                   LocationReferences(prepared.vertex_count, conn->decoded.triangles));
+  const std::vector<uint8_t> loc = EncodeLocations(map_mesh.input_vertex, locations,
+                                                   LocationReferences(prepared.vertex_count, map_mesh.decoded.triangles));
   w.U32(uint32_t(loc.size()));
   w.Bytes(loc);
   // Vertices the map does not reach: their trajectories, raw (as centred float32).
@@ -108,9 +106,9 @@ Status BuildOrigChunk(const Animation& prepared, const SemiregularMesh& old_mesh
   w.F32(correction_step);
   if (correction_step > 0) {
     const uint32_t n = prepared.vertex_count;
-    std::vector<Triangle> tris = conn->decoded.triangles;  // the decoder's list, in prepared numbering
+    std::vector<Triangle> tris = map_mesh.decoded.triangles;  // the decoder's list, in prepared numbering
     for (Triangle& t : tris)
-      for (uint32_t& x : t) x = conn->input_vertex[x];
+      for (uint32_t& x : t) x = map_mesh.input_vertex[x];
     const std::vector<uint32_t> nb = CorrectionNeighbors(n, tris);
     const uint32_t nsr = old_mesh.vertex_count();
     const std::vector<Triangle>& finest = old_mesh.finest();
@@ -143,7 +141,7 @@ Status BuildOrigChunk(const Animation& prepared, const SemiregularMesh& old_mesh
     CorrectionModels m;
     RangeEncoder rc;
     for (uint32_t k = 0; k < n; ++k) {  // in Draco order, like the locations
-      const uint32_t i = conn->input_vertex[k];
+      const uint32_t i = map_mesh.input_vertex[k];
       for (int j = 0; j < 3; ++j) {
         const double c = sum[size_t(i) * 3 + size_t(j)] / double(frames) / correction_step;
         const int64_t q = std::isfinite(c) ? std::llround(std::clamp(c, -1e9, 1e9)) : 0;

@@ -60,18 +60,15 @@ std::vector<uint8_t> EncodeUnweldByCorners(const std::vector<uint32_t>& input_to
   return rc.Finish();
 }
 
-UnweldTable EncodeUnweldTable(const Animation& shape, bool keep_order, bool map, const std::vector<Triangle>& finest,
+UnweldTable EncodeUnweldTable(const Animation& shape, bool keep_order, const EncodedConnectivity* map_mesh, const std::vector<Triangle>& finest,
                               const std::vector<uint32_t>& vertex_of, const std::vector<uint32_t>& input_vertex) {
   UnweldTable out;
   // The prepared mesh as the decoder builds it, in prepared numbering.
   std::vector<Triangle> canonical;
-  if (map) {  // ParseMap's triangles (a failing encode fails again, and is reported, in BuildOrigChunk)
-    Result<EncodedConnectivity> conn = EncodeConnectivity(shape.vertex_count, shape.triangles, false);
-    if (conn.ok()) {
-      canonical = conn->decoded.triangles;
-      for (Triangle& t : canonical)
-        for (uint32_t& x : t) x = conn->input_vertex[x];
-    }
+  if (map_mesh) {  // ParseMap's triangles
+    canonical = map_mesh->decoded.triangles;
+    for (Triangle& t : canonical)
+      for (uint32_t& x : t) x = map_mesh->input_vertex[x];
   } else {  // ParseOrig's input mesh: BASE's finest level in input numbering
     canonical = finest;
     for (Triangle& t : canonical)

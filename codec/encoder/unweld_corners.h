@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "draco_connectivity_encoder.h"
 #include "meshwave/animation.h"
 
 namespace meshwave {
@@ -22,8 +23,8 @@ std::vector<uint8_t> EncodeUnweldByCorners(const std::vector<uint32_t>& input_to
 // ORIG's unweld table for a prepared animation `shape` (its provenance map):
 // per triangle (EncodeUnweld) with keep_order or when the input's triangles do
 // not allow the corner form, else by corners over the prepared mesh the
-// decoder holds: with a map (modes 2, 3) the map's Draco mesh of shape's
-// triangles (ORIG's, as BuildOrigChunk encodes it); without (modes 1, 4)
+// decoder holds: with a map (modes 2, 3) `map_mesh`, the map's Draco mesh of
+// shape's triangles (ORIG's, as BuildOrigChunk writes it); without (modes 1, 4)
 // `finest`, the hierarchy's finest triangles (hierarchy numbering; vertex_of:
 // hierarchy vertex -> Draco vertex, empty for the identity; input_vertex:
 // Draco vertex -> prepared vertex).
@@ -31,7 +32,7 @@ struct UnweldTable {
   std::vector<uint8_t> bytes;
   bool by_corners = false;  // ORIG flags bit 2
 };
-UnweldTable EncodeUnweldTable(const Animation& shape, bool keep_order, bool map, const std::vector<Triangle>& finest,
+UnweldTable EncodeUnweldTable(const Animation& shape, bool keep_order, const EncodedConnectivity* map_mesh, const std::vector<Triangle>& finest,
                               const std::vector<uint32_t>& vertex_of, const std::vector<uint32_t>& input_vertex);
 
 }  // namespace meshwave
