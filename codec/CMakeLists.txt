@@ -10,10 +10,15 @@ add_library(meshwave_common STATIC
   common/vertex_hierarchy.cpp
   common/vertex_order.cpp
   common/wavelet.cpp
+  common/batch_synthesis.cpp
   common/gop_temporal.cpp
   common/zerotree_decoder.cpp
   common/format.cpp)
 add_library(meshwave::common ALIAS meshwave_common)
+# The lane loops of the batch synthesis vectorize; sqrt needs no errno for that
+# (the values are the same).
+set_source_files_properties(common/batch_synthesis.cpp PROPERTIES COMPILE_OPTIONS
+  "$<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno;-Wno-psabi>")
 set_target_properties(meshwave_common PROPERTIES EXPORT_NAME common POSITION_INDEPENDENT_CODE ON)
 target_include_directories(meshwave_common PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -4,8 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <random>
 #include <set>
 
+#include "../codec/common/batch_synthesis.h"
 #include "../codec/common/vertex_hierarchy.h"
 #include "../codec/common/wavelet.h"
 #include "../codec/encoder/forward_transform.h"
@@ -199,6 +202,50 @@ TEST_P(VertexLifting, PerfectReconstruction) {
 
 INSTANTIATE_TEST_SUITE_P(Frames, VertexLifting, ::testing::Bool(),
                          [](const auto& param_info) { return param_info.param ? "LocalFrames" : "GlobalFrame"; });
+
+// The decoder synthesizes several rows at once (SIMD lanes); every row must
+// get the bits the one-row synthesis gives it, including the lanes whose fan
+// frames take a special case (a collapsed fan, a fan along its own normal).
+TEST(VertexLifting, RowsAtOnceGiveTheOneRowBits) {
+  const Animation a = HorseOrTorus();
+  VertexHierarchy vh;
+  ASSERT_TRUE(BuildVertexHierarchy(a.vertex_count, a.triangles, kChooseVertexLevels, 64, &vh).ok());
+  const SpatialTransform t{&vh.h, vh.stencils, true};
+  const size_t width = size_t(a.vertex_count) * 3;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> detail(-0.01f, 0.01f);
+  const uint32_t frames = std::min<uint32_t>(a.frame_count(), 13);
+  std::vector<float> rows(width * frames);
+  for (uint32_t r = 0; r < frames; ++r) {
+    std::vector<float> p(width);
+    for (uint32_t k = 0; k < a.vertex_count; ++k)
+      for (int d = 0; d < 3; ++d) p[size_t(k) * 3 + d] = a.positions[(size_t(r) * a.vertex_count + vh.vertex_of[k]) * 3 + d];
+    ForwardSpatial(t, p.data());
+    for (size_t i = 0; i < width; ++i) p[i] += detail(rng);  // a decoder's values are not the encoder's
+    if (r == 3) std::fill(p.begin(), p.end(), 0.f);            // every fan collapsed
+    if (r == 5)                                                 // a flat base: fans along one plane, normals undefined
+      for (uint32_t k = 0; k < vh.h.base_count(); ++k) p[size_t(k) * 3 + 2] = 0.f, p[size_t(k) * 3] = 0.f;
+    std::copy(p.begin(), p.end(), rows.begin() + std::ptrdiff_t(r * width));
+  }
+  for (uint32_t max_level : {vh.h.levels, vh.h.levels > 1 ? vh.h.levels - 1 : 1u}) {
+    std::vector<float> one = rows;
+    for (uint32_t r = 0; r < frames; ++r) InverseSpatial(t, one.data() + r * width, max_level);
+    for (uint32_t count = 1; count <= frames; count += 5) {
+      std::vector<uint32_t> ids;
+      for (uint32_t r = 0; r < count; ++r) ids.push_back((r * 7) % frames);  // any order
+      std::sort(ids.begin(), ids.end());
+      ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+      std::vector<float> many = rows;
+      InverseSpatialRows(t, many.data(), width, ids.data(), ids.size(), max_level);
+      for (uint32_t r = 0; r < frames; ++r) {
+        const bool done = std::binary_search(ids.begin(), ids.end(), r);
+        const float* want = (done ? one.data() : rows.data()) + r * width;
+        ASSERT_EQ(std::memcmp(want, many.data() + r * width, width * sizeof(float)), 0)
+            << "row " << r << " of " << ids.size() << ", max_level " << max_level;
+      }
+    }
+  }
+}
 
 TEST(VertexMode, RoundTripRateAndLevelsOfDetailOnTheInputMesh) {
   MESHWAVE_REQUIRE_DATA();

@@ -142,22 +142,22 @@ void FanTurn(uint32_t k, uint32_t n, double* c, double* s) {
   *c = std::cos(a), *s = std::sin(a);
 }
 
-void FanFrame(const Stencils& s, uint32_t i, const float* p, float frame[9]) {
+void FanFrame(const Stencils& s, uint32_t i, const float* p, float frame[9], size_t stride) {
   const uint32_t b = s.fan_begin[i], e = s.fan_begin[i + 1], k_count = e - b;
+  auto at = [&](uint32_t k, int d) { return p[(size_t(s.fan[k]) * 3 + size_t(d)) * stride]; };
   float c[3] = {0, 0, 0};
   for (uint32_t k = b; k < e; ++k)
-    for (int d = 0; d < 3; ++d) c[d] += p[size_t(s.fan[k]) * 3 + size_t(d)];
+    for (int d = 0; d < 3; ++d) c[d] += at(k, d);
   const float inv = 1.f / float(k_count);
   for (float& x : c) x *= inv;
   float n[3] = {0, 0, 0};
   for (uint32_t k = b; k < e; ++k) {
-    const float* x = p + size_t(s.fan[k]) * 3;
-    const float* y = p + size_t(s.fan[k + 1 < e ? k + 1 : b]) * 3;
-    const float a[3] = {x[0] - c[0], x[1] - c[1], x[2] - c[2]}, q[3] = {y[0] - c[0], y[1] - c[1], y[2] - c[2]};
+    const uint32_t l = k + 1 < e ? k + 1 : b;
+    const float a[3] = {at(k, 0) - c[0], at(k, 1) - c[1], at(k, 2) - c[2]};
+    const float q[3] = {at(l, 0) - c[0], at(l, 1) - c[1], at(l, 2) - c[2]};
     n[0] += a[1] * q[2] - a[2] * q[1], n[1] += a[2] * q[0] - a[0] * q[2], n[2] += a[0] * q[1] - a[1] * q[0];
   }
-  const float* r0 = p + size_t(s.fan[b]) * 3;
-  const float edge[3] = {r0[0] - c[0], r0[1] - c[1], r0[2] - c[2]};
+  const float edge[3] = {at(b, 0) - c[0], at(b, 1) - c[1], at(b, 2) - c[2]};
   OrthonormalFrame(n, edge, frame);
   // Tangent from every fan vertex: r_k's in-plane offset turned back by its
   // place in the fan (2 pi k / K), summed. Measured against the direction to
@@ -165,8 +165,7 @@ void FanFrame(const Stencils& s, uint32_t i, const float* p, float frame[9]) {
   // (unit directions instead of offsets: 0.272 / 0.091).
   double zx = 0, zy = 0;
   for (uint32_t k = 0; k < k_count; ++k) {
-    const float* x = p + size_t(s.fan[b + k]) * 3;
-    const float d[3] = {x[0] - c[0], x[1] - c[1], x[2] - c[2]};
+    const float d[3] = {at(b + k, 0) - c[0], at(b + k, 1) - c[1], at(b + k, 2) - c[2]};
     const double u = d[0] * frame[3] + d[1] * frame[4] + d[2] * frame[5];
     const double w = d[0] * frame[6] + d[1] * frame[7] + d[2] * frame[8];
     double cs, sn;

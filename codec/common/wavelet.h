@@ -76,7 +76,8 @@ void LocalFrame(const float* normals, const float* positions, uint32_t a, uint32
 // = sum of (r_j - c) x (r_{j+1} - c) around the centroid c; tangent: in the
 // plane of the frame (n, t0, b0) built towards r_0, the sum over k of r_k's
 // in-plane offset (x_k, y_k) turned by -2 pi k / K, normalized; bitangent n x t.
-void FanFrame(const Stencils& s, uint32_t i, const float* positions, float frame[9]);
+// Component d of vertex v is positions[(3 v + d) * stride].
+void FanFrame(const Stencils& s, uint32_t i, const float* positions, float frame[9], size_t stride = 1);
 // cos and sin of 2 pi k / n.
 void FanTurn(uint32_t k, uint32_t n, double* c, double* s);
 // The local frame of new vertex v = V_0 + i of a vertex hierarchy (stencils

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <mutex>
 
+#include "../common/batch_synthesis.h"
 #include "../common/byte_io.h"
 #include "../common/format.h"
 #include "../common/hierarchy.h"
@@ -211,11 +212,25 @@ Result<Animation> Decoder::DecodeGops(const PreparedStream& prep, const uint8_t*
     InverseGopTemporal(rows.data(), n, width, head.temporal_filter, head.temporal_levels, head.period, stop);
     // Row i of the result is frame gf + i * 2^stop; keep every 2^(tlevel - stop)-th.
     const uint32_t sub = 1u << (tlevel - stop);
+    if (vertex_mode) {  // spatial synthesis after the temporal one, several rows at a time
+      thread_local std::vector<uint32_t> synthesize;
+      thread_local std::vector<std::pair<uint32_t, uint32_t>> copies;
+      synthesize.clear(), copies.clear();
+      uint32_t k = 0;
+      for (uint32_t i = 0; i * (1u << stop) < n; i += sub, ++k) {
+        if (k >= j.out_frames.size() || j.out_frames[k] == UINT32_MAX) continue;
+        const uint32_t source = repeats.Source(i);
+        if (source == UINT32_MAX) synthesize.push_back(i);
+        else copies.emplace_back(i, source);
+      }
+      InverseSpatialRows(low_t, rows.data(), width, synthesize.data(), synthesize.size(), lod);
+      for (const auto& [to, from] : copies)
+        std::memcpy(rows.data() + size_t(to) * width, rows.data() + size_t(from) * width, width * sizeof(float));
+    }
     uint32_t k = 0;
     for (uint32_t i = 0; i * (1u << stop) < n; i += sub, ++k) {
       if (k >= j.out_frames.size() || j.out_frames[k] == UINT32_MAX) continue;
       float* src = rows.data() + size_t(i) * width;
-      if (vertex_mode) repeats.Output(i, rows.data(), width, [&](float* row) { InverseSpatial(low_t, row, lod); });  // spatial first
       thread_local std::vector<float> frame_buffer;
       if (on_frame) frame_buffer.resize(size_t(out_vertices) * 3);
       float* frame_out = on_frame ? frame_buffer.data() : out.positions.data() + size_t(j.out_frames[k]) * out_vertices * 3;

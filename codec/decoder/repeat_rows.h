@@ -5,7 +5,6 @@
 #pragma once
 
 #include <cstdint>
-#include <cstring>
 #include <vector>
 
 #include "../common/gop_temporal.h"
@@ -20,15 +19,13 @@ class RepeatRows {
     synthesized_.assign(n, 0);
   }
   void Coded(uint32_t row, bool any) { coded_[row] |= any; }
-  // Row i of `rows` (width floats each) to positions: synthesize(row) or a copy.
-  template <class Synthesize>
-  void Output(uint32_t i, float* rows, size_t width, Synthesize synthesize) {
+  // Output row i (in output order): the row it is copied from once the rows
+  // to synthesize are done, or UINT32_MAX when row i is synthesized itself.
+  uint32_t Source(uint32_t i) {
     const uint32_t key = RepeatKey(n_, period_, i);
-    if (key != UINT32_MAX && !coded_[i] && synthesized_[key])
-      std::memcpy(rows + size_t(i) * width, rows + size_t(key) * width, width * sizeof(float));
-    else
-      synthesize(rows + size_t(i) * width);
+    const uint32_t source = key != UINT32_MAX && !coded_[i] && synthesized_[key] ? key : UINT32_MAX;
     synthesized_[i] = 1;
+    return source;
   }
 
  private:
