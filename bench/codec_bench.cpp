@@ -1,12 +1,15 @@
 // Microbenchmarks for the decoder's hot kernels: range decoding, zerotree
-// decoding, inverse temporal and spatial lifting, and a full GOP decode.
+// decoding, inverse temporal and spatial lifting, mode iv's vertex hierarchy
+// and fan-frame synthesis, and a full GOP decode.
 // Run: build/bench/meshwave_codec_bench
 #include <benchmark/benchmark.h>
 
 #include <random>
 
+#include "../codec/common/batch_synthesis.h"
 #include "../codec/common/hierarchy.h"
 #include "../codec/common/range_coder.h"
+#include "../codec/common/vertex_hierarchy.h"
 #include "../codec/common/wavelet.h"
 #include "../codec/common/zerotree.h"
 #include "../codec/encoder/forward_transform.h"
@@ -100,6 +103,55 @@ void BM_InverseSpatial(benchmark::State& state) {
                  (state.range(1) ? ", local frames" : ", x y z"));
 }
 BENCHMARK(BM_InverseSpatial)->Args({0, 1})->Args({0, 0})->Args({1, 1})->Args({2, 1})->Unit(benchmark::kMillisecond);
+
+// Mode iv: the vertex hierarchy the decoder derives from the connectivity of
+// a torus of 96 x 96 vertices (samba has 9971).
+Animation Torus9k(uint32_t frames) { return MakeWavingTorus(96, 96, frames); }
+
+void BM_VertexHierarchy(benchmark::State& state) {
+  const Animation a = Torus9k(1);
+  for (auto _ : state) {
+    VertexHierarchy vh;
+    benchmark::DoNotOptimize(BuildVertexHierarchy(a.vertex_count, a.triangles, kChooseVertexLevels, 300, &vh).ok());
+  }
+  state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(a.vertex_count));
+}
+BENCHMARK(BM_VertexHierarchy)->Unit(benchmark::kMillisecond);
+
+// Mode iv's spatial synthesis (fan frames) of 32 frames: one row at a time
+// (0) or as SIMD lanes (1). Items: vertex-frames.
+void BM_VertexSynthesis(benchmark::State& state) {
+  const uint32_t frames = 32;
+  const Animation a = Torus9k(frames);
+  VertexHierarchy vh;
+  if (!BuildVertexHierarchy(a.vertex_count, a.triangles, kChooseVertexLevels, 300, &vh).ok()) {
+    state.SkipWithError("hierarchy");
+    return;
+  }
+  const SpatialTransform t{&vh.h, vh.stencils, true};
+  const size_t width = size_t(a.vertex_count) * 3;
+  std::vector<float> rows(width * frames);
+  for (uint32_t r = 0; r < frames; ++r) {
+    float* row = rows.data() + r * width;
+    for (uint32_t k = 0; k < a.vertex_count; ++k)
+      for (int d = 0; d < 3; ++d) row[size_t(k) * 3 + d] = a.positions[(size_t(r) * a.vertex_count + vh.vertex_of[k]) * 3 + d];
+    ForwardSpatial(t, row);
+  }
+  std::vector<uint32_t> ids(frames);
+  for (uint32_t r = 0; r < frames; ++r) ids[r] = r;
+  std::vector<float> y;
+  for (auto _ : state) {
+    y = rows;
+    if (state.range(0))
+      InverseSpatialRows(t, y.data(), width, ids.data(), ids.size(), vh.h.levels);
+    else
+      for (uint32_t r = 0; r < frames; ++r) InverseSpatial(t, y.data() + r * width, vh.h.levels);
+    benchmark::DoNotOptimize(y.data());
+  }
+  state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(a.vertex_count) * frames);
+  state.SetLabel(state.range(0) ? "rows as lanes" : "one row at a time");
+}
+BENCHMARK(BM_VertexSynthesis)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // A whole stream of one 32-frame GOP of a remeshed torus at 4 bpvf, decoded
 // through the frame callback on one thread (items: output vertex-frames).
