@@ -19,6 +19,10 @@ add_library(meshwave::common ALIAS meshwave_common)
 # (the values are the same).
 set_source_files_properties(common/batch_synthesis.cpp PROPERTIES COMPILE_OPTIONS
   "$<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno;-Wno-psabi>")
+if(EMSCRIPTEN)
+  # WebAssembly's 128-bit SIMD (every current browser and Node 16.4 on) for the same lanes.
+  set_property(SOURCE common/batch_synthesis.cpp APPEND PROPERTY COMPILE_OPTIONS -msimd128)
+endif()
 set_target_properties(meshwave_common PROPERTIES EXPORT_NAME common POSITION_INDEPENDENT_CODE ON)
 target_include_directories(meshwave_common PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

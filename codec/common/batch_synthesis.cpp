@@ -8,6 +8,8 @@
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
+#elif defined(__wasm_simd128__)
+#include <wasm_simd128.h>
 #endif
 
 namespace meshwave {
@@ -48,6 +50,22 @@ inline VD4 Sqrt(VD4 x) {
     std::memcpy(&r, reinterpret_cast<const double*>(&x) + l, sizeof(r));
     r = _mm_sqrt_pd(r);
     std::memcpy(reinterpret_cast<double*>(&x) + l, &r, sizeof(r));
+  }
+  return x;
+}
+#elif defined(__wasm_simd128__)
+static_assert(B % 4 == 0, "lanes in whole SIMD registers");
+inline VF Sqrt(VF x) {
+  for (uint32_t l = 0; l < B; l += 4) {
+    v128_t r = wasm_v128_load(reinterpret_cast<const float*>(&x) + l);
+    wasm_v128_store(reinterpret_cast<float*>(&x) + l, wasm_f32x4_sqrt(r));
+  }
+  return x;
+}
+inline VD4 Sqrt(VD4 x) {
+  for (uint32_t l = 0; l < 4; l += 2) {
+    v128_t r = wasm_v128_load(reinterpret_cast<const double*>(&x) + l);
+    wasm_v128_store(reinterpret_cast<double*>(&x) + l, wasm_f64x2_sqrt(r));
   }
   return x;
 }
