@@ -162,15 +162,24 @@ uint32_t ChooseTarget(const CollapseMesh& m, const std::vector<uint32_t>& ring, 
 // One round: the independent set removed, in removal order.
 std::vector<Removal> RemovalRound(CollapseMesh* m, const std::vector<uint8_t>& alive) {
   const uint32_t n = uint32_t(m->faces_of.size());
-  std::vector<std::pair<uint32_t, uint32_t>> order;  // (valence measure, vertex)
-  for (uint32_t v = 0; v < n; ++v)
-    if (alive[v] && !m->faces_of[v].empty()) order.emplace_back(uint32_t(m->faces_of[v].size()), v);
-  std::sort(order.begin(), order.end());
+  // Vertices by (valence measure, index), those above kMaxRemovalFaces left
+  // out: a counting sort on the measure, each bucket in index order.
+  std::vector<uint32_t> first(kMaxRemovalFaces + 2, 0), order;
+  for (uint32_t v = 0; v < n; ++v) {
+    const size_t valence = m->faces_of[v].size();
+    if (alive[v] && valence > 0 && valence <= kMaxRemovalFaces) ++first[valence + 1];
+  }
+  for (uint32_t k = 1; k < first.size(); ++k) first[k] += first[k - 1];
+  order.resize(first.back());
+  for (uint32_t v = 0; v < n; ++v) {
+    const size_t valence = m->faces_of[v].size();
+    if (alive[v] && valence > 0 && valence <= kMaxRemovalFaces) order[first[valence]++] = v;
+  }
   std::vector<uint8_t> locked(n, 0);
   std::vector<Removal> out;
   std::vector<uint32_t> ring, scratch;
-  for (const auto& [valence, v] : order) {
-    if (locked[v] || valence > kMaxRemovalFaces) continue;
+  for (const uint32_t v : order) {
+    if (locked[v]) continue;
     bool boundary = false;
     if (!m->Fan(v, &ring, &boundary)) continue;
     if (ring.size() < 3) continue;  // a lone triangle stays
