@@ -23,15 +23,6 @@ struct CollapseMesh {
     }
   }
 
-  void Neighbours(uint32_t v, std::vector<uint32_t>* out) const {
-    out->clear();
-    for (uint32_t f : faces_of[v])
-      for (uint32_t x : faces[f])
-        if (x != v) out->push_back(x);
-    std::sort(out->begin(), out->end());
-    out->erase(std::unique(out->begin(), out->end()), out->end());
-  }
-
   // v's ring in fan order; false unless v's faces form one manifold fan
   // (a cycle, or a chain when v is on a boundary).
   bool Fan(uint32_t v, std::vector<uint32_t>* ring, bool* boundary) const {
@@ -122,9 +113,24 @@ struct Removal {
   std::vector<uint32_t> fan;   // the whole ring in fan order (local frame)
 };
 
+// Marks of the neighbours of one vertex at a time: x is marked when mark[x] == stamp.
+struct NeighbourMarks {
+  std::vector<uint32_t> mark;
+  uint32_t stamp = 0;
+  // Marks the neighbours of u (the other corners of its faces) and returns their number.
+  size_t Mark(const CollapseMesh& m, uint32_t u) {
+    if (mark.size() != m.faces_of.size() || ++stamp == 0) mark.assign(m.faces_of.size(), 0), stamp = 1;
+    size_t count = 0;
+    for (uint32_t f : m.faces_of[u])
+      for (uint32_t x : m.faces[f])
+        if (x != u && mark[x] != stamp) mark[x] = stamp, ++count;
+    return count;
+  }
+  bool Marked(uint32_t x) const { return mark[x] == stamp; }
+};
+
 // The collapse target of v, or UINT32_MAX.
-uint32_t ChooseTarget(const CollapseMesh& m, const std::vector<uint32_t>& ring, bool boundary,
-                      std::vector<uint32_t>* scratch) {
+uint32_t ChooseTarget(const CollapseMesh& m, const std::vector<uint32_t>& ring, bool boundary, NeighbourMarks* marks) {
   const size_t k = ring.size();
   uint32_t best = UINT32_MAX;
   size_t best_valence = SIZE_MAX;
@@ -135,24 +141,27 @@ uint32_t ChooseTarget(const CollapseMesh& m, const std::vector<uint32_t>& ring, 
     // Fan neighbours of u in v's ring: they must be the only vertices common to both rings.
     const uint32_t prev = i > 0 ? ring[i - 1] : (boundary ? UINT32_MAX : ring[k - 1]);
     const uint32_t next = i + 1 < k ? ring[i + 1] : (boundary ? UINT32_MAX : ring[0]);
-    m.Neighbours(u, scratch);
+    const size_t valence = marks->Mark(m, u);
     size_t common = 0;
     bool ok = true;
     for (uint32_t x : ring) {
-      if (x == u || !std::binary_search(scratch->begin(), scratch->end(), x)) continue;
+      if (x == u || !marks->Marked(x)) continue;
       ++common;
       if (x != prev && x != next) ok = false;
     }
     const size_t expected = (prev != UINT32_MAX) + (next != UINT32_MAX);
     if (!ok || common != expected) continue;
-    // No face after the collapse may exist already (a tetrahedron's last vertex).
+    // No face after the collapse may exist already (a tetrahedron's last
+    // vertex). Such a face (u, a, b) makes a and b common neighbours, so only
+    // a ring edge between prev and next can have one.
     for (size_t j = 0; j + 1 < k + (boundary ? 0 : 1) && ok; ++j) {
       const uint32_t a = ring[j], b = ring[(j + 1) % k];
-      if (a != u && b != u && m.HasFace(u, a, b)) ok = false;
+      const bool both_common = (a == prev || a == next) && (b == prev || b == next);
+      if (both_common && a != u && b != u && m.HasFace(u, a, b)) ok = false;
     }
     if (!ok) continue;
-    if (scratch->size() < best_valence) {
-      best_valence = scratch->size();
+    if (valence < best_valence) {
+      best_valence = valence;
       best = u;
     }
   }
@@ -177,13 +186,14 @@ std::vector<Removal> RemovalRound(CollapseMesh* m, const std::vector<uint8_t>& a
   }
   std::vector<uint8_t> locked(n, 0);
   std::vector<Removal> out;
-  std::vector<uint32_t> ring, scratch;
+  std::vector<uint32_t> ring;
+  NeighbourMarks marks;
   for (const uint32_t v : order) {
     if (locked[v]) continue;
     bool boundary = false;
     if (!m->Fan(v, &ring, &boundary)) continue;
     if (ring.size() < 3) continue;  // a lone triangle stays
-    const uint32_t u = ChooseTarget(*m, ring, boundary, &scratch);
+    const uint32_t u = ChooseTarget(*m, ring, boundary, &marks);
     if (u == UINT32_MAX) continue;
     Removal r{v, u, {}, ring};
     if (boundary) r.ring = {ring.front(), ring.back()};
