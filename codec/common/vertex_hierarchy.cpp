@@ -274,6 +274,14 @@ Status BuildVertexHierarchy(uint32_t n, const std::vector<Triangle>& triangles, 
   h.tree_parent.assign(n, UINT32_MAX);
   vh.stencils.begin.assign(1, 0);
   vh.stencils.fan_begin.assign(1, 0);
+  size_t ring_total = 0, fan_total = 0;
+  for (const std::vector<Removal>& round : rounds)
+    for (const Removal& r : round) ring_total += r.ring.size(), fan_total += r.fan.size();
+  vh.stencils.index.reserve(ring_total);
+  vh.stencils.weight.reserve(ring_total);
+  vh.stencils.fan.reserve(fan_total);
+  vh.stencils.begin.reserve(n + 1);
+  vh.stencils.fan_begin.reserve(n + 1);
   for (uint32_t j = 1; j <= L; ++j)
     for (const Removal& r : rounds[L - j]) {
       const uint32_t v = index_of[r.v];
