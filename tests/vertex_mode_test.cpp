@@ -214,7 +214,7 @@ TEST(VertexLifting, RowsAtOnceGiveTheOneRowBits) {
   const size_t width = size_t(a.vertex_count) * 3;
   std::mt19937 rng(7);
   std::uniform_real_distribution<float> detail(-0.01f, 0.01f);
-  const uint32_t frames = std::min<uint32_t>(a.frame_count(), 13);
+  const uint32_t frames = uint32_t(std::min<size_t>(a.frame_count(), 13));
   std::vector<float> rows(width * frames);
   for (uint32_t r = 0; r < frames; ++r) {
     std::vector<float> p(width);

@@ -9,7 +9,6 @@
 #include <cstdint>
 #include <mutex>
 
-#include "../common/batch_synthesis.h"
 #include "../common/byte_io.h"
 #include "../common/format.h"
 #include "../common/hierarchy.h"
@@ -129,7 +128,8 @@ Result<Animation> Decoder::DecodeGops(const PreparedStream& prep, const uint8_t*
   }
   if (out_frame_count == 0) return Status(StatusCode::kParseError, "decode: no GOP of the requested frames is in the stream (needs more data?)");
   const uint64_t bytes_out = out_frame_count * out_vertices * 12;
-  const uint64_t working = uint64_t(std::max<int>(1, opt.threads > 0 ? opt.threads : 2)) * head.gop_size * uint64_t(width) * 4 * 2;
+  const uint64_t rows_per_thread = uint64_t(head.gop_size) * 2 + (vertex_mode ? kSynthesisLanes : 0);  // + mode 4's lanes
+  const uint64_t working = uint64_t(std::max<int>(1, opt.threads > 0 ? opt.threads : 2)) * rows_per_thread * uint64_t(width) * 4;
   if (bytes_out + working > opt.limits.max_memory_bytes)
     return Status(StatusCode::kLimitExceeded, "decode: output and buffers need " + std::to_string(bytes_out + working) +
                                                   " bytes, above the memory limit");
@@ -210,32 +210,20 @@ Result<Animation> Decoder::DecodeGops(const PreparedStream& prep, const uint8_t*
       if (high && high_spatial) InverseSpatial(high_t, dst, lod);
     }
     InverseGopTemporal(rows.data(), n, width, head.temporal_filter, head.temporal_levels, head.period, stop);
-    // Row i of the result is frame gf + i * 2^stop; keep every 2^(tlevel - stop)-th.
+    // Row i of the result is frame gf + i * 2^stop; keep every 2^(tlevel - stop)-th: (row, output frame).
     const uint32_t sub = 1u << (tlevel - stop);
-    if (vertex_mode) {  // spatial synthesis after the temporal one, several rows at a time
-      thread_local std::vector<uint32_t> synthesize;
-      thread_local std::vector<std::pair<uint32_t, uint32_t>> copies;
-      synthesize.clear(), copies.clear();
-      uint32_t k = 0;
-      for (uint32_t i = 0; i * (1u << stop) < n; i += sub, ++k) {
-        if (k >= j.out_frames.size() || j.out_frames[k] == UINT32_MAX) continue;
-        const uint32_t source = repeats.Source(i);
-        if (source == UINT32_MAX) synthesize.push_back(i);
-        else copies.emplace_back(i, source);
-      }
-      InverseSpatialRows(low_t, rows.data(), width, synthesize.data(), synthesize.size(), lod);
-      for (const auto& [to, from] : copies)
-        std::memcpy(rows.data() + size_t(to) * width, rows.data() + size_t(from) * width, width * sizeof(float));
-    }
-    uint32_t k = 0;
-    for (uint32_t i = 0; i * (1u << stop) < n; i += sub, ++k) {
-      if (k >= j.out_frames.size() || j.out_frames[k] == UINT32_MAX) continue;
+    thread_local std::vector<std::pair<uint32_t, uint32_t>> out_rows;
+    out_rows.clear();
+    for (uint32_t i = 0, k = 0; i * (1u << stop) < n; i += sub, ++k)
+      if (k < j.out_frames.size() && j.out_frames[k] != UINT32_MAX) out_rows.emplace_back(i, j.out_frames[k]);
+    if (vertex_mode) repeats.Synthesize(out_rows, rows.data(), width, low_t, lod);  // spatial first, so undone last
+    for (const auto& [i, frame] : out_rows) {
       float* src = rows.data() + size_t(i) * width;
       thread_local std::vector<float> frame_buffer;
       if (on_frame) frame_buffer.resize(size_t(out_vertices) * 3);
-      float* frame_out = on_frame ? frame_buffer.data() : out.positions.data() + size_t(j.out_frames[k]) * out_vertices * 3;
+      float* frame_out = on_frame ? frame_buffer.data() : out.positions.data() + size_t(frame) * out_vertices * 3;
       output.Write(src, j.header.first_frame + i * (1u << stop), frame_out);
-      if (on_frame && !(*on_frame)(j.out_frames[k], frame_out)) {
+      if (on_frame && !(*on_frame)(frame, frame_out)) {
         stopped = true;
         return;
       }
