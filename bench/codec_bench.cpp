@@ -27,7 +27,7 @@ test::SphereHierarchy MakeOctasphere(uint32_t levels) { return test::Octasphere(
 
 void BM_RangeDecode(benchmark::State& state) {
   std::mt19937 rng(1);
-  std::bernoulli_distribution bit(0.1);
+  std::bernoulli_distribution bit(double(state.range(0)) / 100);  // probability of a 1, in %
   std::vector<int> bits(1 << 20);
   for (int& b : bits) b = bit(rng);
   RangeEncoder enc;
@@ -44,7 +44,8 @@ void BM_RangeDecode(benchmark::State& state) {
   state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(bits.size()));
   state.SetBytesProcessed(int64_t(state.iterations()) * int64_t(bytes.size()));
 }
-BENCHMARK(BM_RangeDecode)->Unit(benchmark::kMillisecond);
+// 10 %: mostly predictable decisions; 30 and 50 %: what refinement and sign bits look like.
+BENCHMARK(BM_RangeDecode)->Arg(10)->Arg(30)->Arg(50)->Unit(benchmark::kMillisecond);
 
 void BM_ZerotreeDecode(benchmark::State& state) {
   const test::SphereHierarchy s = MakeOctasphere(6);
