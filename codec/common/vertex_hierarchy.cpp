@@ -13,6 +13,10 @@ struct CollapseMesh {
   std::vector<std::vector<uint32_t>> faces_of;
 
   CollapseMesh(uint32_t n, const std::vector<Triangle>& t) : faces(t), face_alive(t.size(), 1), faces_of(n) {
+    std::vector<uint32_t> count(n, 0);  // each list allocated once, with room for a few collapses
+    for (const Triangle& x : t)
+      if (x[0] < n && x[1] < n && x[2] < n) ++count[x[0]], ++count[x[1]], ++count[x[2]];
+    for (uint32_t v = 0; v < n; ++v) faces_of[v].reserve(count[v] + 4);
     for (uint32_t f = 0; f < t.size(); ++f) {
       const Triangle& x = t[f];
       if (x[0] >= n || x[1] >= n || x[2] >= n) {
@@ -108,9 +112,11 @@ constexpr uint32_t kMaxRemovalFaces = 24;
 constexpr size_t kMaxTargetFaces = 48;
 
 struct Removal {
-  uint32_t v, u;               // removed vertex, collapse target
-  std::vector<uint32_t> ring;  // prediction stencil (input numbering)
-  std::vector<uint32_t> fan;   // the whole ring in fan order (local frame)
+  uint32_t v, u;              // removed vertex, collapse target
+  bool boundary;              // the prediction stencil is the fan's two ends, else the whole fan
+  std::vector<uint32_t> fan;  // the whole ring in fan order (input numbering; local frame)
+  size_t StencilSize() const { return boundary ? 2 : fan.size(); }
+  uint32_t Stencil(size_t k) const { return boundary ? (k == 0 ? fan.front() : fan.back()) : fan[k]; }
 };
 
 // Marks of the neighbours of one vertex at a time: x is marked when mark[x] == stamp.
@@ -195,9 +201,7 @@ std::vector<Removal> RemovalRound(CollapseMesh* m, const std::vector<uint8_t>& a
     if (ring.size() < 3) continue;  // a lone triangle stays
     const uint32_t u = ChooseTarget(*m, ring, boundary, &marks);
     if (u == UINT32_MAX) continue;
-    Removal r{v, u, {}, ring};
-    if (boundary) r.ring = {ring.front(), ring.back()};
-    else r.ring = ring;
+    Removal r{v, u, boundary, ring};
     locked[v] = 1;
     for (uint32_t x : ring) locked[x] = 1;
     m->Collapse(v, u);
@@ -276,7 +280,7 @@ Status BuildVertexHierarchy(uint32_t n, const std::vector<Triangle>& triangles, 
   vh.stencils.fan_begin.assign(1, 0);
   size_t ring_total = 0, fan_total = 0;
   for (const std::vector<Removal>& round : rounds)
-    for (const Removal& r : round) ring_total += r.ring.size(), fan_total += r.fan.size();
+    for (const Removal& r : round) ring_total += r.StencilSize(), fan_total += r.fan.size();
   vh.stencils.index.reserve(ring_total);
   vh.stencils.weight.reserve(ring_total);
   vh.stencils.fan.reserve(fan_total);
@@ -292,8 +296,9 @@ Status BuildVertexHierarchy(uint32_t n, const std::vector<Triangle>& triangles, 
         for (uint32_t x : r.fan) finest = std::max(finest, index_of[x]);
         h.tree_parent[v] = finest;
       }
-      const float w = 1.f / float(r.ring.size());
-      for (uint32_t x : r.ring) {
+      const float w = 1.f / float(r.StencilSize());
+      for (size_t k = 0; k < r.StencilSize(); ++k) {
+        const uint32_t x = r.Stencil(k);
         vh.stencils.index.push_back(index_of[x]);
         vh.stencils.weight.push_back(w);
       }
