@@ -112,8 +112,8 @@ inline void StoreVertex(float* p, uint32_t v, const V3& a) {
 // wavelet_detail::FanFrame of new vertex i in every lane: f = (n, t, b).
 // `offsets` and `turns` are scratch (the fan's offsets from its centroid, the
 // cos and sin of its turns).
-__attribute__((always_inline)) inline void FanFrames(const Stencils& s, uint32_t i, const float* p, V3 f[3], std::vector<float>* offsets,
-               std::vector<double>* turns) {
+__attribute__((always_inline)) inline void FanFrames(const Stencils& s, uint32_t i, const float* p, V3 f[3],
+                                                     std::vector<float>* offsets, std::vector<double>* turns) {
   const uint32_t b = s.fan_begin[i], e = s.fan_begin[i + 1], count = e - b;
   offsets->resize(size_t(count) * 3 * B);  // as the lanes of vertices 0 .. count - 1
   float* o = offsets->data();
@@ -137,7 +137,7 @@ __attribute__((always_inline)) inline void FanFrames(const Stencils& s, uint32_t
     n.y += a.z * q.x - a.x * q.z;
     n.z += a.x * q.y - a.y * q.x;
   }
-  // OrthonormalFrame towards r_0; `special` marks the lanes of its special cases.
+  // OrthonormalFrame towards r_0; `ok` clears the lanes of its special cases.
   const V3 edge = LoadVertex(o, 0);
   const VF nl = Sqrt(n.x * n.x + n.y * n.y + n.z * n.z);
   const VF el = Sqrt(edge.x * edge.x + edge.y * edge.y + edge.z * edge.z);
@@ -186,6 +186,7 @@ __attribute__((always_inline)) inline void FanFrames(const Stencils& s, uint32_t
   t = {Load(turned[0]), Load(turned[1]), Load(turned[2])};
   f[0] = n, f[1] = t;
   f[2] = {n.y * t.z - n.z * t.y, n.z * t.x - n.x * t.z, n.x * t.y - n.y * t.x};
+  // A special case in any step: that lane's frame from the one-row code.
   for (uint32_t l = 0; l < B; ++l) {
     if (ok[l]) continue;
     float one[9];
@@ -194,8 +195,8 @@ __attribute__((always_inline)) inline void FanFrames(const Stencils& s, uint32_t
   }
 }
 
-MESHWAVE_LANE_CLONES void SynthesizeLanes(const SpatialTransform& t, float* p, uint32_t top, std::vector<float>* offsets,
-                     std::vector<double>* turns) {
+MESHWAVE_LANE_CLONES void SynthesizeLanes(const SpatialTransform& t, float* p, uint32_t top,
+                                          std::vector<float>* offsets, std::vector<double>* turns) {
   const Hierarchy& h = *t.hierarchy;
   const Stencils& s = t.stencils;
   const uint32_t base = h.base_count();
