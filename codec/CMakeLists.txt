@@ -15,8 +15,8 @@ add_library(meshwave_common STATIC
   common/zerotree_decoder.cpp
   common/format.cpp)
 add_library(meshwave::common ALIAS meshwave_common)
-# The lane loops of the batch synthesis vectorize; sqrt needs no errno for that
-# (the values are the same).
+# The batch synthesis: square roots without errno (the same values), and no
+# warning about the ABI of its vector types, which never leave the file.
 set_source_files_properties(common/batch_synthesis.cpp PROPERTIES COMPILE_OPTIONS
   "$<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno;-Wno-psabi>")
 if(EMSCRIPTEN)
