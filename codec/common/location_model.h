@@ -38,19 +38,28 @@ struct UnweldContext {
 inline UnweldContext MakeUnweldContext(uint32_t prepared_count, const std::vector<Triangle>& prepared_triangles,
                                        const std::vector<uint32_t>& input_to_vertex) {
   UnweldContext c;
-  std::vector<std::pair<uint32_t, uint32_t>> edges;
-  for (const Triangle& t : prepared_triangles)
-    for (int k = 0; k < 3; ++k) {
-      const uint32_t a = t[size_t(k)], b = t[size_t((k + 1) % 3)];
-      if (a == b || a >= prepared_count || b >= prepared_count) continue;
-      edges.emplace_back(a, b);
-      edges.emplace_back(b, a);
-    }
-  std::sort(edges.begin(), edges.end());
-  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  // Each vertex's neighbours: bucketed by vertex, then each short list sorted and made unique.
+  auto each_edge = [&](auto&& f) {
+    for (const Triangle& t : prepared_triangles)
+      for (int k = 0; k < 3; ++k) {
+        const uint32_t a = t[size_t(k)], b = t[size_t((k + 1) % 3)];
+        if (a == b || a >= prepared_count || b >= prepared_count) continue;
+        f(a, b), f(b, a);
+      }
+  };
+  std::vector<uint32_t> start(size_t(prepared_count) + 1, 0);
+  each_edge([&](uint32_t a, uint32_t) { ++start[a + 1]; });
+  for (uint32_t p = 0; p < prepared_count; ++p) start[p + 1] += start[p];
+  std::vector<uint32_t> all(start[prepared_count]), fill_nb(start.begin(), start.end() - 1);
+  each_edge([&](uint32_t a, uint32_t b) { all[fill_nb[a]++] = b; });
   c.nb_begin.assign(size_t(prepared_count) + 1, 0);
-  for (const auto& e : edges) ++c.nb_begin[e.first + 1], c.nb.push_back(e.second);
-  for (uint32_t p = 0; p < prepared_count; ++p) c.nb_begin[p + 1] += c.nb_begin[p];
+  c.nb.reserve(all.size());
+  for (uint32_t p = 0; p < prepared_count; ++p) {
+    const auto first = all.begin() + std::ptrdiff_t(start[p]), last = all.begin() + std::ptrdiff_t(start[p + 1]);
+    std::sort(first, last);
+    c.nb.insert(c.nb.end(), first, std::unique(first, last));
+    c.nb_begin[p + 1] = uint32_t(c.nb.size());
+  }
   c.copy_begin.assign(size_t(prepared_count) + 1, 0);
   for (uint32_t p : input_to_vertex)
     if (p < prepared_count) ++c.copy_begin[p + 1];
