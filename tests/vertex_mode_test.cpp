@@ -223,7 +223,7 @@ TEST(VertexLifting, RowsAtOnceGiveTheOneRowBits) {
     ForwardSpatial(t, p.data());
     for (size_t i = 0; i < width; ++i) p[i] += detail(rng);  // a decoder's values are not the encoder's
     if (r == 3) std::fill(p.begin(), p.end(), 0.f);            // every fan collapsed
-    if (r == 5)                                                 // a flat base: fans along one plane, normals undefined
+    if (r == 5)                                                 // the base on a line: its fans have no normal
       for (uint32_t k = 0; k < vh.h.base_count(); ++k) p[size_t(k) * 3 + 2] = 0.f, p[size_t(k) * 3] = 0.f;
     std::copy(p.begin(), p.end(), rows.begin() + std::ptrdiff_t(r * width));
   }

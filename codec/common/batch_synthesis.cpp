@@ -32,53 +32,37 @@ inline VF Load(const float* p) {
 }
 inline void Store(float* p, VF v) { std::memcpy(p, &v, sizeof(v)); }
 inline VF Splat(float x) { return VF{} + x; }
+// Square roots in place, four floats or two doubles at a time: one
+// instruction where the target has SIMD (the same correctly rounded values).
 #if defined(__SSE2__)
-// One instruction per vector (the same correctly rounded square roots).
-static_assert(B % 4 == 0, "lanes in whole SSE registers");
-inline VF Sqrt(VF x) {
-  for (uint32_t l = 0; l < B; l += 4) {
-    __m128 r;
-    std::memcpy(&r, reinterpret_cast<const float*>(&x) + l, sizeof(r));
-    r = _mm_sqrt_ps(r);
-    std::memcpy(reinterpret_cast<float*>(&x) + l, &r, sizeof(r));
-  }
-  return x;
-}
-inline VD4 Sqrt(VD4 x) {
-  for (uint32_t l = 0; l < 4; l += 2) {
-    __m128d r;
-    std::memcpy(&r, reinterpret_cast<const double*>(&x) + l, sizeof(r));
-    r = _mm_sqrt_pd(r);
-    std::memcpy(reinterpret_cast<double*>(&x) + l, &r, sizeof(r));
-  }
-  return x;
-}
+inline void Sqrt4(float* x) { _mm_storeu_ps(x, _mm_sqrt_ps(_mm_loadu_ps(x))); }
+inline void Sqrt2(double* x) { _mm_storeu_pd(x, _mm_sqrt_pd(_mm_loadu_pd(x))); }
 #elif defined(__wasm_simd128__)
-static_assert(B % 4 == 0, "lanes in whole SIMD registers");
-inline VF Sqrt(VF x) {
-  for (uint32_t l = 0; l < B; l += 4) {
-    v128_t r = wasm_v128_load(reinterpret_cast<const float*>(&x) + l);
-    wasm_v128_store(reinterpret_cast<float*>(&x) + l, wasm_f32x4_sqrt(r));
-  }
-  return x;
-}
-inline VD4 Sqrt(VD4 x) {
-  for (uint32_t l = 0; l < 4; l += 2) {
-    v128_t r = wasm_v128_load(reinterpret_cast<const double*>(&x) + l);
-    wasm_v128_store(reinterpret_cast<double*>(&x) + l, wasm_f64x2_sqrt(r));
-  }
-  return x;
-}
+inline void Sqrt4(float* x) { wasm_v128_store(x, wasm_f32x4_sqrt(wasm_v128_load(x))); }
+inline void Sqrt2(double* x) { wasm_v128_store(x, wasm_f64x2_sqrt(wasm_v128_load(x))); }
 #else
-inline VF Sqrt(VF x) {
-  for (uint32_t l = 0; l < B; ++l) x[l] = std::sqrt(x[l]);
-  return x;
+inline void Sqrt4(float* x) {
+  for (int l = 0; l < 4; ++l) x[l] = std::sqrt(x[l]);
 }
-inline VD4 Sqrt(VD4 x) {
-  for (uint32_t l = 0; l < 4; ++l) x[l] = std::sqrt(x[l]);
-  return x;
+inline void Sqrt2(double* x) {
+  for (int l = 0; l < 2; ++l) x[l] = std::sqrt(x[l]);
 }
 #endif
+static_assert(B % 4 == 0, "lanes in whole 128-bit vectors");
+inline VF Sqrt(VF x) {
+  float a[B];
+  std::memcpy(a, &x, sizeof(a));
+  for (uint32_t l = 0; l < B; l += 4) Sqrt4(a + l);
+  std::memcpy(&x, a, sizeof(a));
+  return x;
+}
+inline VD4 Sqrt(VD4 x) {
+  double a[4];
+  std::memcpy(a, &x, sizeof(a));
+  Sqrt2(a), Sqrt2(a + 2);
+  std::memcpy(&x, a, sizeof(a));
+  return x;
+}
 // Four lanes from memory, widened to double; four doubles narrowed to memory.
 inline VD4 Widen(const float* p) {
   VH v;

@@ -179,17 +179,17 @@ std::vector<Removal> RemovalRound(CollapseMesh* m, const std::vector<uint8_t>& a
   const uint32_t n = uint32_t(m->faces_of.size());
   // Vertices by (valence measure, index), those above kMaxRemovalFaces left
   // out: a counting sort on the measure, each bucket in index order.
-  std::vector<uint32_t> first(kMaxRemovalFaces + 2, 0), order;
-  for (uint32_t v = 0; v < n; ++v) {
+  auto measure = [&](uint32_t v) -> size_t {  // 0: not a candidate
     const size_t valence = m->faces_of[v].size();
-    if (alive[v] && valence > 0 && valence <= kMaxRemovalFaces) ++first[valence + 1];
-  }
+    return alive[v] && valence <= kMaxRemovalFaces ? valence : 0;
+  };
+  std::vector<uint32_t> first(kMaxRemovalFaces + 2, 0), order;
+  for (uint32_t v = 0; v < n; ++v)
+    if (const size_t k = measure(v)) ++first[k + 1];
   for (uint32_t k = 1; k < first.size(); ++k) first[k] += first[k - 1];
   order.resize(first.back());
-  for (uint32_t v = 0; v < n; ++v) {
-    const size_t valence = m->faces_of[v].size();
-    if (alive[v] && valence > 0 && valence <= kMaxRemovalFaces) order[first[valence]++] = v;
-  }
+  for (uint32_t v = 0; v < n; ++v)
+    if (const size_t k = measure(v)) order[first[k]++] = v;
   std::vector<uint8_t> locked(n, 0);
   std::vector<Removal> out;
   std::vector<uint32_t> ring;
