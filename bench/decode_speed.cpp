@@ -1,9 +1,10 @@
 // Native decode speed as a player sees it: frames handed to a callback that
-// keeps nothing (no whole-sequence buffer), one thread, best of N runs; the
-// same measure as bench/rd.cpp's. Prints one JSON object.
+// keeps nothing (no whole-sequence buffer), one thread unless --threads says
+// otherwise (0: all cores), best of N runs; the same measure as bench/rd.cpp's.
+// Prints one JSON object.
 // --stream: through StreamDecoder, the whole file pushed at once (GOP by GOP
 // inside), as a player fed by the network decodes.
-// Usage: meshwave_decode_speed IN.mwv [--original-connectivity] [--stream] [--repeat N]
+// Usage: meshwave_decode_speed IN.mwv [--original-connectivity] [--stream] [--repeat N] [--threads N]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -17,7 +18,7 @@
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: %s IN.mwv [--original-connectivity] [--repeat N]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s IN.mwv [--original-connectivity] [--stream] [--repeat N] [--threads N]\n", argv[0]);
     return 2;
   }
   meshwave::DecodeOptions o;
@@ -28,6 +29,7 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[i], "--original-connectivity")) o.original_connectivity = true;
     else if (!std::strcmp(argv[i], "--stream")) stream = true;
     else if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc) repeat = std::max(1, std::atoi(argv[++i]));
+    else if (!std::strcmp(argv[i], "--threads") && i + 1 < argc) o.threads = std::max(0, std::atoi(argv[++i]));
   }
   std::ifstream in(argv[1], std::ios::binary);
   if (!in) {

@@ -64,6 +64,7 @@ endif()
 # (common + Draco + the standard library).
 add_library(meshwave_decoder STATIC
   decoder/decoder.cpp
+  decoder/gop_decode.cpp
   decoder/orig_chunk_parse.cpp
   decoder/attribute_chunk_parse.cpp
   decoder/stages.cpp
@@ -86,6 +87,7 @@ endif()
 find_library(MESHWAVE_DRACO_ARCHIVE NAMES libdraco.a)
 add_library(meshwave_decoder_shared SHARED
   decoder/decoder.cpp
+  decoder/gop_decode.cpp
   decoder/orig_chunk_parse.cpp
   decoder/attribute_chunk_parse.cpp
   decoder/stages.cpp

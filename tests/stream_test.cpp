@@ -1,6 +1,7 @@
 // The push-style streaming decoder against the one-shot decoder.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <random>
 
@@ -131,6 +132,71 @@ TEST(StreamDecoder, ForgedChunkLengthHitsTheMemoryLimit) {
   StreamDecoder dec(o);
   const Status s = dec.Push(bytes.data(), bytes.size(), [](uint32_t, const float*) { return true; });
   EXPECT_EQ(s.code(), StatusCode::kLimitExceeded) << s.ToString();
+}
+
+// A GOP decodes on several workers (its rows' blocks, the temporal lifting's
+// columns, mode 4's batches of rows, the output frames), or GOPs side by side:
+// any thread count gives the frames of one thread, one-shot, frame by frame
+// and streamed. The torus rows hold 1152 floats, two column blocks of the
+// temporal lifting; the looped one has a repeat band.
+TEST(StreamDecoder, EveryThreadCountGivesTheFramesOfOne) {
+  Animation looped = MakeWavingTorus(32, 12, 5);
+  const size_t per = size_t(looped.vertex_count) * 3;
+  std::vector<float> p(per * 30);
+  for (size_t t = 0; t < 30; ++t) std::copy_n(looped.positions.begin() + ptrdiff_t((t % 5) * per), per, p.begin() + ptrdiff_t(t * per));
+  looped.positions = std::move(p);
+  EncoderSettings s;
+  s.mode = EncodeMode::kVertexHierarchy;
+  s.auto_mode = false;
+  s.gop = 16;
+  s.rate_bpvf = 8;
+  s.vertex_base_vertices = 64;
+  Result<std::vector<uint8_t>> mode4 = Encoder(s).Encode(MakeWavingTorus(32, 12, 30));
+  Result<std::vector<uint8_t>> mode4_looped = Encoder(s).Encode(looped);
+  ASSERT_TRUE(mode4.ok() && mode4_looped.ok());
+  struct Case {
+    std::vector<uint8_t> bytes;
+    bool original;
+    int lod;
+    uint32_t temporal_level;
+  };
+  const std::vector<Case> cases = {{Stream(false), false, -1, 0}, {Stream(true), true, -1, 0}, {*mode4, true, -1, 0},
+                                   {*mode4, true, 1, 1},          {*mode4_looped, true, -1, 0}};
+  for (size_t ci = 0; ci < cases.size(); ++ci) {
+    const Case& c = cases[ci];
+    DecodeOptions o;
+    o.original_connectivity = c.original;
+    o.lod = c.lod;
+    o.temporal_level = c.temporal_level;
+    o.threads = 1;
+    Result<Animation> one = Decoder(o).Decode(c.bytes);
+    ASSERT_TRUE(one.ok()) << one.status().ToString();
+    ASSERT_GT(one->frame_count(), 1u);
+    for (int threads : {2, 3, 5}) {
+      o.threads = threads;
+      Result<Animation> many = Decoder(o).Decode(c.bytes);
+      ASSERT_TRUE(many.ok()) << many.status().ToString();
+      EXPECT_EQ(many->positions, one->positions) << "case " << ci << ", " << threads << " threads";
+      std::vector<float> by_frame, streamed;
+      uint32_t expected = 0;
+      ASSERT_TRUE(Decoder(o)
+                      .DecodeFrames(c.bytes.data(), c.bytes.size(),
+                                    [&](uint32_t f, const float* q) {
+                                      EXPECT_EQ(f, expected++);
+                                      by_frame.insert(by_frame.end(), q, q + size_t(one->vertex_count) * 3);
+                                      return true;
+                                    })
+                      .ok());
+      EXPECT_EQ(by_frame, one->positions) << "case " << ci << ", " << threads << " threads, frame by frame";
+      StreamDecoder dec(o);
+      ASSERT_TRUE(dec.Push(c.bytes.data(), c.bytes.size(), [&](uint32_t, const float* q) {
+                       streamed.insert(streamed.end(), q, q + size_t(one->vertex_count) * 3);
+                       return true;
+                     }).ok());
+      ASSERT_TRUE(dec.Finish().ok());
+      EXPECT_EQ(streamed, one->positions) << "case " << ci << ", " << threads << " threads, streamed";
+    }
+  }
 }
 
 }  // namespace

@@ -132,7 +132,7 @@ int RunDecode(DecodeArgs& a) {
   };
   constexpr uint64_t kFnvOffset = 0xcbf29ce484222325ull;
   // A .pc2 output larger than kStreamedOutputBytes is written a frame at a
-  // time (one thread, one GOP in memory) instead of decoded whole first.
+  // time (one GOP in memory) instead of decoded whole first.
   constexpr uint64_t kStreamedOutputBytes = uint64_t(2) << 30;
   const std::string& out_path = a.output;
   const bool pc2 = out_path.size() > 4 && out_path.compare(out_path.size() - 4, 4, ".pc2") == 0;
@@ -305,7 +305,7 @@ void RegisterCodec(CLI::App& app, int* exit_code) {
   dec->add_option("--threads", da->options.threads, "Worker threads (0 = all cores)")->capture_default_str();
   dec->add_flag("--json", da->json, "Print one JSON object");
   dec->add_flag("--frame-by-frame", da->frame_by_frame,
-                "Write the .pc2 output a frame at a time, one thread, one GOP in memory (automatic above 2 GiB of output)");
+                "Write the .pc2 output a frame at a time, one GOP in memory (automatic above 2 GiB of output)");
   dec->callback([da, exit_code]() { *exit_code = RunDecode(*da); });
 }
 

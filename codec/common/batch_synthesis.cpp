@@ -1,5 +1,7 @@
 #include "batch_synthesis.h"
 
+#include "parallel.h"
+
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
@@ -226,20 +228,22 @@ MESHWAVE_LANE_CLONES void SynthesizeLanes(const SpatialTransform& t, float* p, u
 }  // namespace
 
 void InverseSpatialRows(const SpatialTransform& t, float* rows, size_t width, const uint32_t* row_ids, size_t count,
-                        uint32_t max_level) {
+                        uint32_t max_level, int threads) {
   if (t.stencils.update.empty()) {
-    for (size_t r = 0; r < count; ++r) InverseSpatial(t, rows + size_t(row_ids[r]) * width, max_level);
+    ParallelFor(count, threads, [&](size_t r) { InverseSpatial(t, rows + size_t(row_ids[r]) * width, max_level); });
     return;
   }
   const Hierarchy& h = *t.hierarchy;
   const uint32_t top = std::min(max_level, h.levels);
   if (top == 0 || count == 0) return;
   const size_t cols = std::min(width, size_t(h.level_vertices[top]) * 3);
-  thread_local std::vector<float> lanes;
-  thread_local std::vector<float> offsets;
-  thread_local std::vector<double> turns;
-  lanes.resize(cols * B);
-  for (size_t r0 = 0; r0 < count; r0 += B) {
+  // Batches of B rows, each on one worker with its own lanes.
+  ParallelFor((count + B - 1) / B, threads, [&](size_t batch) {
+    thread_local std::vector<float> lanes;
+    thread_local std::vector<float> offsets;
+    thread_local std::vector<double> turns;
+    lanes.resize(cols * B);
+    const size_t r0 = batch * B;
     // A last batch of fewer rows repeats its last row in the spare lanes.
     float* src[B];
     const size_t used = std::min<size_t>(B, count - r0);
@@ -250,7 +254,7 @@ void InverseSpatialRows(const SpatialTransform& t, float* rows, size_t width, co
     SynthesizeLanes(t, q, top, &offsets, &turns);
     for (size_t c = 0; c < cols; ++c)
       for (uint32_t l = 0; l < used; ++l) src[l][c] = q[c * B + l];
-  }
+  });
 }
 
 }  // namespace meshwave

@@ -19,7 +19,8 @@ constexpr uint32_t kSynthesisLanes = 8;
 // Synthesizes rows[row_ids[0 .. count)] in place (`width` floats per row,
 // hierarchy order), levels 1 .. max_level as InverseSpatial(t, row, max_level).
 // Transforms without an update step go through InverseSpatial row by row.
+// threads: workers over batches of rows (the same values on any number).
 void InverseSpatialRows(const SpatialTransform& t, float* rows, size_t width, const uint32_t* row_ids, size_t count,
-                        uint32_t max_level);
+                        uint32_t max_level, int threads = 1);
 
 }  // namespace meshwave

@@ -1,5 +1,9 @@
 #include "gop_temporal.h"
 
+#include <algorithm>
+
+#include "parallel.h"
+
 namespace meshwave {
 
 TemporalBands MakeGopBands(uint32_t n, uint32_t levels, uint32_t period) {
@@ -13,14 +17,19 @@ TemporalBands MakeGopBands(uint32_t n, uint32_t levels, uint32_t period) {
 }
 
 void InverseGopTemporal(float* rows, uint32_t n, size_t width, TemporalFilter filter, uint32_t levels, uint32_t period,
-                        uint32_t stop_level) {
-  if (!HasRepeatBand(n, period)) return InverseTemporal(rows, n, width, filter, levels, stop_level);
-  InverseTemporal(rows, period, width, filter, levels, 0);
-  for (uint32_t t = period; t < n; ++t) {
-    float* x = rows + size_t(t) * width;
-    const float* key = rows + size_t(t % period) * width;
-    for (size_t c = 0; c < width; ++c) x[c] += key[c];
-  }
+                        uint32_t stop_level, int threads) {
+  // Columns are independent: ranges of whole cache blocks on the workers.
+  const size_t block = wavelet_detail::kTemporalBlock, blocks = (width + block - 1) / block;
+  ParallelFor(blocks, threads, [&](size_t b) {
+    const size_t c0 = b * block, c1 = std::min(width, c0 + block);
+    if (!HasRepeatBand(n, period)) return InverseTemporalColumns(rows, n, width, c0, c1, filter, levels, stop_level);
+    InverseTemporalColumns(rows, period, width, c0, c1, filter, levels, 0);
+    for (uint32_t t = period; t < n; ++t) {
+      float* x = rows + size_t(t) * width;
+      const float* key = rows + size_t(t % period) * width;
+      for (size_t c = c0; c < c1; ++c) x[c] += key[c];
+    }
+  });
 }
 
 }  // namespace meshwave

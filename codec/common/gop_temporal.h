@@ -42,7 +42,8 @@ inline bool GopBandNeeded(const TemporalBands& bands, uint32_t band, uint32_t st
 // rows: n rows of `width` floats in band layout, frames on output (the rows of
 // every 2^stop-th frame first, as InverseTemporal leaves them). With a repeat
 // band every row is undone whatever stop_level is (GopStopLevel gives 0).
+// threads: workers over ranges of columns (the same values on any number).
 void InverseGopTemporal(float* rows, uint32_t n, size_t width, TemporalFilter filter, uint32_t levels, uint32_t period,
-                        uint32_t stop_level);
+                        uint32_t stop_level, int threads = 1);
 
 }  // namespace meshwave

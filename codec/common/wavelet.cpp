@@ -186,14 +186,19 @@ void FanFrame(const Stencils& s, uint32_t i, const float* p, float frame[9], siz
 }  // namespace wavelet_detail
 
 void InverseTemporal(float* rows, uint32_t n, size_t width, TemporalFilter filter, uint32_t levels, uint32_t stop_level) {
+  InverseTemporalColumns(rows, n, width, 0, width, filter, levels, stop_level);
+}
+
+void InverseTemporalColumns(float* rows, uint32_t n, size_t width, size_t c_begin, size_t c_end, TemporalFilter filter,
+                            uint32_t levels, uint32_t stop_level) {
   const TemporalBands bands = MakeTemporalBands(n, levels);
   const LiftingScheme& s = TemporalScheme(filter);
   thread_local std::vector<float> tmp;
   // Level k works on the first lengths[k] rows.
   std::vector<uint32_t> lengths{n};
   for (uint32_t k = 0; k < bands.levels; ++k) lengths.push_back((lengths.back() + 1) / 2);
-  for (size_t c0 = 0; c0 < width; c0 += wavelet_detail::kTemporalBlock) {
-    const size_t w = std::min(wavelet_detail::kTemporalBlock, width - c0);
+  for (size_t c0 = c_begin; c0 < c_end; c0 += wavelet_detail::kTemporalBlock) {
+    const size_t w = std::min(wavelet_detail::kTemporalBlock, c_end - c0);
     float* block = rows + c0;
     for (uint32_t k = bands.levels; k-- > stop_level;) {
       const uint32_t len = lengths[k], lows = lengths[k + 1];

@@ -44,6 +44,10 @@ TemporalBands MakeTemporalBands(uint32_t frames, uint32_t levels);
 // ceil(n / 2^k) rows are the low band of level k (every 2^k-th frame, filtered).
 void InverseTemporal(float* rows, uint32_t n, size_t width, TemporalFilter filter, uint32_t levels,
                      uint32_t stop_level = 0);
+// The same on columns [c_begin, c_end) of rows `width` floats apart: every
+// column is undone on its own, so column ranges can run on different threads.
+void InverseTemporalColumns(float* rows, uint32_t n, size_t width, size_t c_begin, size_t c_end, TemporalFilter filter,
+                            uint32_t levels, uint32_t stop_level = 0);
 
 // Spatial wavelet over one frame of positions (x, y, z per vertex, all levels).
 // With local frames, detail k of vertex v is stored as (normal, tangent,

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <cstdint>
 #include <mutex>
+#include <thread>
 
 #include "../common/byte_io.h"
 #include "../common/format.h"
@@ -22,7 +23,8 @@
 #include "orig_chunk_parse.h"
 #include "output_map.h"
 #include "prepared_stream.h"
-#include "repeat_rows.h"
+#include "../common/batch_synthesis.h"
+#include "gop_decode.h"
 #include "stages.h"
 
 namespace meshwave {
@@ -78,22 +80,10 @@ Result<Animation> Decoder::DecodeGops(const PreparedStream& prep, const uint8_t*
   DecodeInfo& info = *info_out;
   const DecodeOptions& opt = options_;
   const SequenceHeader& head = prep.head;
-  const Hierarchy& h = prep.base.h;
-  const bool vertex_mode = prep.vertex_mode, spatial = prep.spatial, high_spatial = prep.high_spatial;
-  const uint32_t lod = prep.lod, first = prep.first, last = prep.last, tlevel = prep.tlevel, stride = prep.stride;
+  const uint32_t first = prep.first, last = prep.last, stride = prep.stride;
   const uint32_t out_vertices = prep.out_vertices;
   const size_t width = prep.width;
-  const std::vector<uint8_t>& levels = prep.levels;
-  const OutputMap& output = *prep.output;
-  const SpatialTransform& low_t = prep.low_t;
-  const SpatialTransform& high_t = prep.high_t;
   // Output frames: every stride-th frame of [first, last) measured from each GOP's start.
-  struct GopJob {
-    const ChunkRef* chunk;
-    GopHeader header;
-    size_t header_size;                // bytes of the GOP header; the segments follow
-    std::vector<uint32_t> out_frames;  // output frame index of each kept row
-  };
   std::vector<GopJob> jobs;
   // A streaming decode hands one GOP at a time: the tiling starts at its first frame.
   uint64_t expected_first = 0;
@@ -128,11 +118,17 @@ Result<Animation> Decoder::DecodeGops(const PreparedStream& prep, const uint8_t*
   }
   if (out_frame_count == 0) return Status(StatusCode::kParseError, "decode: no GOP of the requested frames is in the stream (needs more data?)");
   const uint64_t bytes_out = out_frame_count * out_vertices * 12;
-  const uint64_t rows_per_thread = uint64_t(head.gop_size) * 2 + (vertex_mode ? kSynthesisLanes : 0);  // + mode 4's lanes
-  const uint64_t working = uint64_t(std::max<int>(1, opt.threads > 0 ? opt.threads : 2)) * rows_per_thread * uint64_t(width) * 4;
+  // GOPs side by side when there are enough of them for the workers; else one
+  // at a time, each on every worker (always so with a callback: frames in order).
+  const int workers = int(opt.threads > 0 ? unsigned(opt.threads) : std::max(1u, std::thread::hardware_concurrency()));
+  const bool gops_side_by_side = !on_frame && jobs.size() >= 2 * size_t(workers);
+  // Rows of a GOP in flight (and its scratch), plus mode 4's lanes per worker.
+  const uint64_t gop_rows = uint64_t(head.gop_size) * 2, lanes = prep.vertex_mode ? kSynthesisLanes : 0;
+  const uint64_t working = (gops_side_by_side ? uint64_t(workers) * (gop_rows + lanes) : gop_rows + uint64_t(workers) * lanes) *
+                           uint64_t(width) * 4;
   if (bytes_out + working > opt.limits.max_memory_bytes)
     return Status(StatusCode::kLimitExceeded, "decode: output and buffers need " + std::to_string(bytes_out + working) +
-                                                  " bytes, above the memory limit");
+                                                  " bytes, above the memory limit (decode fewer frames, or frame by frame)");
 
   Animation out;
   out.vertex_count = out_vertices;
@@ -149,88 +145,23 @@ Result<Animation> Decoder::DecodeGops(const PreparedStream& prep, const uint8_t*
   std::atomic<uint64_t> bytes_used{0};
   std::mutex error_mutex;
   Status first_error;
-  ParallelFor(jobs.size(), on_frame ? 1 : opt.threads, [&](size_t ji) {
+  size_t error_job = SIZE_MAX;
+  ParallelFor(jobs.size(), gops_side_by_side ? workers : 1, [&](size_t ji) {
     if (stopped) return;
-    GopJob& j = jobs[ji];
-    const uint32_t n = j.header.frame_count;
-    const TemporalBands bands = MakeGopBands(n, head.temporal_levels, head.period);
-    const uint32_t stop = GopStopLevel(bands, n, head.period, tlevel);
-    // Rows needed: bands of depth > stop (the low band and the repeat band always).
-    thread_local std::vector<float> rows;
-    rows.assign(size_t(n) * width, 0.f);
-    // Segment positions per block, in stream order, cut at the prefix.
-    const ChunkRef& c = *j.chunk;
-    std::vector<std::vector<PassSpan>> spans(j.header.top_plane.size());
-    size_t pos = j.header_size;
-    // Bytes this decode needs: the GOP header and the segments of the bands it
-    // uses (with random access; a reader of a plain prefix fetches up to the last one).
-    uint64_t used = pos;
-    const uint32_t groups = head.level_groups();
-    for (const GopPass& p : j.header.passes) {
-      if (pos + p.size > c.size) break;  // the prefix ends inside this segment
-      const uint32_t row = p.block / (3 * groups);
-      const uint32_t band = bands.band_of_row[row];
-      const bool needed = GopBandNeeded(bands, band, stop) && head.GroupBand(p.block % groups).lo <= lod;
-      if (needed) {
-        spans[p.block].push_back({data + c.offset + pos, p.size});
-        used += p.size;
-      }
-      pos += p.size;
-    }
-    bytes_used += used + 12;
-    thread_local ZerotreeWorkspace ws;
-    thread_local std::vector<uint32_t> sig;
-    thread_local std::vector<float> val;
-    thread_local RepeatRows repeats;
-    repeats.Begin(n, head.period);
-    for (uint32_t row = 0; row < n; ++row) {
-      const uint32_t band = bands.band_of_row[row];
-      const bool high = band > 0;
-      if (!GopBandNeeded(bands, band, stop)) continue;
-      float* dst = rows.data() + size_t(row) * width;
-      float scale[kMaxVertexLevels + 1];
-      for (uint32_t j2 = 0; j2 <= h.levels; ++j2) scale[j2] = head.step / head.weights[head.WeightIndex(high, bands.depth[band], j2)];
-      for (int comp = 0; comp < 3; ++comp) {
-        for (uint32_t g = 0; g < groups; ++g) {
-          const LevelBand level_band = head.GroupBand(g);
-          if (level_band.lo > lod) break;
-          const uint32_t b = (row * 3 + uint32_t(comp)) * groups + g;
-          Status st = DecodeZerotreeBlock(h, levels, level_band, j.header.top_plane[b], spans[b], head.reconstruction_offset,
-                                          &ws, &sig, &val);
-          if (!st.ok()) {
-            std::lock_guard<std::mutex> lock(error_mutex);
-            if (first_error.ok()) first_error = st;
-            return;
-          }
-          for (size_t i = 0; i < sig.size(); ++i) dst[size_t(sig[i]) * 3 + size_t(comp)] = val[i] * scale[levels[sig[i]]];
-          repeats.Coded(row, !sig.empty());
-        }
-      }
-      if (spatial && !vertex_mode && !high) InverseSpatial(low_t, dst, lod);
-      if (high && high_spatial) InverseSpatial(high_t, dst, lod);
-    }
-    InverseGopTemporal(rows.data(), n, width, head.temporal_filter, head.temporal_levels, head.period, stop);
-    // Row i of the result is frame gf + i * 2^stop; keep every 2^(tlevel - stop)-th: (row, output frame).
-    const uint32_t sub = 1u << (tlevel - stop);
-    thread_local std::vector<std::pair<uint32_t, uint32_t>> out_rows;
-    out_rows.clear();
-    for (uint32_t i = 0, k = 0; i * (1u << stop) < n; i += sub, ++k)
-      if (k < j.out_frames.size() && j.out_frames[k] != UINT32_MAX) out_rows.emplace_back(i, j.out_frames[k]);
-    if (vertex_mode) repeats.Synthesize(out_rows, rows.data(), width, low_t, lod);  // spatial first, so undone last
-    for (const auto& [i, frame] : out_rows) {
-      float* src = rows.data() + size_t(i) * width;
-      thread_local std::vector<float> frame_buffer;
-      if (on_frame) frame_buffer.resize(size_t(out_vertices) * 3);
-      float* frame_out = on_frame ? frame_buffer.data() : out.positions.data() + size_t(frame) * out_vertices * 3;
-      output.Write(src, j.header.first_frame + i * (1u << stop), frame_out);
-      if (on_frame && !(*on_frame)(frame, frame_out)) {
-        stopped = true;
-        return;
-      }
+    uint64_t used = 0;
+    const Status st = DecodeGop(prep, data, jobs[ji], gops_side_by_side ? 1 : workers, on_frame,
+                                on_frame ? nullptr : out.positions.data(), &used);
+    bytes_used += used;
+    if (st.code() == StatusCode::kCancelled) {
+      stopped = true;
+    } else if (!st.ok()) {
+      std::lock_guard<std::mutex> lock(error_mutex);
+      if (ji < error_job) first_error = st, error_job = ji;  // side by side: the first GOP's error, whatever the timing
+      if (!gops_side_by_side) stopped = true;
     }
   });
-  if (stopped) return Status(StatusCode::kCancelled, "decode: stopped by the frame callback");
   if (!first_error.ok()) return first_error;
+  if (stopped) return Status(StatusCode::kCancelled, "decode: stopped by the frame callback");
   info.gops_decoded = uint32_t(jobs.size());
   info.bytes_read = prep.header_bytes + bytes_used;
   info.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -318,7 +249,6 @@ Status StreamDecoder::Push(const uint8_t* data, size_t size, const FrameCallback
       o.first_frame = 0;
       o.frame_count = 0;
       o.max_bytes = 0;
-      o.threads = 1;
       DecodeInfo gi;
       bool stop = false;
       uint32_t frames = 0;

@@ -23,9 +23,9 @@ class RepeatRows {
   }
   void Coded(uint32_t row, bool any) { coded_[row] |= any; }
   // Synthesizes the rows out_rows[.].first of `rows` (width floats each, in
-  // output order) to levels 1 .. lod of t.
+  // output order) to levels 1 .. lod of t, on `threads` workers.
   void Synthesize(const std::vector<std::pair<uint32_t, uint32_t>>& out_rows, float* rows, size_t width,
-                  const SpatialTransform& t, uint32_t lod) {
+                  const SpatialTransform& t, uint32_t lod, int threads) {
     synthesized_.assign(n_, 0);
     synthesize_.clear(), copies_.clear();
     for (const auto& row : out_rows) {
@@ -34,7 +34,7 @@ class RepeatRows {
       else synthesize_.push_back(i);
       synthesized_[i] = 1;
     }
-    InverseSpatialRows(t, rows, width, synthesize_.data(), synthesize_.size(), lod);
+    InverseSpatialRows(t, rows, width, synthesize_.data(), synthesize_.size(), lod, threads);
     for (const auto& [to, from] : copies_) std::memcpy(rows + size_t(to) * width, rows + size_t(from) * width, width * sizeof(float));
   }
 

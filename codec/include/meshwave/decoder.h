@@ -74,9 +74,9 @@ class Decoder {
   Result<Animation> Decode(const std::vector<uint8_t>& bytes, DecodeInfo* info = nullptr) const {
     return Decode(bytes.data(), bytes.size(), info);
   }
-  // Frame by frame, GOP after GOP on the calling thread, without holding the
-  // whole sequence: the returned animation has the connectivity, counts and
-  // timing but no positions.
+  // Frame by frame, GOP after GOP (each on `threads` workers; the callback runs
+  // on the calling thread), without holding the whole sequence: the returned
+  // animation has the connectivity, counts and timing but no positions.
   Result<Animation> DecodeFrames(const uint8_t* data, size_t size, const FrameCallback& on_frame,
                                  DecodeInfo* info = nullptr) const;
 
