@@ -4,9 +4,11 @@
 #include <algorithm>
 #include <cstring>
 #include <random>
+#include <thread>
 
 #include "meshwave/decoder.h"
 #include "meshwave/encoder.h"
+#include "meshwave/meshwave_c.h"
 #include "meshwave/procedural.h"
 
 namespace meshwave {
@@ -197,6 +199,46 @@ TEST(StreamDecoder, EveryThreadCountGivesTheFramesOfOne) {
       EXPECT_EQ(streamed, one->positions) << "case " << ci << ", " << threads << " threads, streamed";
     }
   }
+}
+
+// The C API's decoder on three workers: the frames of the one-thread decode,
+// handed out on the pushing thread; threads are set before the first push only.
+TEST(StreamDecoder, CApiThreadsGiveTheSameFrames) {
+  const std::vector<uint8_t> bytes = Stream(true);
+  DecodeOptions o;
+  o.original_connectivity = true;
+  o.threads = 1;
+  Result<Animation> one = Decoder(o).Decode(bytes);
+  ASSERT_TRUE(one.ok());
+  mw_decoder_options co;
+  mw_decoder_options_init(&co);
+  co.original_connectivity = 1;
+  mw_decoder* d = mw_decoder_create(&co);
+  ASSERT_NE(d, nullptr);
+  EXPECT_EQ(mw_decoder_set_threads(d, -1), MW_ERROR_INVALID_ARGUMENT);
+  ASSERT_EQ(mw_decoder_set_threads(d, 3), MW_OK);
+  struct Seen {
+    std::vector<float> positions;
+    std::thread::id thread;
+    bool same_thread = true;
+  } seen{{}, std::this_thread::get_id()};
+  for (size_t at = 0; at < bytes.size(); at += 501) {
+    ASSERT_EQ(mw_decoder_push(d, bytes.data() + at, std::min<size_t>(501, bytes.size() - at),
+                              [](void* u, uint32_t, const float* p, uint32_t n) {
+                                Seen* s = static_cast<Seen*>(u);
+                                s->same_thread &= std::this_thread::get_id() == s->thread;
+                                s->positions.insert(s->positions.end(), p, p + size_t(n) * 3);
+                                return 1;
+                              },
+                              &seen),
+              MW_OK)
+        << mw_decoder_error_message(d);
+  }
+  EXPECT_EQ(mw_decoder_finish(d), MW_OK);
+  EXPECT_EQ(mw_decoder_set_threads(d, 1), MW_ERROR_INVALID_ARGUMENT);
+  EXPECT_TRUE(seen.same_thread);
+  EXPECT_EQ(seen.positions, one->positions);
+  mw_decoder_destroy(d);
 }
 
 }  // namespace

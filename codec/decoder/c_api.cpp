@@ -6,10 +6,12 @@
 #include "meshwave/meshwave_c.h"
 
 struct mw_decoder {
+  meshwave::DecodeOptions options;
   meshwave::StreamDecoder stream;
   meshwave::Status status;
   std::string message;
-  explicit mw_decoder(const meshwave::DecodeOptions& o) : stream(o) {}
+  bool pushed = false;
+  explicit mw_decoder(const meshwave::DecodeOptions& o) : options(o), stream(o) {}
 };
 
 namespace {
@@ -48,8 +50,16 @@ mw_decoder* mw_decoder_create(const mw_decoder_options* options) {
 
 void mw_decoder_destroy(mw_decoder* decoder) { delete decoder; }
 
+int mw_decoder_set_threads(mw_decoder* decoder, int threads) {
+  if (!decoder || decoder->pushed || threads < 0) return MW_ERROR_INVALID_ARGUMENT;
+  decoder->options.threads = threads;
+  decoder->stream = meshwave::StreamDecoder(decoder->options);
+  return MW_OK;
+}
+
 int mw_decoder_push(mw_decoder* decoder, const uint8_t* data, size_t size, mw_frame_callback on_frame, void* user) {
   if (!decoder || (!data && size > 0) || !on_frame) return MW_ERROR_INVALID_ARGUMENT;
+  decoder->pushed = true;
   try {
     const meshwave::StreamDecoder& s = decoder->stream;
     decoder->status = decoder->stream.Push(data, size, [&](uint32_t frame, const float* p) {

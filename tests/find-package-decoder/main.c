@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   mw_decoder_options_init(&options);
   options.original_connectivity = 1;
   mw_decoder* d = mw_decoder_create(&options);
+  if (mw_decoder_set_threads(d, 2) != MW_OK) return 1;
   uint32_t frames = 0;
   for (size_t pos = 0; pos < size; pos += 1000) {
     const size_t n = size - pos < 1000 ? size - pos : 1000;
@@ -39,7 +40,9 @@ int main(int argc, char** argv) {
   mw_decoder* t = mw_decoder_create(NULL);
   uint32_t some = 0;
   const int rc = mw_decoder_push(t, bytes, size / 2, count_frame, &some);
-  const int truncated_ok = rc == MW_OK && mw_decoder_finish(t) == MW_NEEDS_MORE_DATA;
+  /* Threads are set before the first push only. */
+  const int truncated_ok = rc == MW_OK && mw_decoder_finish(t) == MW_NEEDS_MORE_DATA &&
+                           mw_decoder_set_threads(t, 2) == MW_ERROR_INVALID_ARGUMENT;
   mw_decoder_destroy(t);
   mw_decoder_destroy(d);
   return ok && truncated_ok ? 0 : 1;

@@ -44,6 +44,11 @@ void mw_decoder_options_init(mw_decoder_options* options);
 /* NULL options: the defaults. Returns NULL only when out of memory. */
 mw_decoder* mw_decoder_create(const mw_decoder_options* options);
 void mw_decoder_destroy(mw_decoder* decoder);
+/* Worker threads for each GOP's decode (0 = all cores; 1, the default, keeps
+ * the decode on the calling thread). The callback always runs on the thread
+ * that calls mw_decoder_push, and the frames are the same on any count. Before
+ * the first push only: MW_OK, or MW_ERROR_INVALID_ARGUMENT. */
+int mw_decoder_set_threads(mw_decoder* decoder, int threads);
 
 /* Pushes size bytes (any split of the stream). MW_OK, or an error (sticky). */
 int mw_decoder_push(mw_decoder* decoder, const uint8_t* data, size_t size, mw_frame_callback on_frame, void* user);
