@@ -241,5 +241,46 @@ TEST(StreamDecoder, CApiThreadsGiveTheSameFrames) {
   mw_decoder_destroy(d);
 }
 
+// Decoder::Inspect reads the header chunks alone: what a decode with the same
+// options reports before its first frame, without a GOP, and the same errors.
+TEST(StreamDecoder, InspectGivesTheDecodesInfoWithoutAGop) {
+  EncoderSettings s;
+  s.mode = EncodeMode::kVertexHierarchy;
+  s.auto_mode = false;
+  s.gop = 8;
+  s.rate_bpvf = 8;
+  s.vertex_base_vertices = 64;
+  Result<std::vector<uint8_t>> mode4 = Encoder(s).Encode(MakeWavingTorus(32, 12, 30));
+  ASSERT_TRUE(mode4.ok());
+  const std::vector<std::pair<std::vector<uint8_t>, bool>> cases = {{*mode4, true}, {Stream(true), true}, {Stream(false), false}};
+  for (const auto& [bytes, original] : cases) {
+    for (int lod : {-1, 1}) {
+      DecodeOptions o;
+      o.original_connectivity = original;
+      o.lod = lod;
+      DecodeInfo decoded, inspected;
+      ASSERT_TRUE(Decoder(o).Decode(bytes, &decoded).ok());
+      ASSERT_TRUE(Decoder(o).Inspect(bytes.data(), bytes.size(), &inspected).ok());
+      EXPECT_EQ(inspected.mode, decoded.mode);
+      EXPECT_EQ(inspected.frames_in_stream, decoded.frames_in_stream);
+      EXPECT_EQ(inspected.input_vertex_count, decoded.input_vertex_count);
+      EXPECT_EQ(inspected.levels, decoded.levels);
+      EXPECT_EQ(inspected.level_vertices, decoded.level_vertices);
+      EXPECT_EQ(inspected.output_vertices, decoded.output_vertices);
+      EXPECT_EQ(inspected.has_original_connectivity, decoded.has_original_connectivity);
+      EXPECT_EQ(inspected.gops_decoded, 0u);
+      EXPECT_TRUE(inspected.complete);
+    }
+  }
+  // The header chunks of a cut stream are enough; a stream cut inside them is an error.
+  DecodeOptions o;
+  o.original_connectivity = true;
+  DecodeInfo info;
+  const size_t cut = mode4->size() * 3 / 4;
+  EXPECT_TRUE(Decoder(o).Inspect(mode4->data(), cut, &info).ok());
+  EXPECT_FALSE(info.complete);
+  EXPECT_FALSE(Decoder(o).Inspect(mode4->data(), 40, &info).ok());
+}
+
 }  // namespace
 }  // namespace meshwave

@@ -140,10 +140,8 @@ int RunDecode(DecodeArgs& a) {
     return ReportError(Status(StatusCode::kInvalidArgument, "--frame-by-frame writes a .pc2 output only"));
   bool streamed = a.frame_by_frame;
   if (pc2 && !streamed) {
-    DecodeOptions probe = a.options;
-    probe.frame_count = 1;
-    DecodeInfo pi;
-    if (Decoder(probe).Decode(bytes, &pi).ok())
+    DecodeInfo pi;  // from the header chunks
+    if (Decoder(a.options).Inspect(bytes.data(), bytes.size(), &pi).ok())
       streamed = uint64_t(pi.frames_in_stream) * pi.output_vertices * 12 > kStreamedOutputBytes;
   }
   DecodeInfo info;

@@ -38,6 +38,19 @@ Result<Animation> Decoder::DecodeFrames(const uint8_t* data, size_t size, const 
   return DecodeImpl(data, size, &on_frame, info, false);
 }
 
+Status Decoder::Inspect(const uint8_t* data, size_t size, DecodeInfo* info) const {
+  const size_t avail = options_.max_bytes ? size_t(std::min<uint64_t>(size, options_.max_bytes)) : size;
+  std::vector<ChunkRef> chunks;
+  bool ended = false;
+  MESHWAVE_RETURN_IF_ERROR(ReadContainer(data, avail, &chunks, &ended));
+  PreparedStream p;
+  std::vector<const ChunkRef*> gops;
+  MESHWAVE_RETURN_IF_ERROR(PrepareStream(data, chunks, options_, &p, &gops));
+  *info = p.info;
+  info->complete = ended;
+  return Status::Ok();
+}
+
 Result<Animation> Decoder::DecodeImpl(const uint8_t* data, size_t size, const FrameCallback* on_frame,
                                       DecodeInfo* info_out, bool single_gop, std::unique_ptr<PreparedStream>* keep) const {
   const auto start = std::chrono::steady_clock::now();

@@ -53,8 +53,8 @@ struct DecodeInfo {
   // segments of the bands and frames decoded (with random access to segments).
   uint64_t bytes_read = 0;
   uint32_t gops_decoded = 0;
-  bool complete = false;
-  uint32_t output_vertices = 0;  // per output frame (set before the first frame is delivered)        // the stream ended with END_ (false: a prefix, more data would follow)
+  bool complete = false;  // the stream ended with END_ (false: a prefix, more data would follow)
+  uint32_t output_vertices = 0;  // per output frame (set before the first frame is delivered)
   double seconds = 0;
 };
 
@@ -74,6 +74,11 @@ class Decoder {
   Result<Animation> Decode(const std::vector<uint8_t>& bytes, DecodeInfo* info = nullptr) const {
     return Decode(bytes.data(), bytes.size(), info);
   }
+  // The header chunks only (HEAD, BASE and its hierarchy, ORIG, ATTR), checked
+  // as a decode with these options checks them, and no GOP: fills everything
+  // of `info` that is known before the first frame (mode, counts, levels,
+  // output_vertices, has_original_connectivity).
+  Status Inspect(const uint8_t* data, size_t size, DecodeInfo* info) const;
   // Frame by frame, GOP after GOP (each on `threads` workers; the callback runs
   // on the calling thread), without holding the whole sequence: the returned
   // animation has the connectivity, counts and timing but no positions.
