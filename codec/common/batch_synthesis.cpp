@@ -87,9 +87,11 @@ inline void StoreVertex(float* p, uint32_t v, const V3& a) {
   Store(q, a.x), Store(q + B, a.y), Store(q + 2 * B, a.z);
 }
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_THREAD__)
 // An AVX2 version of the synthesis where the CPU has it (no FMA: the same
-// roundings), chosen at load time; the frames are inlined into it.
+// roundings), chosen at load time; the frames are inlined into it. Not under
+// ThreadSanitizer: its instrumented resolver would run before the runtime is
+// up and crash the program at load.
 #define MESHWAVE_LANE_CLONES __attribute__((target_clones("avx2", "default")))
 #else
 #define MESHWAVE_LANE_CLONES
