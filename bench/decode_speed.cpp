@@ -38,6 +38,7 @@ int main(int argc, char** argv) {
   }
   const std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   double best = 1e30;
+  meshwave::DecodeStages stages;
   uint64_t frames = 0, vertices = 0;
   for (int r = 0; r < repeat; ++r) {
     frames = 0;
@@ -63,10 +64,14 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "%s: %s\n", argv[1], st.ToString().c_str());
       return 1;
     }
-    best = std::min(best, s);
+    if (s < best) best = s, stages = info.stages;
   }
-  std::printf("{\"frames\": %llu, \"vertices\": %llu, \"seconds\": %.6f, \"vertex_frames_per_second\": %.1f}\n",
+  std::printf("{\"frames\": %llu, \"vertices\": %llu, \"seconds\": %.6f, \"vertex_frames_per_second\": %.1f",
               static_cast<unsigned long long>(frames), static_cast<unsigned long long>(vertices), best,
               double(frames) * double(vertices) / best);
+  if (!stream)  // the stages of the fastest run (DecodeStages)
+    std::printf(", \"stages\": {\"headers\": %.6f, \"coefficients\": %.6f, \"temporal\": %.6f, \"spatial\": %.6f, \"output\": %.6f}",
+                stages.headers, stages.coefficients, stages.temporal, stages.spatial, stages.output);
+  std::printf("}\n");
   return 0;
 }

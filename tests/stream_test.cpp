@@ -282,5 +282,28 @@ TEST(StreamDecoder, InspectGivesTheDecodesInfoWithoutAGop) {
   EXPECT_FALSE(Decoder(o).Inspect(mode4->data(), 40, &info).ok());
 }
 
+// DecodeInfo::stages: every stage of a mode 4 decode took time, and together
+// they are the decode's time (one thread, nothing overlaps).
+TEST(StreamDecoder, DecodeInfoSaysWhereTheTimeWent) {
+  EncoderSettings s;
+  s.mode = EncodeMode::kVertexHierarchy;
+  s.auto_mode = false;
+  s.gop = 8;
+  s.rate_bpvf = 8;
+  s.vertex_base_vertices = 64;
+  Result<std::vector<uint8_t>> bytes = Encoder(s).Encode(MakeWavingTorus(32, 12, 30));
+  ASSERT_TRUE(bytes.ok());
+  DecodeOptions o;
+  o.original_connectivity = true;
+  o.threads = 1;
+  DecodeInfo info;
+  ASSERT_TRUE(Decoder(o).Decode(*bytes, &info).ok());
+  const DecodeStages& t = info.stages;
+  for (double stage : {t.headers, t.coefficients, t.temporal, t.spatial, t.output}) EXPECT_GT(stage, 0.0);
+  const double sum = t.headers + t.coefficients + t.temporal + t.spatial + t.output;
+  EXPECT_LE(sum, info.seconds);
+  EXPECT_GT(sum, 0.5 * info.seconds);
+}
+
 }  // namespace
 }  // namespace meshwave

@@ -199,6 +199,9 @@ int RunDecode(DecodeArgs& a) {
   j["levels"] = info.levels;
   j["level_vertices"] = info.level_vertices;
   j["seconds"] = info.seconds;
+  j["stage_seconds"] = {{"headers", info.stages.headers},      {"coefficients", info.stages.coefficients},
+                        {"temporal", info.stages.temporal},    {"spatial", info.stages.spatial},
+                        {"output", info.stages.output}};
   j["complete"] = info.complete;
   j["positions_fnv1a64"] = hex(pos_hash);
   j["triangles_fnv1a64"] = hex(fnv(kFnvOffset, shape.triangles.data(), shape.triangles.size() * sizeof(Triangle)));

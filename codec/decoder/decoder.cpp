@@ -68,6 +68,7 @@ Result<Animation> Decoder::DecodeImpl(const uint8_t* data, size_t size, const Fr
   MESHWAVE_RETURN_IF_ERROR(PrepareStream(data, chunks, options_, p.get(), &gops));
   info = p->info;
   info.complete = ended;
+  info.stages.headers = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   Result<Animation> out = DecodeGops(*p, data, gops, on_frame, &info, single_gop, true, start);
   if (out.ok() && keep) *keep = std::move(p);
   return out;
@@ -156,19 +157,23 @@ Result<Animation> Decoder::DecodeGops(const PreparedStream& prep, const uint8_t*
   }
   std::atomic<bool> stopped{false};
   std::atomic<uint64_t> bytes_used{0};
-  std::mutex error_mutex;
+  std::mutex merge_mutex;
   Status first_error;
   size_t error_job = SIZE_MAX;
   ParallelFor(jobs.size(), gops_side_by_side ? workers : 1, [&](size_t ji) {
     if (stopped) return;
     uint64_t used = 0;
+    DecodeStages stages;
     const Status st = DecodeGop(prep, data, jobs[ji], gops_side_by_side ? 1 : workers, on_frame,
-                                on_frame ? nullptr : out.positions.data(), &used);
+                                on_frame ? nullptr : out.positions.data(), &used, &stages);
     bytes_used += used;
+    std::lock_guard<std::mutex> lock(merge_mutex);
+    DecodeStages& all = info.stages;
+    all.coefficients += stages.coefficients, all.temporal += stages.temporal, all.spatial += stages.spatial;
+    all.output += stages.output;
     if (st.code() == StatusCode::kCancelled) {
       stopped = true;
     } else if (!st.ok()) {
-      std::lock_guard<std::mutex> lock(error_mutex);
       if (ji < error_job) first_error = st, error_job = ji;  // side by side: the first GOP's error, whatever the timing
       if (!gops_side_by_side) stopped = true;
     }

@@ -1,5 +1,6 @@
 #include "gop_decode.h"
 
+#include <chrono>
 #include <mutex>
 #include <utility>
 
@@ -10,8 +11,26 @@
 
 namespace meshwave {
 
+namespace {
+
+// Adds the time since the last lap to one stage.
+class StageClock {
+ public:
+  void Lap(double* stage) {
+    const auto now = std::chrono::steady_clock::now();
+    *stage += std::chrono::duration<double>(now - last_).count();
+    last_ = now;
+  }
+
+ private:
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
+}  // namespace
+
 Status DecodeGop(const PreparedStream& prep, const uint8_t* data, const GopJob& job, int threads,
-                 const FrameCallback* on_frame, float* positions, uint64_t* used_out) {
+                 const FrameCallback* on_frame, float* positions, uint64_t* used_out, DecodeStages* stages) {
+  StageClock clock;
   const SequenceHeader& head = prep.head;
   const Hierarchy& h = prep.base.h;
   const size_t width = prep.width;
@@ -83,13 +102,16 @@ Status DecodeGop(const PreparedStream& prep, const uint8_t* data, const GopJob& 
     if (high && prep.high_spatial) InverseSpatial(prep.high_t, dst, lod);
   });
   if (!first_error.ok()) return first_error;
+  clock.Lap(&stages->coefficients);
   InverseGopTemporal(rows, n, width, head.temporal_filter, head.temporal_levels, head.period, stop, threads);
+  clock.Lap(&stages->temporal);
   // Row i of the result is frame gf + i * 2^stop; keep every 2^(tlevel - stop)-th: (row, output frame).
   const uint32_t sub = 1u << (tlevel - stop);
   std::vector<std::pair<uint32_t, uint32_t>> out_rows;
   for (uint32_t i = 0, k = 0; i * (1u << stop) < n; i += sub, ++k)
     if (k < job.out_frames.size() && job.out_frames[k] != UINT32_MAX) out_rows.emplace_back(i, job.out_frames[k]);
   if (prep.vertex_mode) repeats.Synthesize(out_rows, rows, width, prep.low_t, lod, threads);  // spatial first, so undone last
+  clock.Lap(&stages->spatial);
   const OutputMap& output = *prep.output;
   const uint32_t gf = job.header.first_frame;
   const size_t frame_floats = size_t(prep.out_vertices) * 3;
@@ -98,6 +120,7 @@ Status DecodeGop(const PreparedStream& prep, const uint8_t* data, const GopJob& 
       const auto& [i, frame] = out_rows[k];
       output.Write(rows + size_t(i) * width, gf + i * (1u << stop), positions + size_t(frame) * frame_floats);
     });
+    clock.Lap(&stages->output);
     return Status::Ok();
   }
   thread_local std::vector<float> frame_buffer;
@@ -106,6 +129,7 @@ Status DecodeGop(const PreparedStream& prep, const uint8_t* data, const GopJob& 
     output.Write(rows + size_t(i) * width, gf + i * (1u << stop), frame_buffer.data());
     if (!(*on_frame)(frame, frame_buffer.data())) return Status(StatusCode::kCancelled, "decode: stopped by the frame callback");
   }
+  clock.Lap(&stages->output);
   return Status::Ok();
 }
 

@@ -25,8 +25,9 @@ struct GopJob {
 // Decodes job's GOP of `data` with the state of `prep`. Without on_frame each
 // output frame is written to positions + frame * out_vertices * 3; with it,
 // frames are handed to on_frame in order (a false return gives kCancelled).
-// *used: the bytes of the chunk this decode needed.
+// *used: the bytes of the chunk this decode needed; *stages: its time per
+// stage (DecodeStages, headers left alone).
 Status DecodeGop(const PreparedStream& prep, const uint8_t* data, const GopJob& job, int threads,
-                 const FrameCallback* on_frame, float* positions, uint64_t* used);
+                 const FrameCallback* on_frame, float* positions, uint64_t* used, DecodeStages* stages);
 
 }  // namespace meshwave

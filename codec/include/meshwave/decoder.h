@@ -41,6 +41,16 @@ struct DecodeOptions {
   int threads = 0;  // 0: all cores
 };
 
+// Where a decode's time went, in seconds. headers: the container and the header
+// chunks (BASE's connectivity and hierarchy, ORIG, ATTR). The others are summed
+// over the GOPs (overlapping when GOPs are decoded side by side): the zerotree
+// blocks (with modes 1-3's inverse spatial transform, which runs row by row
+// with them), the inverse temporal lifting, mode 4's inverse spatial transform,
+// and the output frames (the frame callback included).
+struct DecodeStages {
+  double headers = 0, coefficients = 0, temporal = 0, spatial = 0, output = 0;
+};
+
 struct DecodeInfo {
   int mode = 0;
   uint32_t frames_in_stream = 0;
@@ -56,6 +66,7 @@ struct DecodeInfo {
   bool complete = false;  // the stream ended with END_ (false: a prefix, more data would follow)
   uint32_t output_vertices = 0;  // per output frame (set before the first frame is delivered)
   double seconds = 0;
+  DecodeStages stages;
 };
 
 // Receives each decoded frame in order: its index among the output frames and
