@@ -1,6 +1,8 @@
 #include "gop_decode.h"
 
+#include <algorithm>
 #include <chrono>
+#include <memory>
 #include <mutex>
 #include <utility>
 
@@ -38,9 +40,16 @@ Status DecodeGop(const PreparedStream& prep, const uint8_t* data, const GopJob& 
   const TemporalBands bands = MakeGopBands(n, head.temporal_levels, head.period);
   const uint32_t stop = GopStopLevel(bands, n, head.period, tlevel);
   // Rows needed: bands of depth > stop (the low band and the repeat band always).
-  thread_local std::vector<float> row_buffer;
-  row_buffer.assign(size_t(n) * width, 0.f);
-  float* const rows = row_buffer.data();  // (a lambda naming row_buffer would get its worker's own)
+  // Left uninitialized here: each worker clears its rows before their blocks
+  // fill them, so the clearing (and a fresh buffer's first touch) is shared too.
+  thread_local std::unique_ptr<float[]> row_buffer;
+  thread_local size_t row_capacity = 0;
+  if (row_capacity < size_t(n) * width) {
+    row_buffer.reset();
+    row_buffer.reset(new float[size_t(n) * width]);
+    row_capacity = size_t(n) * width;
+  }
+  float* const rows = row_buffer.get();  // (a lambda naming row_buffer would get its worker's own)
   // Segment positions per block, in stream order, cut at the prefix.
   const ChunkRef& c = *job.chunk;
   std::vector<std::vector<PassSpan>> spans(job.header.top_plane.size());
@@ -61,20 +70,19 @@ Status DecodeGop(const PreparedStream& prep, const uint8_t* data, const GopJob& 
     pos += p.size;
   }
   *used_out = used + 12;
-  std::vector<uint32_t> coded_rows;
-  for (uint32_t row = 0; row < n; ++row)
-    if (GopBandNeeded(bands, bands.band_of_row[row], stop)) coded_rows.push_back(row);
   RepeatRows repeats;
   repeats.Begin(n, head.period);
   // Each row's blocks on one worker; the error of the lowest row wins.
   std::mutex error_mutex;
   Status first_error;
   uint32_t error_row = UINT32_MAX;
-  ParallelFor(coded_rows.size(), threads, [&](size_t ri) {
-    const uint32_t row = coded_rows[ri];
+  ParallelFor(n, threads, [&](size_t r) {
+    const uint32_t row = uint32_t(r);
     const uint32_t band = bands.band_of_row[row];
     const bool high = band > 0;
     float* dst = rows + size_t(row) * width;
+    std::fill(dst, dst + width, 0.f);
+    if (!GopBandNeeded(bands, band, stop)) return;
     float scale[kMaxVertexLevels + 1];
     for (uint32_t j = 0; j <= h.levels; ++j) scale[j] = head.step / head.weights[head.WeightIndex(high, bands.depth[band], j)];
     thread_local ZerotreeWorkspace ws;
