@@ -29,7 +29,7 @@ first() {  # FILE -> M vertex-frames/s of a fresh process's only decode, one thr
   mvfs "$best"
 }
 {
-  echo "# Decode on 1 and 2 threads (bench/decode_threads.sh)"
+  echo "# Decode speed: threads, first decode, stages (bench/decode_threads.sh)"
   echo
   echo "Produced by \`bash bench/decode_threads.sh\` on $(nproc) cores ($(lscpu | sed -n 's/^Model name: *//p' | head -1)), $(date -u +%Y-%m-%d)."
   echo "Mode iv at 2 bpvf, decoded onto the input connectivity; M vertex-frames/s, best of 20 runs (the settings in turn)."
@@ -50,6 +50,20 @@ first() {  # FILE -> M vertex-frames/s of a fresh process's only decode, one thr
     done
     a1=$(mvfs "$a1") a2=$(mvfs "$a2") s1=$(mvfs "$s1") s2=$(mvfs "$s2") c1=$(first "$f")
     echo "| $s | ${gops:-?} | $a1 | $a2 | $(awk -v a="$a1" -v b="$a2" 'BEGIN { printf "%.2fx", b / a }') | $s1 | $s2 | $(awk -v a="$s1" -v b="$s2" 'BEGIN { printf "%.2fx", b / a }') | $c1 |"
+  done
+  echo
+  echo "Where one thread's time goes (\`DecodeInfo::stages\` of the fastest of 10 one-shot decodes, ms): the header"
+  echo "chunks (BASE's connectivity and vertex hierarchy), the zerotree blocks, the inverse temporal lifting,"
+  echo "the spatial synthesis (fan frames, update, prediction) and the output frames."
+  echo
+  echo "| sequence | total | headers | zerotree | temporal | spatial | output | all but the zerotree |"
+  echo "|---|---|---|---|---|---|---|---|"
+  for s in horse-gallop samba pcow chickenCrossing; do
+    j=$(build-bench/bench/meshwave_decode_speed "$work/$s.mwv" --original-connectivity --repeat 10 --threads 1)
+    field() { echo "$j" | sed "s/.*\"$1\": \([0-9.]*\).*/\1/"; }
+    awk -v t="$(field seconds)" -v h="$(field headers)" -v c="$(field coefficients)" -v tl="$(field temporal)" \
+        -v sp="$(field spatial)" -v o="$(field output)" -v name="$s" \
+        'BEGIN { printf "| %s | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f |\n", name, t * 1e3, h * 1e3, c * 1e3, tl * 1e3, sp * 1e3, o * 1e3, (h + tl + sp + o) * 1e3 }'
   done
 } > "$out.tmp"
 mv "$out.tmp" "$out"
