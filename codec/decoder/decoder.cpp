@@ -1,30 +1,22 @@
-// One-shot decoder: container, HEAD, BASE (Draco), ORIG, GOPs in parallel.
+// One-shot decoder: the container, the header chunks (PrepareStream), then
+// the GOPs (decoder/gop_decode.cpp), one at a time on every worker or side by
+// side; and the streaming decoder, which hands them over a GOP at a time.
 #include "meshwave/decoder.h"
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <cmath>
 #include <cstring>
 #include <cstdint>
 #include <mutex>
 #include <thread>
 
+#include "../common/batch_synthesis.h"
 #include "../common/byte_io.h"
 #include "../common/format.h"
-#include "../common/hierarchy.h"
-#include "../common/vertex_hierarchy.h"
-#include "../common/location_model.h"
 #include "../common/parallel.h"
-#include "../common/wavelet.h"
-#include "../common/zerotree.h"
-#include "../common/edge_map.h"
-#include "draco_connectivity.h"
-#include "orig_chunk_parse.h"
-#include "output_map.h"
-#include "prepared_stream.h"
-#include "../common/batch_synthesis.h"
 #include "gop_decode.h"
+#include "prepared_stream.h"
 #include "stages.h"
 
 namespace meshwave {
