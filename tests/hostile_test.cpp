@@ -111,6 +111,47 @@ TEST_P(Hostile, BitFlipsBehindARepairedCrc) {
   }
 }
 
+// Hostile bytes on several threads: the result of one thread, error message
+// included, whether the GOPs are decoded side by side (2 threads, 5 GOPs) or
+// one at a time on every worker (3 threads), one-shot or frame by frame.
+TEST_P(Hostile, ThreadsGiveTheResultOfOne) {
+  EncoderSettings s;
+  s.mode = GetParam();
+  s.auto_mode = false;
+  s.remesh.levels = 1;
+  s.gop = 4;
+  s.rate_bpvf = 24;
+  Result<std::vector<uint8_t>> full = Encoder(s).Encode(MakeWavingTorus(16, 8, 17));
+  ASSERT_TRUE(full.ok()) << full.status().ToString();
+  auto decode = [](const std::vector<uint8_t>& b, int threads, bool by_frame) {
+    DecodeOptions o = Tight(true);
+    o.threads = threads;
+    std::vector<float> frames;
+    Result<Animation> a = by_frame ? Decoder(o).DecodeFrames(b.data(), b.size(), [&](uint32_t, const float* p) {
+      frames.insert(frames.end(), p, p + 16 * 8 * 3);
+      return true;
+    })
+                                   : Decoder(o).Decode(b);
+    if (!a.ok()) return std::make_pair(false, a.status().ToString());
+    return std::make_pair(true, std::string(reinterpret_cast<const char*>(by_frame ? frames.data() : a->positions.data()),
+                                            (by_frame ? frames.size() : a->positions.size()) * sizeof(float)));
+  };
+  std::mt19937 rng(31);
+  int errors = 0;
+  for (int i = 0; i < 300; ++i) {
+    std::vector<uint8_t> b = *full;
+    b[12 + rng() % (b.size() - 12)] ^= uint8_t(1u << (rng() % 8));
+    RepairChunkCrcs(&b);
+    for (bool by_frame : {false, true}) {
+      const auto one = decode(b, 1, by_frame);
+      errors += !one.first;
+      EXPECT_EQ(decode(b, 2, by_frame), one) << "flip " << i << ", 2 threads";
+      EXPECT_EQ(decode(b, 3, by_frame), one) << "flip " << i << ", 3 threads";
+    }
+  }
+  EXPECT_GT(errors, 0);  // some flips are errors, so their messages were compared too
+}
+
 INSTANTIATE_TEST_SUITE_P(Modes, Hostile, ::testing::Values(EncodeMode::kTemporal, EncodeMode::kSpatioTemporal, EncodeMode::kVertexHierarchy),
                          [](const auto& param_info) { return "Mode" + std::to_string(int(param_info.param)); });
 
