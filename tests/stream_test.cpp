@@ -263,6 +263,8 @@ TEST(StreamDecoder, InspectGivesTheDecodesInfoWithoutAGop) {
       ASSERT_TRUE(Decoder(o).Inspect(bytes.data(), bytes.size(), &inspected).ok());
       EXPECT_EQ(inspected.mode, decoded.mode);
       EXPECT_EQ(inspected.frames_in_stream, decoded.frames_in_stream);
+      EXPECT_GT(inspected.frame_rate, 0.0);
+      EXPECT_EQ(inspected.frame_rate, decoded.frame_rate);
       EXPECT_EQ(inspected.input_vertex_count, decoded.input_vertex_count);
       EXPECT_EQ(inspected.levels, decoded.levels);
       EXPECT_EQ(inspected.level_vertices, decoded.level_vertices);

@@ -25,6 +25,7 @@ Status PrepareStream(const uint8_t* data, const std::vector<ChunkRef>& chunks, c
     return Status(StatusCode::kParseError, "stream: a complete BASE chunk must follow HEAD (needs more data?)");
   info.mode = int(head.mode);
   info.frames_in_stream = head.frame_count;
+  info.frame_rate = head.frame_rate;
   info.input_vertex_count = head.input_vertex_count;
 
   // BASE.

@@ -232,18 +232,14 @@ PyAnimation Decode(py::bytes data, bool original_connectivity, int lod, py::obje
 }
 
 py::dict Info(py::bytes data) {
-  DecodeOptions o;
-  o.frame_count = 1;
-  o.lod = 0;
-  o.threads = 1;
   const std::string_view bytes = data;
-  DecodeInfo info;
-  Result<Animation> a = Status(StatusCode::kCancelled, "not run");
+  DecodeInfo info;  // from the header chunks alone
+  Status st;
   {
     py::gil_scoped_release release;
-    a = Decoder(o).Decode(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size(), &info);
+    st = Decoder(DecodeOptions()).Inspect(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size(), &info);
   }
-  if (!a.ok()) Throw(a.status());
+  if (!st.ok()) Throw(st);
   static const char* const kModeNames[] = {"?", "i", "ii", "iii", "iv"};
   py::dict d;
   d["mode"] = kModeNames[info.mode >= 1 && info.mode <= 4 ? info.mode : 0];
@@ -253,7 +249,7 @@ py::dict Info(py::bytes data) {
   d["levels"] = info.levels;
   d["level_vertices"] = info.level_vertices;
   d["has_original_connectivity"] = info.has_original_connectivity;
-  d["fps"] = a->frame_rate;
+  d["fps"] = info.frame_rate;
   d["bytes"] = bytes.size();
   return d;
 }

@@ -57,6 +57,7 @@ def test_encode_decode_kg_and_report(horse):
     assert d["kg_percent"] == pytest.approx(e)
     i = meshwave.info(mwv)
     assert i["frames"] == 48 and i["input_vertices"] == 8431 and i["mode"] == report["mode_used"]
+    assert i["fps"] == pytest.approx(dec.fps) and i["has_original_connectivity"]
 
 
 def test_same_bytes_as_the_cli(tmp_path, horse):

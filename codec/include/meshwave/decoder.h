@@ -54,6 +54,7 @@ struct DecodeStages {
 struct DecodeInfo {
   int mode = 0;
   uint32_t frames_in_stream = 0;
+  double frame_rate = 0;  // of the stream (HEAD), frames per second
   uint32_t input_vertex_count = 0;
   uint32_t base_vertices = 0;
   uint32_t levels = 0;
