@@ -1,12 +1,12 @@
 #include "batch_synthesis.h"
 
-#include "parallel.h"
-
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
 #include <cstring>
 #include <vector>
+
+#include "parallel.h"
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
