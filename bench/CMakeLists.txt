@@ -33,3 +33,7 @@ target_link_libraries(meshwave_vertex_order_estimate PRIVATE meshwave_io meshwav
 # Where the bytes of ORIG's unweld table go (the estimate behind its next format).
 add_executable(meshwave_unweld_estimate unweld_estimate.cpp)
 target_link_libraries(meshwave_unweld_estimate PRIVATE meshwave_io meshwave_common meshwave_build_flags)
+
+# What a multi-symbol coder would cost and save against the zerotree (an estimate).
+add_executable(meshwave_coefficient_coder_estimate coefficient_coder_estimate.cpp)
+target_link_libraries(meshwave_coefficient_coder_estimate PRIVATE meshwave_decoder meshwave_common meshwave_build_flags)
