@@ -54,10 +54,12 @@ void Normalize(const uint32_t count[kSymbols], Context* c) {
   for (int s = 0; s < kSymbols; ++s) c->cum[s + 1] = uint16_t(c->cum[s] + c->freq[s]);
 }
 
-// A block's coded form: the rANS bytes (read forwards), raw bits, table bytes.
+// A block's coded form: the rANS bytes (read forwards), raw bits, and its
+// tables with what sending them costs (a decoder would parse them back).
 struct Coded {
   std::vector<uint8_t> rans;
   std::vector<uint8_t> raw;
+  std::vector<Context> table;
   size_t table_bytes = 0;
   size_t raw_bits = 0;
 };
@@ -98,8 +100,9 @@ Coded Encode(const mw::Hierarchy& h, const std::vector<uint8_t>& levels, const s
     ctx[v] = uint8_t(ContextOf(h, levels, q, v));
     ++count[size_t(ctx[v]) * kSymbols + size_t(std::min<int64_t>(std::abs(int64_t(q[v])), kEscape))];
   }
-  std::vector<Context> table(contexts);
   Coded c;
+  std::vector<Context>& table = c.table;
+  table.resize(size_t(contexts));
   for (int k = 0; k < contexts; ++k) {
     Normalize(&count[size_t(k) * kSymbols], &table[size_t(k)]);
     // Table cost: a used context sends its 16 frequencies, 2 bytes each when nonzero, a byte when zero.
@@ -138,7 +141,7 @@ Coded Encode(const mw::Hierarchy& h, const std::vector<uint8_t>& levels, const s
 }
 
 // Decodes a block coded by Encode (its tables given, as a decoder would have
-// parsed them) into out; returns false on a mismatch.
+// parsed them) into out.
 void Decode(const mw::Hierarchy& h, const std::vector<uint8_t>& levels, const std::vector<Context>& table,
             const Coded& c, std::vector<int32_t>* out) {
   const uint32_t n = uint32_t(out->size());
@@ -227,14 +230,8 @@ int main(int argc, char** argv) {
         coefficients += n;
         if (spans[b].empty()) continue;  // nothing coded: both coders send nothing
         const Coded coded = Encode(h, prep.levels, q);
-        // The tables, as the decoder would parse them: rebuilt from the same counts.
-        std::vector<uint32_t> count(size_t(mw::kContextLevels) * 2 * kSymbols, 0);
-        for (uint32_t v = 0; v < n; ++v)
-          ++count[size_t(ContextOf(h, prep.levels, q, v)) * kSymbols + size_t(std::min<int64_t>(std::abs(int64_t(q[v])), kEscape))];
-        std::vector<Context> table(size_t(mw::kContextLevels) * 2);
-        for (size_t k = 0; k < table.size(); ++k) Normalize(&count[k * kSymbols], &table[k]);
         t = Now();
-        Decode(h, prep.levels, table, coded, &back);
+        Decode(h, prep.levels, coded.table, coded, &back);
         ms_s += Now() - t;
         if (back != q) {
           std::fprintf(stderr, "%s: block %zu does not decode back\n", argv[a], b);
