@@ -14,17 +14,16 @@ data="${MESHWAVE_DATA_DIR:-$(pwd)/../shared/data}"
 bash scripts/build.sh build-bench -DMESHWAVE_BUILD_BENCH=ON -DMESHWAVE_BUILD_TESTS=OFF -DMESHWAVE_DATA_DIR="$data" > /dev/null
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
+vfps() { sed 's/.*"vertex_frames_per_second": \([0-9.]*\).*/\1/'; }  # of meshwave_decode_speed's JSON
 run() {  # FILE THREADS [--stream] -> vertex-frames/s, best of 4 runs
-  build-bench/bench/meshwave_decode_speed "$1" --original-connectivity --repeat 4 --threads "$2" ${3:-} |
-    sed 's/.*"vertex_frames_per_second": \([0-9.]*\).*/\1/'
+  build-bench/bench/meshwave_decode_speed "$1" --original-connectivity --repeat 4 --threads "$2" ${3:-} | vfps
 }
 max() { awk -v a="$1" -v b="$2" 'BEGIN { print (b > a ? b : a) }'; }
 mvfs() { awk -v v="$1" 'BEGIN { printf "%.2f", v / 1e6 }'; }
 first() {  # FILE -> M vertex-frames/s of a fresh process's only decode, one thread, best of 5 processes
   local best=0
   for _ in 1 2 3 4 5; do
-    best=$(max "$best" "$(build-bench/bench/meshwave_decode_speed "$1" --original-connectivity --repeat 1 --threads 1 |
-                          sed 's/.*"vertex_frames_per_second": \([0-9.]*\).*/\1/')")
+    best=$(max "$best" "$(build-bench/bench/meshwave_decode_speed "$1" --original-connectivity --repeat 1 --threads 1 | vfps)")
   done
   mvfs "$best"
 }

@@ -18,14 +18,14 @@
 namespace meshwave {
 namespace {
 
-std::vector<uint8_t> SmallStream(EncodeMode mode) {
+std::vector<uint8_t> SmallStream(EncodeMode mode, uint32_t frames = 9) {  // GOPs of 4 frames
   EncoderSettings s;
   s.mode = mode;
   s.auto_mode = false;
   s.remesh.levels = 1;
   s.gop = 4;
   s.rate_bpvf = 24;
-  Result<std::vector<uint8_t>> bytes = Encoder(s).Encode(MakeWavingTorus(16, 8, 9));
+  Result<std::vector<uint8_t>> bytes = Encoder(s).Encode(MakeWavingTorus(16, 8, frames));
   EXPECT_TRUE(bytes.ok()) << bytes.status().ToString();
   return bytes.ok() ? *bytes : std::vector<uint8_t>();
 }
@@ -115,14 +115,8 @@ TEST_P(Hostile, BitFlipsBehindARepairedCrc) {
 // included, whether the GOPs are decoded side by side (2 threads, 5 GOPs) or
 // one at a time on every worker (3 threads), one-shot or frame by frame.
 TEST_P(Hostile, ThreadsGiveTheResultOfOne) {
-  EncoderSettings s;
-  s.mode = GetParam();
-  s.auto_mode = false;
-  s.remesh.levels = 1;
-  s.gop = 4;
-  s.rate_bpvf = 24;
-  Result<std::vector<uint8_t>> full = Encoder(s).Encode(MakeWavingTorus(16, 8, 17));
-  ASSERT_TRUE(full.ok()) << full.status().ToString();
+  const std::vector<uint8_t> full = SmallStream(GetParam(), 17);
+  ASSERT_FALSE(full.empty());
   auto decode = [](const std::vector<uint8_t>& b, int threads, bool by_frame) {
     DecodeOptions o = Tight(true);
     o.threads = threads;
@@ -139,7 +133,7 @@ TEST_P(Hostile, ThreadsGiveTheResultOfOne) {
   std::mt19937 rng(31);
   int errors = 0;
   for (int i = 0; i < 300; ++i) {
-    std::vector<uint8_t> b = *full;
+    std::vector<uint8_t> b = full;
     b[12 + rng() % (b.size() - 12)] ^= uint8_t(1u << (rng() % 8));
     RepairChunkCrcs(&b);
     for (bool by_frame : {false, true}) {

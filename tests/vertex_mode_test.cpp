@@ -232,16 +232,18 @@ TEST(VertexLifting, RowsAtOnceGiveTheOneRowBits) {
     for (uint32_t r = 0; r < frames; ++r) InverseSpatial(t, one.data() + r * width, max_level);
     for (uint32_t count = 1; count <= frames; count += 5) {
       std::vector<uint32_t> ids;
-      for (uint32_t r = 0; r < count; ++r) ids.push_back((r * 7) % frames);  // any order
+      for (uint32_t r = 0; r < count; ++r) ids.push_back((r * 7) % frames);  // a spread-out subset
       std::sort(ids.begin(), ids.end());
       ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
-      std::vector<float> many = rows;
-      InverseSpatialRows(t, many.data(), width, ids.data(), ids.size(), max_level);
-      for (uint32_t r = 0; r < frames; ++r) {
-        const bool done = std::binary_search(ids.begin(), ids.end(), r);
-        const float* want = (done ? one.data() : rows.data()) + r * width;
-        ASSERT_EQ(std::memcmp(want, many.data() + r * width, width * sizeof(float)), 0)
-            << "row " << r << " of " << ids.size() << ", max_level " << max_level;
+      for (int threads : {1, 3}) {  // batches on several workers too
+        std::vector<float> many = rows;
+        InverseSpatialRows(t, many.data(), width, ids.data(), ids.size(), max_level, threads);
+        for (uint32_t r = 0; r < frames; ++r) {
+          const bool done = std::binary_search(ids.begin(), ids.end(), r);
+          const float* want = (done ? one.data() : rows.data()) + r * width;
+          ASSERT_EQ(std::memcmp(want, many.data() + r * width, width * sizeof(float)), 0)
+              << "row " << r << " of " << ids.size() << ", max_level " << max_level << ", " << threads << " threads";
+        }
       }
     }
   }

@@ -30,16 +30,29 @@ Result<Animation> Decoder::DecodeFrames(const uint8_t* data, size_t size, const 
   return DecodeImpl(data, size, &on_frame, info, false);
 }
 
-Status Decoder::Inspect(const uint8_t* data, size_t size, DecodeInfo* info) const {
-  const size_t avail = options_.max_bytes ? size_t(std::min<uint64_t>(size, options_.max_bytes)) : size;
-  std::vector<ChunkRef> chunks;
+namespace {
+
+// The stages every decode starts with: the container of the first
+// opt.max_bytes bytes (all when 0), with framing and CRCs, then the header
+// chunks and what the options ask of them. *chunks holds what *gops points to.
+Status ReadHeaderChunks(const uint8_t* data, size_t size, const DecodeOptions& opt, std::vector<ChunkRef>* chunks,
+                        PreparedStream* p, std::vector<const ChunkRef*>* gops) {
+  const size_t avail = opt.max_bytes ? size_t(std::min<uint64_t>(size, opt.max_bytes)) : size;
   bool ended = false;
-  MESHWAVE_RETURN_IF_ERROR(ReadContainer(data, avail, &chunks, &ended));
+  MESHWAVE_RETURN_IF_ERROR(ReadContainer(data, avail, chunks, &ended));
+  MESHWAVE_RETURN_IF_ERROR(PrepareStream(data, *chunks, opt, p, gops));
+  p->info.complete = ended;
+  return Status::Ok();
+}
+
+}  // namespace
+
+Status Decoder::Inspect(const uint8_t* data, size_t size, DecodeInfo* info) const {
+  std::vector<ChunkRef> chunks;
   PreparedStream p;
   std::vector<const ChunkRef*> gops;
-  MESHWAVE_RETURN_IF_ERROR(PrepareStream(data, chunks, options_, &p, &gops));
+  MESHWAVE_RETURN_IF_ERROR(ReadHeaderChunks(data, size, options_, &chunks, &p, &gops));
   *info = p.info;
-  info->complete = ended;
   return Status::Ok();
 }
 
@@ -49,17 +62,12 @@ Result<Animation> Decoder::DecodeImpl(const uint8_t* data, size_t size, const Fr
   DecodeInfo local;
   DecodeInfo& info = info_out ? *info_out : local;
   info = DecodeInfo();
-  const size_t avail = options_.max_bytes ? size_t(std::min<uint64_t>(size, options_.max_bytes)) : size;
-  // Stages: the container (framing and CRCs), the header chunks and what the
-  // options ask of them (PrepareStream), then each GOP's synthesis and output.
+  // Stages: the container and the header chunks, then each GOP's synthesis and output.
   std::vector<ChunkRef> chunks;
-  bool ended = false;
-  MESHWAVE_RETURN_IF_ERROR(ReadContainer(data, avail, &chunks, &ended));
   auto p = std::make_unique<PreparedStream>();
   std::vector<const ChunkRef*> gops;
-  MESHWAVE_RETURN_IF_ERROR(PrepareStream(data, chunks, options_, p.get(), &gops));
+  MESHWAVE_RETURN_IF_ERROR(ReadHeaderChunks(data, size, options_, &chunks, p.get(), &gops));
   info = p->info;
-  info.complete = ended;
   info.stages.headers = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   Result<Animation> out = DecodeGops(*p, data, gops, on_frame, &info, single_gop, true, start);
   if (out.ok() && keep) *keep = std::move(p);

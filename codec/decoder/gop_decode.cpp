@@ -45,7 +45,7 @@ Status DecodeGop(const PreparedStream& prep, const uint8_t* data, const GopJob& 
   thread_local std::unique_ptr<float[]> row_buffer;
   thread_local size_t row_capacity = 0;
   if (row_capacity < size_t(n) * width) {
-    row_buffer.reset();
+    row_buffer.reset();  // the old buffer freed first: never both at once
     row_buffer.reset(new float[size_t(n) * width]);
     row_capacity = size_t(n) * width;
   }
