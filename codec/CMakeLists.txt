@@ -12,6 +12,7 @@ add_library(meshwave_common STATIC
   common/wavelet.cpp
   common/batch_synthesis.cpp
   common/gop_temporal.cpp
+  common/huge_pages.cpp
   common/zerotree_decoder.cpp
   common/format.cpp)
 add_library(meshwave::common ALIAS meshwave_common)

@@ -2,10 +2,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cstring>
+#include <new>
 #include <random>
 #include <thread>
 
+#include "../codec/common/huge_pages.h"
 #include "meshwave/decoder.h"
 #include "meshwave/encoder.h"
 #include "meshwave/meshwave_c.h"
@@ -294,6 +297,27 @@ TEST(StreamDecoder, DecodeInfoSaysWhereTheTimeWent) {
   for (double stage : {t.headers, t.coefficients, t.temporal, t.spatial, t.output}) EXPECT_GT(stage, 0.0);
   const double sum = t.headers + t.coefficients + t.temporal + t.spatial + t.output;
   EXPECT_LE(sum, info.seconds);
+}
+
+// The GOP buffer's allocator: 2 MiB-aligned when that large (so that the
+// huge-page hint covers all of it), every float kept, impossible sizes refused.
+TEST(HugePages, LargeBuffersAreAlignedAndKeepTheirValues) {
+  const size_t count = (size_t(5) << 20) / sizeof(float) + 7;
+  HugeFloatBuffer big = AllocateHugeFloats(count);
+  ASSERT_NE(big.get(), nullptr);
+  EXPECT_EQ(reinterpret_cast<uintptr_t>(big.get()) % (size_t(2) << 20), 0u);
+  for (size_t i = 0; i < count; ++i) big[i] = float(i % 4093);
+  size_t wrong = 0;
+  for (size_t i = 0; i < count; ++i) wrong += big[i] != float(i % 4093);
+  EXPECT_EQ(wrong, 0u);
+  HugeFloatBuffer small = AllocateHugeFloats(3);
+  ASSERT_NE(small.get(), nullptr);
+  small[2] = 1.5f;
+  EXPECT_EQ(small[2], 1.5f);
+  EXPECT_THROW(AllocateHugeFloats(SIZE_MAX / 2), std::bad_alloc);
+  std::vector<float> v(1000, 2.f);
+  AdviseHugePages(v.data(), v.size() * sizeof(float));  // less than a huge page: nothing to advise, nothing changed
+  EXPECT_EQ(std::count(v.begin(), v.end(), 2.f), 1000);
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include "../common/batch_synthesis.h"
 #include "../common/byte_io.h"
 #include "../common/format.h"
+#include "../common/huge_pages.h"
 #include "../common/parallel.h"
 #include "gop_decode.h"
 #include "prepared_stream.h"
@@ -149,7 +150,12 @@ Result<Animation> Decoder::DecodeGops(const PreparedStream& prep, const uint8_t*
   out.frame_rate = head.frame_rate / stride;
   out.frame_rate_known = head.frame_rate_known;
   out.start_time = head.start_time + double(first) / head.frame_rate;
-  if (!on_frame) out.positions.assign(size_t(out_frame_count * out_vertices * 3), 0.f);  // below max_memory_bytes
+  if (!on_frame) {  // below max_memory_bytes; huge pages asked for before the first touch
+    const size_t count = size_t(out_frame_count * out_vertices * 3);
+    out.positions.reserve(count);
+    AdviseHugePages(out.positions.data(), count * sizeof(float));
+    out.positions.assign(count, 0.f);
+  }
   if (want_shape) {
     out.triangles = prep.triangles;
     out.attributes = prep.parts.attributes.attributes;

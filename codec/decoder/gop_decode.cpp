@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "../common/gop_temporal.h"
+#include "../common/huge_pages.h"
 #include "../common/parallel.h"
 #include "../common/zerotree.h"
 #include "repeat_rows.h"
@@ -42,11 +43,11 @@ Status DecodeGop(const PreparedStream& prep, const uint8_t* data, const GopJob& 
   // Rows needed: bands of depth > stop (the low band and the repeat band always).
   // Left uninitialized here: each worker clears its rows before their blocks
   // fill them, so the clearing (and a fresh buffer's first touch) is shared too.
-  thread_local std::unique_ptr<float[]> row_buffer;
+  thread_local HugeFloatBuffer row_buffer;
   thread_local size_t row_capacity = 0;
   if (row_capacity < size_t(n) * width) {
     row_buffer.reset();  // the old buffer freed first: never both at once
-    row_buffer.reset(new float[size_t(n) * width]);
+    row_buffer = AllocateHugeFloats(size_t(n) * width);
     row_capacity = size_t(n) * width;
   }
   float* const rows = row_buffer.get();  // (a lambda naming row_buffer would get its worker's own)
