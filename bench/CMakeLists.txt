@@ -15,7 +15,9 @@ target_compile_definitions(meshwave_rd PRIVATE MESHWAVE_DATA_DIR="${MESHWAVE_DAT
 
 # Decoder kernels: range and zerotree decoding, inverse lifting, a full GOP.
 add_executable(meshwave_codec_bench codec_bench.cpp)
-target_link_libraries(meshwave_codec_bench PRIVATE meshwave_encoder meshwave_decoder benchmark::benchmark meshwave_build_flags)
+target_link_libraries(meshwave_codec_bench PRIVATE meshwave_io meshwave_encoder meshwave_decoder benchmark::benchmark
+  meshwave_build_flags)
+target_compile_definitions(meshwave_codec_bench PRIVATE MESHWAVE_DATA_DIR="${MESHWAVE_DATA_DIR}")
 
 # Where the bits of a mode (iv) stream go (bench/RESULTS-bits.md).
 add_executable(meshwave_bits bits.cpp)

@@ -4,7 +4,10 @@
 // Run: build/bench/meshwave_codec_bench
 #include <benchmark/benchmark.h>
 
+#include <cstdio>
+#include <cstring>
 #include <random>
+#include <string>
 
 #include "../codec/common/batch_synthesis.h"
 #include "../codec/common/hierarchy.h"
@@ -16,6 +19,7 @@
 #include "../codec/encoder/zerotree_encoder.h"
 #include "meshwave/decoder.h"
 #include "meshwave/encoder.h"
+#include "meshwave/io.h"
 #include "meshwave/procedural.h"
 #include "../tests/octasphere.h"
 
@@ -118,6 +122,56 @@ void BM_VertexHierarchy(benchmark::State& state) {
   state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(a.vertex_count));
 }
 BENCHMARK(BM_VertexHierarchy)->Unit(benchmark::kMillisecond);
+
+// The same on the four sequences' own connectivity (MESHWAVE_DATA_DIR), with
+// the decoder's arguments. The label carries an FNV-1a hash of everything the
+// hierarchy holds, so that two builds can be checked to derive the same one.
+const char* const kSequences[] = {"horse-gallop", "samba", "pcow", "chickenCrossing"};
+
+uint64_t HierarchyHash(const VertexHierarchy& vh) {
+  uint64_t hash = 1469598103934665603ull;
+  auto add = [&](uint32_t x) { hash = (hash ^ x) * 1099511628211ull; };
+  for (uint32_t x : vh.vertex_of) add(x);
+  for (uint32_t x : vh.h.level_vertices) add(x);
+  for (const std::vector<Triangle>& level : vh.h.level_triangles)
+    for (const Triangle& t : level)
+      for (uint32_t c : t) add(c);
+  for (uint32_t x : vh.h.tree_parent) add(x);
+  for (uint32_t x : vh.stencils.begin) add(x);
+  for (uint32_t x : vh.stencils.index) add(x);
+  for (uint32_t x : vh.stencils.fan) add(x);
+  for (float w : vh.stencils.update) {
+    uint32_t bits;
+    std::memcpy(&bits, &w, 4);
+    add(bits);
+  }
+  return hash;
+}
+
+void BM_VertexHierarchyOf(benchmark::State& state) {
+  const std::string name = kSequences[state.range(0)];
+  const Result<Animation> mesh = ReadMesh(std::string(MESHWAVE_DATA_DIR) + "/" + name + ".obj");
+  if (!mesh.ok()) {
+    state.SkipWithError(("no " + name + ".obj in MESHWAVE_DATA_DIR").c_str());
+    return;
+  }
+  const Animation& a = mesh.value();
+  VertexHierarchy first;  // the encoder's choice of levels, then the decoder's call with that count
+  if (!BuildVertexHierarchy(a.vertex_count, a.triangles, kChooseVertexLevels, EncoderSettings().vertex_base_vertices, &first).ok()) {
+    state.SkipWithError("the hierarchy failed");
+    return;
+  }
+  for (auto _ : state) {
+    VertexHierarchy vh;
+    benchmark::DoNotOptimize(BuildVertexHierarchy(a.vertex_count, a.triangles, first.h.levels, 0, &vh).ok());
+  }
+  state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(a.vertex_count));
+  char label[96];
+  std::snprintf(label, sizeof label, "%s, %u levels, hash %016llx", name.c_str(), first.h.levels,
+                static_cast<unsigned long long>(HierarchyHash(first)));
+  state.SetLabel(label);
+}
+BENCHMARK(BM_VertexHierarchyOf)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
 
 // Mode iv's spatial synthesis (fan frames) of 32 frames: one row at a time
 // (0) or as SIMD lanes (1). Items: vertex-frames.
