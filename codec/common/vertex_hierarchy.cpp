@@ -10,6 +10,7 @@ namespace {
 struct CollapseMesh {
   std::vector<Triangle> faces;
   std::vector<uint8_t> face_alive;
+  size_t alive_count = 0;
   std::vector<std::vector<uint32_t>> faces_of;
 
   CollapseMesh(uint32_t n, const std::vector<Triangle>& t) : faces(t), face_alive(t.size(), 1), faces_of(n) {
@@ -24,57 +25,29 @@ struct CollapseMesh {
         continue;
       }
       for (int k = 0; k < 3; ++k) faces_of[x[size_t(k)]].push_back(f);
+      ++alive_count;
     }
   }
 
-  // v's ring in fan order; false unless v's faces form one manifold fan
-  // (a cycle, or a chain when v is on a boundary).
-  bool Fan(uint32_t v, std::vector<uint32_t>* ring, bool* boundary) const {
-    ring->clear();
-    const std::vector<uint32_t>& fs = faces_of[v];
-    if (fs.empty()) return false;
-    std::vector<std::pair<uint32_t, uint32_t>> edges;  // (a, b): face (v, a, b) in rotation order
-    for (uint32_t f : fs) {
-      const Triangle& t = faces[f];
-      int at = -1, count = 0;
-      for (int k = 0; k < 3; ++k)
-        if (t[size_t(k)] == v) at = k, ++count;
-      if (count != 1) return false;
-      const uint32_t a = t[size_t((at + 1) % 3)], b = t[size_t((at + 2) % 3)];
-      if (a == b) return false;
-      edges.emplace_back(a, b);
+  // The faces alive, in face order. Branch-free: every face is copied, the
+  // cursor moves past the alive ones (a slot to spare for the dead ones after).
+  std::vector<Triangle> AliveFaces() const {
+    std::vector<Triangle> t(alive_count + 1);
+    size_t k = 0;
+    for (size_t f = 0; f < faces.size(); ++f) {
+      t[std::min(k, alive_count)] = faces[f];
+      k += face_alive[f];
     }
-    std::sort(edges.begin(), edges.end());
-    for (size_t i = 1; i < edges.size(); ++i)
-      if (edges[i].first == edges[i - 1].first) return false;  // two faces leave v through the same edge
-    auto next_of = [&](uint32_t a) -> int64_t {
-      auto it = std::lower_bound(edges.begin(), edges.end(), std::make_pair(a, uint32_t(0)));
-      return it != edges.end() && it->first == a ? int64_t(it->second) : -1;
-    };
-    std::vector<uint32_t> targets;
-    for (const auto& e : edges) targets.push_back(e.second);
-    std::sort(targets.begin(), targets.end());
-    for (size_t i = 1; i < targets.size(); ++i)
-      if (targets[i] == targets[i - 1]) return false;
-    // A chain starts at a source that is no edge's target.
-    uint32_t start = edges[0].first;
-    int starts = 0;
-    for (const auto& e : edges)
-      if (!std::binary_search(targets.begin(), targets.end(), e.first)) start = e.first, ++starts;
-    if (starts > 1) return false;
-    *boundary = starts == 1;
-    uint32_t x = start;
-    for (size_t steps = 0; steps <= edges.size(); ++steps) {
-      ring->push_back(x);
-      const int64_t y = next_of(x);
-      if (y < 0) break;
-      x = uint32_t(y);
-      if (!*boundary && x == start) break;
-    }
-    const size_t expect = edges.size() + (*boundary ? 1 : 0);
-    if (ring->size() != expect) return false;  // more than one fan
-    return true;
+    t.resize(alive_count);
+    return t;
   }
+
+  // v's ring in fan order; false unless v's faces form one manifold fan
+  // (a cycle, or a chain when v is on a boundary). A cycle starts at its
+  // least vertex. Only removal candidates (at most kMaxRemovalFaces faces)
+  // are asked, so the fan's edges fit in fixed arrays and every test is a
+  // branch-free scan: whether two corners match is what mispredicts.
+  bool Fan(uint32_t v, std::vector<uint32_t>* ring, bool* boundary) const;
 
   bool HasFace(uint32_t u, uint32_t a, uint32_t b) const {
     for (uint32_t f : faces_of[u]) {
@@ -91,6 +64,7 @@ struct CollapseMesh {
       const bool has_u = t[0] == u || t[1] == u || t[2] == u;
       if (has_u) {
         face_alive[f] = 0;
+        --alive_count;
         for (uint32_t x : t) {
           if (x == v) continue;
           std::vector<uint32_t>& l = faces_of[x];
@@ -111,6 +85,49 @@ struct CollapseMesh {
 constexpr uint32_t kMaxRemovalFaces = 24;
 constexpr size_t kMaxTargetFaces = 48;
 
+bool CollapseMesh::Fan(uint32_t v, std::vector<uint32_t>* ring, bool* boundary) const {
+  ring->clear();
+  const std::vector<uint32_t>& fs = faces_of[v];
+  const size_t n = fs.size();
+  if (n == 0 || n > kMaxRemovalFaces) return false;
+  uint32_t a[kMaxRemovalFaces], b[kMaxRemovalFaces];  // face (v, a, b) in rotation order
+  for (size_t i = 0; i < n; ++i) {
+    const Triangle& t = faces[fs[i]];
+    if ((t[0] == v) + (t[1] == v) + (t[2] == v) != 1) return false;
+    const size_t at = t[1] == v ? 1 : t[2] == v ? 2 : 0;
+    a[i] = t[(at + 1) % 3], b[i] = t[(at + 2) % 3];
+  }
+  // No degenerate edge, no two faces leaving v through one edge or entering
+  // through one; a chain starts at the one source that is no edge's target.
+  bool bad = false;
+  size_t starts = 0;
+  uint32_t start = UINT32_MAX, least = UINT32_MAX;
+  for (size_t i = 0; i < n; ++i) {
+    bool targeted = false;
+    bad |= a[i] == b[i];
+    for (size_t j = 0; j < n; ++j) {
+      bad |= j != i && (a[i] == a[j] || b[i] == b[j]);
+      targeted |= b[j] == a[i];
+    }
+    starts += !targeted;
+    start = targeted ? start : a[i];
+    least = std::min(least, a[i]);
+  }
+  if (bad || starts > 1) return false;
+  *boundary = starts == 1;
+  if (!*boundary) start = least;
+  uint32_t x = start;
+  for (size_t steps = 0; steps <= n; ++steps) {
+    ring->push_back(x);
+    uint32_t y = UINT32_MAX;
+    for (size_t i = 0; i < n; ++i) y = a[i] == x ? b[i] : y;
+    if (y == UINT32_MAX) break;
+    x = y;
+    if (!*boundary && x == start) break;
+  }
+  return ring->size() == n + (*boundary ? 1 : 0);  // else more than one fan
+}
+
 struct Removal {
   uint32_t v, u;              // removed vertex, collapse target
   bool boundary;              // the prediction stencil is the fan's two ends, else the whole fan
@@ -126,10 +143,15 @@ struct NeighbourMarks {
   // Marks the neighbours of u (the other corners of its faces) and returns their number.
   size_t Mark(const CollapseMesh& m, uint32_t u) {
     if (mark.size() != m.faces_of.size() || ++stamp == 0) mark.assign(m.faces_of.size(), 0), stamp = 1;
+    // Branch-free (whether a corner is new is a coin toss): u is marked
+    // first, so that it is never counted; callers test x == u themselves.
+    mark[u] = stamp;
     size_t count = 0;
     for (uint32_t f : m.faces_of[u])
-      for (uint32_t x : m.faces[f])
-        if (x != u && mark[x] != stamp) mark[x] = stamp, ++count;
+      for (uint32_t x : m.faces[f]) {
+        count += mark[x] != stamp;
+        mark[x] = stamp;
+      }
     return count;
   }
   bool Marked(uint32_t x) const { return mark[x] == stamp; }
@@ -218,18 +240,12 @@ Status BuildVertexHierarchy(uint32_t n, const std::vector<Triangle>& triangles, 
   std::vector<uint8_t> alive(n, 1);
   std::vector<std::vector<Removal>> rounds;
   std::vector<std::vector<Triangle>> meshes;  // mesh before each round, then the base mesh
-  auto alive_faces = [&] {
-    std::vector<Triangle> t;
-    for (size_t f = 0; f < m.faces.size(); ++f)
-      if (m.face_alive[f]) t.push_back(m.faces[f]);
-    return t;
-  };
   uint32_t left = n;
   const bool choose = levels == kChooseVertexLevels;
   const uint32_t limit = choose ? kMaxVertexLevels : levels;
   while (rounds.size() < limit) {
     if (choose && left <= max_base) break;
-    std::vector<Triangle> before = alive_faces();
+    std::vector<Triangle> before = m.AliveFaces();
     std::vector<Removal> r = RemovalRound(&m, alive);
     if (r.empty() || (choose && r.size() * 100 < left)) {
       if (!choose) return Status(StatusCode::kParseError, std::string(element) + ": the connectivity allows only " +
@@ -248,7 +264,7 @@ Status BuildVertexHierarchy(uint32_t n, const std::vector<Triangle>& triangles, 
     meshes.push_back(std::move(before));
     rounds.push_back(std::move(r));
   }
-  meshes.push_back(alive_faces());
+  meshes.push_back(m.AliveFaces());
   const uint32_t L = uint32_t(rounds.size());
 
   // Coarse-to-fine numbering.
