@@ -26,7 +26,13 @@ Result<std::vector<uint8_t>> EncodeDraco(uint32_t vertex_count, const std::vecto
   }
   draco::Encoder encoder;
   encoder.SetEncodingMethod(draco::MESH_EDGEBREAKER_ENCODING);
-  encoder.SetSpeedOptions(0, 0);
+  // Speed 0 predicts the index attribute best. Without indices the positions
+  // are constant: speed 3 keeps the valence edgebreaker (so the same face
+  // order) but predicts them by plain parallelogram, not the constrained
+  // multi-parallelogram that has nothing to predict here: horse-gallop's
+  // connectivity 2440 -> 2403 bytes, its Draco decode 1.96 -> 1.12 ms.
+  const int speed = with_index ? 0 : 3;
+  encoder.SetSpeedOptions(speed, speed);
   // Indices up to vertex_count - 1 come back exactly when the step is below 1/2.
   int bits = 1;
   while (bits < 30 && double((1u << bits) - 1) < 2.0 * double(vertex_count)) ++bits;
