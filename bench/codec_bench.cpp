@@ -15,6 +15,8 @@
 #include "../codec/common/vertex_hierarchy.h"
 #include "../codec/common/wavelet.h"
 #include "../codec/common/zerotree.h"
+#include "../codec/decoder/draco_connectivity.h"
+#include "../codec/encoder/draco_connectivity_encoder.h"
 #include "../codec/encoder/forward_transform.h"
 #include "../codec/encoder/zerotree_encoder.h"
 #include "meshwave/decoder.h"
@@ -172,6 +174,29 @@ void BM_VertexHierarchyOf(benchmark::State& state) {
   state.SetLabel(label);
 }
 BENCHMARK(BM_VertexHierarchyOf)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
+
+// The decoder's first step in mode iv: Draco's decode of the connectivity
+// (constant positions, as BASE holds it beside a vertex-order stream), of a
+// sequence's mesh encoded at Draco speed 0 or 3. The label gives its bytes.
+void BM_DracoConnectivity(benchmark::State& state) {
+  const std::string name = kSequences[state.range(0)];
+  const Result<Animation> mesh = ReadMesh(std::string(MESHWAVE_DATA_DIR) + "/" + name + ".obj");
+  if (!mesh.ok()) {
+    state.SkipWithError(("no " + name + ".obj in MESHWAVE_DATA_DIR").c_str());
+    return;
+  }
+  const Animation& a = mesh.value();
+  const Result<std::vector<uint8_t>> bytes = EncodeDraco(a.vertex_count, a.triangles, false, int(state.range(1)));
+  if (!bytes.ok()) {
+    state.SkipWithError("Draco failed");
+    return;
+  }
+  const uint32_t faces = uint32_t(a.triangles.size());
+  for (auto _ : state)
+    benchmark::DoNotOptimize(DecodeConnectivity(bytes->data(), bytes->size(), a.vertex_count, faces, false, "bench").ok());
+  state.SetLabel(name + ", speed " + std::to_string(state.range(1)) + ", " + std::to_string(bytes->size()) + " bytes");
+}
+BENCHMARK(BM_DracoConnectivity)->ArgsProduct({{0, 1, 2, 3}, {0, 3}})->Unit(benchmark::kMillisecond);
 
 // Mode iv's spatial synthesis (fan frames) of 32 frames: one row at a time
 // (0) or as SIMD lanes (1). Items: vertex-frames.

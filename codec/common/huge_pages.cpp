@@ -25,18 +25,34 @@ void AdviseHugePages(void* p, size_t bytes) {
 #endif
 }
 
-void HugeBufferFree::operator()(float* p) const { std::free(p); }
+void HugeBufferFree::operator()(float* p) const {
+#if defined(__linux__)
+  if (mapped) {
+    munmap(p, mapped);
+    return;
+  }
+#endif
+  std::free(p);
+}
 
 HugeFloatBuffer AllocateHugeFloats(size_t count) {
-  if (count > SIZE_MAX / sizeof(float) - kHugePage) throw std::bad_alloc();
+  if (count > (SIZE_MAX - 2 * kHugePage) / sizeof(float)) throw std::bad_alloc();
   const size_t bytes = count * sizeof(float);
-  void* p = nullptr;
+#if defined(__linux__)
   if (bytes >= kHugePage) {
-    p = std::aligned_alloc(kHugePage, (bytes + kHugePage - 1) & ~(kHugePage - 1));
-    if (p) AdviseHugePages(p, bytes);
-  } else {
-    p = std::malloc(bytes ? bytes : 1);
+    // Map a huge page more than needed, then unmap the ends around the aligned part.
+    const size_t size = (bytes + kHugePage - 1) & ~(kHugePage - 1);
+    void* m = mmap(nullptr, size + kHugePage, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    if (m == MAP_FAILED) throw std::bad_alloc();
+    const uintptr_t start = reinterpret_cast<uintptr_t>(m);
+    const uintptr_t aligned = (start + kHugePage - 1) & ~(kHugePage - 1);
+    if (aligned > start) munmap(m, aligned - start);
+    if (const size_t tail = start + size + kHugePage - (aligned + size)) munmap(reinterpret_cast<void*>(aligned + size), tail);
+    AdviseHugePages(reinterpret_cast<void*>(aligned), size);
+    return HugeFloatBuffer(reinterpret_cast<float*>(aligned), HugeBufferFree{size});
   }
+#endif
+  void* p = std::malloc(bytes ? bytes : 1);
   if (!p) throw std::bad_alloc();
   return HugeFloatBuffer(static_cast<float*>(p));
 }

@@ -19,12 +19,19 @@ namespace meshwave {
 void AdviseHugePages(void* p, size_t bytes);
 
 struct HugeBufferFree {
+  size_t mapped = 0;  // bytes of its own mapping; 0: from malloc
   void operator()(float* p) const;
 };
 using HugeFloatBuffer = std::unique_ptr<float[], HugeBufferFree>;
 
-// An uninitialized buffer of `count` floats, 2 MiB-aligned when it is at least
-// that large, with huge pages advised. Throws std::bad_alloc like new[].
+// An uninitialized buffer of `count` floats. From 2 MiB up (on Linux) it is a
+// mapping of its own, 2 MiB-aligned, with huge pages advised, which goes back
+// to the system when freed. Plain malloc starts such a block anywhere in a
+// page, so whole huge pages cover only part of it (horse-gallop's first decode
+// 0.044 s against 0.036 s this way); an aligned malloc block is as fast and
+// costs what this costs: a process that holds free heap memory does not reuse
+// it for the buffer (an auto-mode encode of samba, whose encoder decodes its
+// candidates, peaks at 102 MB against 88). Throws std::bad_alloc like new[].
 HugeFloatBuffer AllocateHugeFloats(size_t count);
 
 }  // namespace meshwave

@@ -9,7 +9,8 @@
 
 namespace meshwave {
 
-Result<std::vector<uint8_t>> EncodeDraco(uint32_t vertex_count, const std::vector<Triangle>& triangles, bool with_index) {
+Result<std::vector<uint8_t>> EncodeDraco(uint32_t vertex_count, const std::vector<Triangle>& triangles, bool with_index,
+                                         int speed) {
   draco::Mesh mesh;
   mesh.set_num_points(vertex_count);
   draco::GeometryAttribute ga;
@@ -29,9 +30,9 @@ Result<std::vector<uint8_t>> EncodeDraco(uint32_t vertex_count, const std::vecto
   // Speed 0 predicts the index attribute best. Without indices the positions
   // are constant: speed 3 keeps the valence edgebreaker (so the same face
   // order) but predicts them by plain parallelogram, not the constrained
-  // multi-parallelogram that has nothing to predict here: horse-gallop's
-  // connectivity 2440 -> 2403 bytes, its Draco decode 1.96 -> 1.12 ms.
-  const int speed = with_index ? 0 : 3;
+  // multi-parallelogram that has nothing to predict here: fewer bytes and a
+  // faster decode (bench/RESULTS.md).
+  if (speed < 0) speed = with_index ? 0 : 3;
   encoder.SetSpeedOptions(speed, speed);
   // Indices up to vertex_count - 1 come back exactly when the step is below 1/2.
   int bits = 1;

@@ -16,8 +16,11 @@ struct EncodedConnectivity {
 };
 
 // The Draco mesh (edgebreaker, constant positions, or with_index: each
-// vertex's index as its position's x, exact).
-Result<std::vector<uint8_t>> EncodeDraco(uint32_t vertex_count, const std::vector<Triangle>& triangles, bool with_index);
+// vertex's index as its position's x, exact). `speed`: Draco's encoding and
+// decoding speed option, 0-10; -1 is the encoder's choice (0 with indices, 3
+// without; codec_bench's DracoConnectivity compares them).
+Result<std::vector<uint8_t>> EncodeDraco(uint32_t vertex_count, const std::vector<Triangle>& triangles, bool with_index,
+                                         int speed = -1);
 
 // with_index: the stream carries the indices (BASE in modes 1 and 4), as a
 // vertex-order stream beside a Draco mesh without them when both give the same
