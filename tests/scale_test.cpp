@@ -246,7 +246,9 @@ TEST_F(ScaleEncode, ATightBudgetSpillsOrCodesGopsAgainWithTheSameBytes) {
       EXPECT_EQ(*bytes, *free_bytes) << "budget " << budget;
       moved = (spill ? rep.gops_spilled : rep.gops_coded_twice) > 0;
       EXPECT_EQ(spill ? rep.gops_coded_twice : rep.gops_spilled, 0u);
-      if (spill && moved) EXPECT_GT(rep.bytes_spilled, 0u);
+      if (spill && moved) {
+        EXPECT_GT(rep.bytes_spilled, 0u);
+      }
     }
     EXPECT_TRUE(moved);
   }

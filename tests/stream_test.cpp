@@ -320,5 +320,33 @@ TEST(HugePages, LargeBuffersAreAlignedAndKeepTheirValues) {
   EXPECT_EQ(std::count(v.begin(), v.end(), 2.f), 1000);
 }
 
+// DecodeOptions::huge_pages on and off give the same frames. Each decode runs
+// in a thread of its own, so that each allocates its GOP rows afresh (the
+// buffer is kept per thread); 12288 vertices x 16 frames make the rows and the
+// frames 2.4 MB, past a huge page, so the mapping is taken when asked for.
+TEST(HugePages, DecodesGiveTheSameFramesWithAndWithout) {
+  const std::vector<uint8_t> bytes = ModeFourStream(MakeWavingTorus(128, 96, 16), 16);
+  ASSERT_FALSE(bytes.empty());
+  auto decode = [&](bool huge, std::vector<float>* positions) {
+    Status st;
+    std::thread worker([&] {
+      DecodeOptions o;
+      o.original_connectivity = true;
+      o.threads = 1;
+      o.huge_pages = huge;
+      Result<Animation> r = Decoder(o).Decode(bytes);
+      if (!r.ok()) st = r.status();
+      else *positions = r->positions;
+    });
+    worker.join();
+    return st;
+  };
+  std::vector<float> with, without;
+  ASSERT_TRUE(decode(true, &with).ok());
+  ASSERT_TRUE(decode(false, &without).ok());
+  ASSERT_EQ(with.size(), size_t(12288) * 3 * 16);
+  EXPECT_TRUE(with == without);
+}
+
 }  // namespace
 }  // namespace meshwave

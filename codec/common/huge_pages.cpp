@@ -35,11 +35,11 @@ void HugeBufferFree::operator()(float* p) const {
   std::free(p);
 }
 
-HugeFloatBuffer AllocateHugeFloats(size_t count) {
+HugeFloatBuffer AllocateHugeFloats(size_t count, bool huge) {
   if (count > (SIZE_MAX - 2 * kHugePage) / sizeof(float)) throw std::bad_alloc();
   const size_t bytes = count * sizeof(float);
 #if defined(__linux__)
-  if (bytes >= kHugePage) {
+  if (huge && bytes >= kHugePage) {
     // Map a huge page more than needed, then unmap the ends around the aligned part.
     const size_t size = (bytes + kHugePage - 1) & ~(kHugePage - 1);
     void* m = mmap(nullptr, size + kHugePage, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
@@ -52,6 +52,7 @@ HugeFloatBuffer AllocateHugeFloats(size_t count) {
     return HugeFloatBuffer(reinterpret_cast<float*>(aligned), HugeBufferFree{size});
   }
 #endif
+  (void)huge;
   void* p = std::malloc(bytes ? bytes : 1);
   if (!p) throw std::bad_alloc();
   return HugeFloatBuffer(static_cast<float*>(p));

@@ -30,8 +30,9 @@ using HugeFloatBuffer = std::unique_ptr<float[], HugeBufferFree>;
 // page, so whole huge pages cover only part of it (horse-gallop's first decode
 // 0.044 s against 0.036 s this way); an aligned malloc block is as fast and
 // costs what this costs: a process that holds free heap memory does not reuse
-// it for the buffer (an auto-mode encode of samba, whose encoder decodes its
-// candidates, peaks at 102 MB against 88). Throws std::bad_alloc like new[].
-HugeFloatBuffer AllocateHugeFloats(size_t count);
+// it for the buffer (the encoder's decodes of its candidates took samba's
+// auto-mode encode from 88 to 104 MB at peak, so they ask for huge = false:
+// plain malloc memory, no advice). Throws std::bad_alloc like new[].
+HugeFloatBuffer AllocateHugeFloats(size_t count, bool huge = true);
 
 }  // namespace meshwave

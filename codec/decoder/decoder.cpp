@@ -153,7 +153,7 @@ Result<Animation> Decoder::DecodeGops(const PreparedStream& prep, const uint8_t*
   if (!on_frame) {  // below max_memory_bytes; huge pages asked for before the first touch
     const size_t count = size_t(out_frame_count * out_vertices * 3);
     out.positions.reserve(count);
-    AdviseHugePages(out.positions.data(), count * sizeof(float));
+    if (opt.huge_pages) AdviseHugePages(out.positions.data(), count * sizeof(float));
     out.positions.assign(count, 0.f);
   }
   if (want_shape) {

@@ -47,7 +47,7 @@ Status DecodeGop(const PreparedStream& prep, const uint8_t* data, const GopJob& 
   thread_local size_t row_capacity = 0;
   if (row_capacity < size_t(n) * width) {
     row_buffer.reset();  // the old buffer freed first: never both at once
-    row_buffer = AllocateHugeFloats(size_t(n) * width);
+    row_buffer = AllocateHugeFloats(size_t(n) * width, prep.huge_pages);
     row_capacity = size_t(n) * width;
   }
   float* const rows = row_buffer.get();  // (a lambda naming row_buffer would get its worker's own)

@@ -23,6 +23,7 @@ Status PrepareStream(const uint8_t* data, const std::vector<ChunkRef>& chunks, c
     return Status(StatusCode::kLimitExceeded, "HEAD.frame_count " + std::to_string(head.frame_count) + " above the frame limit");
   if (chunks.size() < 2 || chunks[1].type != kChunkBase || !chunks[1].complete)
     return Status(StatusCode::kParseError, "stream: a complete BASE chunk must follow HEAD (needs more data?)");
+  p->huge_pages = opt.huge_pages;
   info.mode = int(head.mode);
   info.frames_in_stream = head.frame_count;
   info.frame_rate = head.frame_rate;

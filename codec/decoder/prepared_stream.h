@@ -35,6 +35,7 @@ struct PreparedStream {
   std::unique_ptr<OutputMap> output;
   SpatialTransform low_t, high_t;
   bool spatial = false, high_spatial = false;
+  bool huge_pages = true;            // DecodeOptions::huge_pages
   uint64_t header_bytes = 0;         // file header, HEAD, BASE and, when read, ORIG and ATTR, framing included
   DecodeInfo info;                   // what is known before the GOPs
 };

@@ -75,6 +75,7 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeAuto(FrameSource& input
   DecodeOptions o;
   o.original_connectivity = true;
   o.threads = settings_.threads;
+  o.huge_pages = false;  // reuse the memory the encoder freed (DecodeOptions::huge_pages)
   // --quality: the mode with the lowest D + lambda R (squared error on the
   // input's vertices in finest steps, bytes), lambda the quality's slope.
   const BoundingBox box = FrameBoundingBox(*reference, 0);

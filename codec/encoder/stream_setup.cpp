@@ -197,6 +197,7 @@ Result<std::vector<uint8_t>> FitMaxError(const EncoderSettings& s, FrameSource& 
   eo.threads = s.threads;
   DecodeOptions dopt;
   dopt.threads = s.threads;
+  dopt.huge_pages = false;  // reuse the memory the encoder freed (DecodeOptions::huge_pages)
   const Decoder decoder(dopt);
   auto measure = [&](const Selection& sel, std::vector<uint8_t>* bytes) -> Result<double> {
     Result<std::vector<uint8_t>> b = assemble(sel);

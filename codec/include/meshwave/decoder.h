@@ -39,6 +39,12 @@ struct DecodeOptions {
   uint64_t max_bytes = 0;       // decode only this prefix of the stream (0: all)
   DecodeLimits limits;
   int threads = 0;  // 0: all cores
+  // The large buffers (a GOP's rows, the decoded frames) on transparent huge
+  // pages where the system offers them: a process's first decode is faster
+  // (fewer page faults), at up to 2 MB more memory per buffer, and the rows
+  // take fresh memory instead of reusing what the process freed. Off: plain
+  // heap memory (the encoder's own decodes of its candidates).
+  bool huge_pages = true;
 };
 
 // Where a decode's time went, in seconds. headers: the container and the header
