@@ -396,22 +396,59 @@ TEST_F(Segments, WithRateEachSegmentMeetsTheRate) {
   EXPECT_EQ(nlohmann::json::parse(d.out)["frames"], 44);
 }
 
+// A .pc2 output is always written a frame at a time (--frame-by-frame or
+// not): the files are byte for byte what the library's whole decode writes.
 TEST_F(Segments, FrameByFrameDecodeWritesTheSameFiles) {
   const std::string mwv = Encode("t.mwv", "--rate 3 --mode iv");
+  const std::vector<uint8_t> bytes = ReadBytes(mwv);
   for (const char* extra : {"", " --original-connectivity", " --lod 1 --temporal-level 1"}) {
     SCOPED_TRACE(extra);
-    CliRun whole = Meshwave("decode " + mwv + " -o " + dir_.path("whole.pc2") + " --json" + extra, dir_);
-    CliRun streamed = Meshwave("decode " + mwv + " -o " + dir_.path("streamed.pc2") + " --frame-by-frame --json" + extra, dir_);
-    ASSERT_EQ(whole.exit_code, 0) << whole.err;
-    ASSERT_EQ(streamed.exit_code, 0) << streamed.err;
-    const nlohmann::json w = nlohmann::json::parse(whole.out), f = nlohmann::json::parse(streamed.out);
-    EXPECT_FALSE(w["written_frame_by_frame"].get<bool>());
-    EXPECT_TRUE(f["written_frame_by_frame"].get<bool>());
-    for (const char* key : {"frames", "vertices", "triangles", "positions_fnv1a64", "triangles_fnv1a64"}) EXPECT_EQ(w[key], f[key]) << key;
-    EXPECT_EQ(ReadBytes(dir_.path("whole.pc2")), ReadBytes(dir_.path("streamed.pc2")));
-    EXPECT_EQ(ReadBytes(dir_.path("whole.obj")), ReadBytes(dir_.path("streamed.obj")));
+    DecodeOptions o;
+    o.original_connectivity = std::string(extra).find("original") != std::string::npos;
+    if (std::string(extra).find("--lod") != std::string::npos) o.lod = 1, o.temporal_level = 1;
+    Result<Animation> whole = Decoder(o).Decode(bytes);
+    ASSERT_TRUE(whole.ok()) << whole.status().ToString();
+    ASSERT_TRUE(WriteAnimation(*whole, dir_.path("whole.pc2")).ok());
+    for (const char* flag : {"", " --frame-by-frame"}) {
+      SCOPED_TRACE(flag);
+      CliRun streamed = Meshwave("decode " + mwv + " -o " + dir_.path("streamed.pc2") + flag + " --json" + extra, dir_);
+      ASSERT_EQ(streamed.exit_code, 0) << streamed.err;
+      const nlohmann::json f = nlohmann::json::parse(streamed.out);
+      EXPECT_TRUE(f["written_frame_by_frame"].get<bool>());
+      EXPECT_EQ(f["frames"], whole->frame_count());
+      EXPECT_EQ(ReadBytes(dir_.path("whole.pc2")), ReadBytes(dir_.path("streamed.pc2")));
+      EXPECT_EQ(ReadBytes(dir_.path("whole.obj")), ReadBytes(dir_.path("streamed.obj")));
+      EXPECT_FALSE(std::filesystem::exists(dir_.path("streamed.pc2.partial")));
+    }
   }
   EXPECT_EQ(Meshwave("decode " + mwv + " -o " + dir_.path("x.mdd") + " --frame-by-frame", dir_).exit_code, 2);
+}
+
+// A failed decode to .pc2 leaves an existing output as it was and no .partial
+// file: a corrupt stream (caught before any frame), and a .partial path that
+// cannot be written (here a directory, which is left alone).
+TEST_F(Segments, AFailedPc2DecodeKeepsTheExistingOutput) {
+  const std::string mwv = Encode("t.mwv", "--rate 3 --mode iv");
+  std::vector<uint8_t> bad = ReadBytes(mwv);
+  bad[bad.size() / 2] ^= 0x5A;
+  {
+    std::ofstream out(dir_.path("bad.mwv"), std::ios::binary);
+    out.write(reinterpret_cast<const char*>(bad.data()), std::streamsize(bad.size()));
+  }
+  ASSERT_EQ(Meshwave("decode " + mwv + " -o " + dir_.path("out.pc2"), dir_).exit_code, 0);
+  const std::vector<uint8_t> before = ReadBytes(dir_.path("out.pc2"));
+  ASSERT_FALSE(before.empty());
+  CliRun corrupt = Meshwave("decode " + dir_.path("bad.mwv") + " -o " + dir_.path("out.pc2"), dir_);
+  EXPECT_EQ(corrupt.exit_code, 1) << corrupt.err;
+  EXPECT_NE(corrupt.err.find("bad.mwv"), std::string::npos) << corrupt.err;
+  EXPECT_EQ(ReadBytes(dir_.path("out.pc2")), before);
+  EXPECT_FALSE(std::filesystem::exists(dir_.path("out.pc2.partial")));
+  std::filesystem::create_directory(dir_.path("out.pc2.partial"));
+  CliRun unwritable = Meshwave("decode " + mwv + " -o " + dir_.path("out.pc2") + " --lod 0", dir_);
+  EXPECT_EQ(unwritable.exit_code, 1) << unwritable.err;
+  EXPECT_NE(unwritable.err.find("out.pc2.partial"), std::string::npos) << unwritable.err;
+  EXPECT_EQ(ReadBytes(dir_.path("out.pc2")), before);
+  EXPECT_TRUE(std::filesystem::is_directory(dir_.path("out.pc2.partial")));
 }
 
 TEST_F(Segments, ARefusedEncodeLeavesNoFile) {
