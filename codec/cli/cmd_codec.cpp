@@ -132,8 +132,8 @@ int RunDecode(DecodeArgs& a) {
   };
   constexpr uint64_t kFnvOffset = 0xcbf29ce484222325ull;
   // A .pc2 output is written a frame at a time (one GOP in memory) as the
-  // frames come: samba decodes to it in 0.14-0.15 s and 33 MB, against 0.17-0.26 s
-  // and 54 MB through a whole decode first, with the same bytes. It goes to a
+  // frames come: measured against a whole decode first, samba took 0.14-0.15 s
+  // and 33 MB against 0.17-0.26 s and 54 MB, for the same bytes. It goes to a
   // ".partial" file beside, renamed only when every frame is in, so that a
   // failed decode leaves no half file and an existing output as it was.
   const std::string& out_path = a.output;
