@@ -150,13 +150,17 @@ uint64_t HierarchyHash(const VertexHierarchy& vh) {
   return hash;
 }
 
+// Sequence `name`'s mesh from MESHWAVE_DATA_DIR; the benchmark is skipped without it.
+Result<Animation> SequenceMesh(benchmark::State& state, const std::string& name) {
+  Result<Animation> mesh = ReadMesh(std::string(MESHWAVE_DATA_DIR) + "/" + name + ".obj");
+  if (!mesh.ok()) state.SkipWithError(("no " + name + ".obj in MESHWAVE_DATA_DIR").c_str());
+  return mesh;
+}
+
 void BM_VertexHierarchyOf(benchmark::State& state) {
   const std::string name = kSequences[state.range(0)];
-  const Result<Animation> mesh = ReadMesh(std::string(MESHWAVE_DATA_DIR) + "/" + name + ".obj");
-  if (!mesh.ok()) {
-    state.SkipWithError(("no " + name + ".obj in MESHWAVE_DATA_DIR").c_str());
-    return;
-  }
+  const Result<Animation> mesh = SequenceMesh(state, name);
+  if (!mesh.ok()) return;
   const Animation& a = mesh.value();
   VertexHierarchy first;  // the encoder's choice of levels, then the decoder's call with that count
   if (!BuildVertexHierarchy(a.vertex_count, a.triangles, kChooseVertexLevels, EncoderSettings().vertex_base_vertices, &first).ok()) {
@@ -180,11 +184,8 @@ BENCHMARK(BM_VertexHierarchyOf)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)
 // sequence's mesh encoded at Draco speed 0 or 3. The label gives its bytes.
 void BM_DracoConnectivity(benchmark::State& state) {
   const std::string name = kSequences[state.range(0)];
-  const Result<Animation> mesh = ReadMesh(std::string(MESHWAVE_DATA_DIR) + "/" + name + ".obj");
-  if (!mesh.ok()) {
-    state.SkipWithError(("no " + name + ".obj in MESHWAVE_DATA_DIR").c_str());
-    return;
-  }
+  const Result<Animation> mesh = SequenceMesh(state, name);
+  if (!mesh.ok()) return;
   const Animation& a = mesh.value();
   const Result<std::vector<uint8_t>> bytes = EncodeDraco(a.vertex_count, a.triangles, false, int(state.range(1)));
   if (!bytes.ok()) {

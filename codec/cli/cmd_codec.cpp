@@ -140,12 +140,11 @@ int RunDecode(DecodeArgs& a) {
   const bool pc2 = out_path.size() > 4 && out_path.compare(out_path.size() - 4, 4, ".pc2") == 0;
   if (a.frame_by_frame && !pc2)
     return ReportError(Status(StatusCode::kInvalidArgument, "--frame-by-frame writes a .pc2 output only"));
-  const bool streamed = pc2;
   DecodeInfo info;
   Animation shape;
   size_t frames = 0;
   uint64_t pos_hash = kFnvOffset;
-  if (streamed) {
+  if (pc2) {
     Pc2Writer writer;
     Status werr = Status::Ok();
     std::vector<float> frame0;
@@ -209,7 +208,7 @@ int RunDecode(DecodeArgs& a) {
   j["positions_fnv1a64"] = hex(pos_hash);
   j["triangles_fnv1a64"] = hex(fnv(kFnvOffset, shape.triangles.data(), shape.triangles.size() * sizeof(Triangle)));
   j["vertex_frames_per_second"] = info.seconds > 0 ? double(shape.vertex_count) * double(frames) / info.seconds : 0.0;
-  j["written_frame_by_frame"] = streamed;
+  j["written_frame_by_frame"] = pc2;
   j["attributes"] = nlohmann::ordered_json::array();
   for (const VertexAttribute& at : shape.attributes)
     j["attributes"].push_back({{"name", at.name}, {"components", at.components},
