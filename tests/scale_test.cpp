@@ -142,8 +142,7 @@ TEST(GltfOutput, ReadsBackAsTheSameAnimation) {
   for (const char* name : {"t.glb", "t.gltf"}) {
     SCOPED_TRACE(name);
     ASSERT_TRUE(WriteAnimation(*dec, dir.path(name)).ok());
-    ReadOptions ro;
-    ro.gltf_fps = dec->frame_rate;
+    ReadOptions ro;  // the rate the file records
     Result<Animation> back = ReadAnimation(dir.path(name), ro);
     ASSERT_TRUE(back.ok()) << back.status().ToString();
     EXPECT_EQ(back->triangles, dec->triangles);
@@ -153,6 +152,29 @@ TEST(GltfOutput, ReadsBackAsTheSameAnimation) {
     for (size_t i = 0; i < dec->positions.size(); ++i) worst = std::max(worst, double(std::fabs(back->positions[i] - dec->positions[i])));
     EXPECT_LT(worst, 1e-5);
   }
+  // Every frame count and rate comes back whole: the last key time is a
+  // float32 that may fall an ulp short of the grid (59 frames at 30 fps end at
+  // 1.93333328 s), and a rate other than the default 30 is the file's own.
+  for (const double rate : {30.0, 24.0, 60.0})
+    for (const uint32_t frames : {2u, 59u, 100u, 203u}) {
+      SCOPED_TRACE(std::to_string(frames) + " frames at " + std::to_string(rate) + " fps");
+      Animation t = MakeWavingTorus(6, 3, frames);
+      t.frame_rate = rate;
+      ASSERT_TRUE(WriteAnimation(t, dir.path("n.glb")).ok());
+      Result<Animation> back = ReadAnimation(dir.path("n.glb"));
+      ASSERT_TRUE(back.ok()) << back.status().ToString();
+      EXPECT_EQ(back->frame_count(), frames);
+      EXPECT_EQ(back->frame_rate, rate);
+      if (back->frame_count() == frames) {
+        EXPECT_LT(std::fabs(back->frame(frames - 1)[0] - t.frame(frames - 1)[0]), 1e-5);
+      }
+      // A rate the caller asks for still resamples the clip.
+      ReadOptions twice;
+      twice.gltf_fps = 2 * rate;
+      back = ReadAnimation(dir.path("n.glb"), twice);
+      ASSERT_TRUE(back.ok()) << back.status().ToString();
+      EXPECT_EQ(back->frame_count(), 2 * frames - 1);
+    }
   Animation many = MakeWavingTorus(4, 3, 3000);
   Status refused = WriteAnimation(many, dir.path("long.glb"));
   EXPECT_EQ(refused.code(), StatusCode::kInvalidArgument);

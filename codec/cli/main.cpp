@@ -7,7 +7,7 @@ namespace meshwave::cli {
 
 void AddReadOptions(CLI::App* command, ReadOptions* options, const std::string& prefix) {
   command->add_option("--" + prefix + "mesh", options->mesh_path, "Point caches: the mesh to use (default: NAME.obj/.ply/.off beside the cache)");
-  command->add_option("--" + prefix + "fps", options->gltf_fps, "glTF: baking rate in frames per second")->capture_default_str();
+  command->add_option("--" + prefix + "fps", options->gltf_fps, "glTF: baking rate in frames per second (default: the rate the clip records, as meshwave's glTF output does, else 30)");
   command->add_option("--" + prefix + "clip", options->gltf_clip, "glTF: animation index or name, or 'all' to play every clip together (default: the first)");
   command->add_option("--" + prefix + "node", options->gltf_node, "glTF: bake only this node's mesh (default: every mesh node of the scene)");
 }

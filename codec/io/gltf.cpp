@@ -13,6 +13,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <charconv>
+#include <cfloat>
 #include <cmath>
 #include <cstring>
 #include <functional>
@@ -43,6 +44,7 @@ class GltfBaker {
   Status Setup(Animation* shape, size_t* frames);
   void BakeFrame(double t, float* out) const;
   double start_time() const { return t_begin_; }
+  double fps() const { return fps_; }
 
  private:
   struct Sampler {
@@ -97,7 +99,20 @@ class GltfBaker {
   std::vector<int> parent_;
   std::vector<std::vector<Matrix4d>> inverse_bind_;  // per skin
   double t_begin_ = 0, t_end_ = 0;
+  // The frame rate the chosen clips record (meshwave's own output does), 0 if none or they differ.
+  double recorded_fps_ = 0;
+  double fps_ = 0;  // the baking rate
 };
+
+// The rate an animation's extras record ({"meshwave": {"frame_rate": R}}, as
+// WriteAnimation writes it), or 0.
+double RecordedFrameRate(const tinygltf::Animation& a) {
+  if (!a.extras.IsObject() || !a.extras.Has("meshwave")) return 0;
+  const tinygltf::Value& m = a.extras.Get("meshwave");
+  if (!m.IsObject() || !m.Has("frame_rate") || !m.Get("frame_rate").IsNumber()) return 0;
+  const double r = m.Get("frame_rate").GetNumberAsDouble();
+  return std::isfinite(r) && r > 0 && r <= 10000 ? r : 0;
+}
 
 int ComponentCount(int type) {
   switch (type) {
@@ -236,8 +251,11 @@ Status GltfBaker::LoadChannels() {
     clips.push_back(index);
   }
   bool first = true;
-  for (int c : clips) {
+  for (size_t k = 0; k < clips.size(); ++k) {
+    const int c = clips[k];
     const tinygltf::Animation& anim = model_.animations[size_t(c)];
+    const double recorded = RecordedFrameRate(anim);
+    recorded_fps_ = k == 0 || recorded == recorded_fps_ ? recorded : 0;
     const size_t sampler_base = samplers_.size();
     for (size_t s = 0; s < anim.samplers.size(); ++s) {
       const tinygltf::AnimationSampler& src = anim.samplers[s];
@@ -573,9 +591,15 @@ Status GltfBaker::Setup(Animation* shape, size_t* frame_count) {
   }
   MergeStatics(&anim);
   LoadTexture(&anim);
-  const double fps = options_.gltf_fps;
+  // 0: the rate the clips record, else 30.
+  const double fps = options_.gltf_fps == 0 ? (recorded_fps_ > 0 ? recorded_fps_ : 30.0) : options_.gltf_fps;
   if (!(fps > 0) || fps > 10000) return Status(StatusCode::kInvalidArgument, name_ + ": bad baking rate " + std::to_string(fps));
-  const double frames_d = std::floor((t_end_ - t_begin_) * fps + 1e-6) + 1;
+  fps_ = fps;
+  // Key times are float32: an end key meant to lie on the grid of frames may
+  // fall short of it by an ulp of each end's time (59 frames written at 30 fps
+  // end at float(58 / 30) = 1.93333328, 57.9999985 frames after 0).
+  const double slack = 1e-6 + 4.0 * double(FLT_EPSILON) * (std::fabs(t_begin_) + std::fabs(t_end_)) * fps;
+  const double frames_d = std::floor((t_end_ - t_begin_) * fps + slack) + 1;
   if (frames_d > double(options_.limits.max_frames) ||
       frames_d * anim.vertex_count * 3 > double(options_.limits.max_position_values))
     return Status(StatusCode::kLimitExceeded, name_ + ": " + std::to_string(frames_d) + " frames of " +
@@ -649,7 +673,7 @@ Result<Animation> GltfBaker::Bake() {
   MESHWAVE_RETURN_IF_ERROR(Setup(&anim, &frames));
   anim.positions.resize(frames * anim.vertex_count * 3);
   for (size_t f = 0; f < frames; ++f) {
-    BakeFrame(t_begin_ + double(f) / options_.gltf_fps, anim.frame(f));
+    BakeFrame(t_begin_ + double(f) / fps_, anim.frame(f));
     if (options_.progress && !options_.progress(double(f + 1) / double(frames)))
       return Status(StatusCode::kCancelled, "baking cancelled");
   }
@@ -670,7 +694,7 @@ class GltfSource : public FrameSource {
       return Status(StatusCode::kInvalidArgument, name_ + ": frames " + std::to_string(first) + ".." +
                                                       std::to_string(first + count) + " past the animation's " + std::to_string(frames_));
     for (size_t f = 0; f < count; ++f)
-      baker_.BakeFrame(baker_.start_time() + double(first + f) / options_.gltf_fps, out + f * size_t(shape_.vertex_count) * 3);
+      baker_.BakeFrame(baker_.start_time() + double(first + f) / baker_.fps(), out + f * size_t(shape_.vertex_count) * 3);
     return Status::Ok();
   }
 

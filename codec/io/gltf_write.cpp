@@ -183,6 +183,9 @@ Status WriteGltf(const Animation& a, const std::string& path) {
     channel.target_path = "weights";
     tinygltf::Animation anim;
     anim.name = "meshwave";
+    // The rate, so that a reader bakes the keys back one frame each (ReadOptions::gltf_fps = 0).
+    tinygltf::Value::Object rate{{"frame_rate", tinygltf::Value(a.frame_rate)}};
+    anim.extras = tinygltf::Value(tinygltf::Value::Object{{"meshwave", tinygltf::Value(rate)}});
     anim.samplers.push_back(sampler);
     anim.channels.push_back(channel);
     m.animations.push_back(anim);

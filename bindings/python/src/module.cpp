@@ -370,9 +370,10 @@ PYBIND11_MODULE(_meshwave, m) {
         *p.a = Unwrap(std::move(a));
         return p;
       },
-      py::arg("path"), py::arg("fps") = 30.0, py::arg("clip") = "", py::arg("node") = -1, py::arg("mesh") = "",
+      py::arg("path"), py::arg("fps") = 0.0, py::arg("clip") = "", py::arg("node") = -1, py::arg("mesh") = "",
       "Reads an animation: a directory or glob of OBJ/PLY/OFF frames, NAME.pc2/.mdd with its mesh beside it\n"
-      "(or `mesh`), or glTF (.gltf/.glb) baked at `fps` for `clip` (index, name, 'all', 'none'; default the first).");
+      "(or `mesh`), or glTF (.gltf/.glb) baked at `fps` (0: the rate the clip records, as meshwave's glTF output\n"
+      "does, else 30) for `clip` (index, name, 'all', 'none'; default the first).");
   m.def(
       "write_animation",
       [](const std::string& path, const PyAnimation& p) {

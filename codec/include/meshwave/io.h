@@ -34,7 +34,9 @@ struct ReadLimits {
 struct ReadOptions {
   ReadLimits limits;
   std::string mesh_path;    // point caches: the mesh to use instead of the sibling file
-  double gltf_fps = 30.0;   // glTF baking rate, frames per second
+  // glTF baking rate, frames per second; 0: the rate the clip records (meshwave's
+  // own glTF output records it), else 30.
+  double gltf_fps = 0;
   // glTF animation: index or name; "all" plays every clip together; "none" gives
   // one frame of the nodes' rest transforms; empty = the first clip.
   std::string gltf_clip;
