@@ -158,6 +158,7 @@ if(MESHWAVE_BUILD_CLI)
     cli/main.cpp
     cli/progress_bar.cpp
     cli/cmd_info.cpp
+    cli/stream_info.cpp
     cli/cmd_convert.cpp
     cli/cmd_eval.cpp
     cli/cmd_generate.cpp

@@ -11,21 +11,11 @@
 namespace meshwave {
 namespace {
 
-struct CliRun {
-  int exit_code;
-  std::string out;
-};
+using test::CliRun;
 
 CliRun Meshwave(const std::string& args) {
-  const std::string cmd = std::string(MESHWAVE_CLI_PATH) + " " + args + " 2>/dev/null";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  CliRun r{-1, ""};
-  if (!pipe) return r;
-  char buf[4096];
-  for (size_t n; (n = fread(buf, 1, sizeof(buf), pipe)) > 0;) r.out.append(buf, n);
-  int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  static const test::TempDir errors;  // stderr's file, for the whole run
+  return test::RunMeshwave(args, errors);
 }
 
 class Cli : public ::testing::Test {
@@ -80,6 +70,42 @@ TEST_F(Cli, InfoJsonDescribesTheTorus) {
   EXPECT_EQ(j["input_mesh"]["genus"], 1);
   EXPECT_EQ(j["input_mesh"]["boundary_loops"], 0);
   EXPECT_GT(j["motion"]["max_displacement_percent_diag"].get<double>(), 1.0);
+}
+
+TEST_F(Cli, InfoDescribesAStreamAndItsPrefixes) {
+  const std::string mwv = dir_.path("torus.mwv");
+  ASSERT_EQ(Meshwave("encode " + dir_.path("torus.pc2") + " -o " + mwv + " --mode iv --rate 6 --gop 4").exit_code, 0);
+  CliRun r = Meshwave("info --json " + mwv);
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["mode"], "iv");
+  EXPECT_EQ(j["frames"], 8);
+  EXPECT_EQ(j["input_vertices"], 64 * 24);
+  EXPECT_EQ(j["complete"], true);
+  EXPECT_EQ(j["original_connectivity"], true);
+  EXPECT_EQ(j["level_vertices"].back(), 64 * 24);
+  const std::vector<uint8_t> bytes = test::ReadBytes(mwv);
+  EXPECT_EQ(j["bytes"], bytes.size());
+  EXPECT_NEAR(j["bpvf"].get<double>(), double(bytes.size()) * 8 / (8.0 * 64 * 24), 1e-9);
+  // The chunks' bytes, framing included, add up to the file after its header.
+  size_t chunk_bytes = 0, gops = 0;
+  for (const auto& c : j["chunks"]) {
+    chunk_bytes += c["bytes"].get<size_t>();
+    if (c["type"] == "GOP_") gops = c["count"].get<size_t>();
+  }
+  EXPECT_EQ(chunk_bytes + 12, bytes.size());
+  EXPECT_EQ(gops, 2u);
+  // A prefix that holds the header chunks is described as one; one that does not is an error naming the file.
+  const std::string cut = dir_.path("cut.mwv");
+  test::WriteText(cut, std::string(bytes.begin(), bytes.end() - 40));
+  r = Meshwave("info --json " + cut);
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["complete"], false);
+  test::WriteText(cut, std::string(bytes.begin(), bytes.begin() + 30));
+  r = Meshwave("info " + cut);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("cut.mwv"), std::string::npos) << r.err;
+  EXPECT_EQ(Meshwave("info " + mwv).exit_code, 0);
 }
 
 TEST_F(Cli, EvalJsonHasTheDocumentedKeys) {

@@ -22,30 +22,9 @@
 namespace meshwave {
 namespace {
 
-struct CliRun {
-  int exit_code;
-  std::string out, err;
-};
-
-CliRun Meshwave(const std::string& args, const test::TempDir& dir) {
-  const std::string err_path = dir.path("stderr.txt");
-  const std::string cmd = std::string(MESHWAVE_CLI_PATH) + " " + args + " 2>" + err_path;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  CliRun r{-1, "", ""};
-  if (!pipe) return r;
-  char buf[4096];
-  for (size_t n; (n = fread(buf, 1, sizeof(buf), pipe)) > 0;) r.out.append(buf, n);
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream e(err_path);
-  r.err.assign(std::istreambuf_iterator<char>(e), std::istreambuf_iterator<char>());
-  return r;
-}
-
-std::vector<uint8_t> ReadBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::vector<uint8_t>(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
+using test::CliRun;
+using test::ReadBytes;
+CliRun Meshwave(const std::string& args, const test::TempDir& dir) { return test::RunMeshwave(args, dir); }
 
 TEST(FrameSource, PointCachesReadByRangeMatchTheWholeRead) {
   test::TempDir dir;

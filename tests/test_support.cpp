@@ -1,9 +1,13 @@
 #include "test_support.h"
 
+#include <sys/wait.h>
+
 #include <atomic>
 #include <cctype>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 #include <random>
 
 namespace meshwave::test {
@@ -52,6 +56,26 @@ std::string ParamName(const std::string& path) {
 void WriteText(const std::string& path, const std::string& bytes) {
   std::ofstream out(path, std::ios::binary);
   out << bytes;
+}
+
+std::vector<uint8_t> ReadBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::vector<uint8_t>(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+CliRun RunMeshwave(const std::string& args, const TempDir& dir) {
+  const std::string err_path = dir.path("stderr.txt");
+  const std::string cmd = std::string(MESHWAVE_CLI_PATH) + " " + args + " 2>" + err_path;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  CliRun r{-1, "", ""};
+  if (!pipe) return r;
+  char buf[4096];
+  for (size_t n; (n = fread(buf, 1, sizeof(buf), pipe)) > 0;) r.out.append(buf, n);
+  const int status = pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream e(err_path);
+  r.err.assign(std::istreambuf_iterator<char>(e), std::istreambuf_iterator<char>());
+  return r;
 }
 
 }  // namespace meshwave::test

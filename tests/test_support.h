@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "meshwave/animation.h"
 
@@ -31,8 +32,17 @@ bool HaveData();
 // A test-name-safe version of a data path ("objseq/dolphin-md2" -> "objseq_dolphin_md2").
 std::string ParamName(const std::string& path);
 
-// Writes bytes to a file.
+// Writes bytes to a file; reads a file's bytes (empty if it cannot be read).
 void WriteText(const std::string& path, const std::string& bytes);
+std::vector<uint8_t> ReadBytes(const std::string& path);
+
+// The meshwave command run with `args`: its exit code, stdout, and stderr
+// (through a file in `dir`).
+struct CliRun {
+  int exit_code;
+  std::string out, err;
+};
+CliRun RunMeshwave(const std::string& args, const TempDir& dir);
 
 }  // namespace meshwave::test
 

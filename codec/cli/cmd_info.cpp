@@ -8,6 +8,7 @@
 #include "meshwave/prepare.h"
 #include "meshwave/topology.h"
 #include "progress_bar.h"
+#include "stream_info.h"
 
 namespace meshwave::cli {
 namespace {
@@ -159,19 +160,23 @@ int RunInfo(const std::string& path, ReadOptions read, bool json) {
 }  // namespace
 
 void RegisterInfo(CLI::App& app, int* exit_code) {
-  auto* cmd = app.add_subcommand("info", "Describe an animation: counts, topology, bounding box, motion");
+  auto* cmd = app.add_subcommand("info", "Describe an animation (counts, topology, bounding box, motion) or a .mwv stream");
   struct Args {
     std::string input;
     ReadOptions read;
     bool json = false, counts = false;
   };
   auto args = std::make_shared<Args>();
-  cmd->add_option("input", args->input, "Animation: directory or glob of OBJ/PLY/OFF, .pc2/.mdd, .gltf/.glb")->required();
+  cmd->add_option("input", args->input, "Animation (directory or glob of OBJ/PLY/OFF, .pc2/.mdd, .gltf/.glb) or .mwv stream")->required();
   AddReadOptions(cmd, &args->read);
   cmd->add_flag("--json", args->json, "Print one JSON object");
   cmd->add_flag("--counts", args->counts,
                 "Only frames, vertices and triangles, from the file's header (point caches and sequences: no frame read)");
   cmd->callback([args, exit_code]() {
+    if (IsStreamFile(args->input)) {
+      *exit_code = RunStreamInfo(args->input, args->json);
+      return;
+    }
     *exit_code = args->counts ? RunCounts(args->input, args->read, args->json) : RunInfo(args->input, args->read, args->json);
   });
 }
