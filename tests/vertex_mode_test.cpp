@@ -249,6 +249,45 @@ TEST(VertexLifting, RowsAtOnceGiveTheOneRowBits) {
   }
 }
 
+TEST(AutoMode, WithoutATargetWeighsSizeAgainstError) {
+  // With no target every plane is kept, so the candidates differ in size:
+  // horse-gallop's mode (i) stream is 1.55x mode (iv)'s for 3 % less KG error
+  // (measured when this test was written). Auto keeps mode (iv), whose error
+  // stays within the finest step's; with a rate target it keeps the lower KG.
+  MESHWAVE_REQUIRE_DATA();
+  Result<Animation> input = ReadAnimation(test::DataPath("horse-gallop.pc2"));
+  ASSERT_TRUE(input.ok());
+  auto encode = [&](bool auto_mode, EncodeMode mode, double rate, EncodeReport* rep) {
+    EncoderSettings s;
+    s.auto_mode = auto_mode;
+    s.mode = mode;
+    s.rate_bpvf = rate;
+    Result<std::vector<uint8_t>> b = Encoder(s).Encode(*input, rep);
+    EXPECT_TRUE(b.ok()) << b.status().ToString();
+    return b.ok() ? *b : std::vector<uint8_t>();
+  };
+  EncodeReport auto_rep, iv_rep, i_rep;
+  const std::vector<uint8_t> chosen = encode(true, EncodeMode::kSpatioTemporal, 0, &auto_rep);
+  const std::vector<uint8_t> iv = encode(false, EncodeMode::kVertexHierarchy, 0, &iv_rep);
+  const std::vector<uint8_t> i = encode(false, EncodeMode::kTemporal, 0, &i_rep);
+  EXPECT_GT(double(i.size()), 1.3 * double(iv.size()));
+  EXPECT_EQ(auto_rep.mode, 4);
+  EXPECT_TRUE(chosen == iv) << chosen.size() << " bytes kept, mode (iv) " << iv.size();
+  // At a rate both reach, the streams have the same size and the lower error wins.
+  EncodeReport rated;
+  encode(true, EncodeMode::kSpatioTemporal, 16, &rated);
+  DecodeOptions o;
+  o.original_connectivity = true;
+  double kg[2];
+  for (int k = 0; k < 2; ++k) {
+    EncodeReport r;
+    Result<Animation> dec = Decoder(o).Decode(encode(false, k ? EncodeMode::kTemporal : EncodeMode::kVertexHierarchy, 16, &r));
+    ASSERT_TRUE(dec.ok());
+    kg[k] = *KarniGotsmanError(*input, *dec);
+  }
+  EXPECT_EQ(rated.mode, kg[1] < kg[0] ? 1 : 4) << kg[0] << " " << kg[1];
+}
+
 TEST(VertexMode, RoundTripRateAndLevelsOfDetailOnTheInputMesh) {
   MESHWAVE_REQUIRE_DATA();
   Result<Animation> input = ReadAnimation(test::DataPath("horse-gallop.pc2"));

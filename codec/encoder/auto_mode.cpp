@@ -76,11 +76,17 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeAuto(FrameSource& input
   o.original_connectivity = true;
   o.threads = settings_.threads;
   o.huge_pages = false;  // reuse the memory the encoder freed (DecodeOptions::huge_pages)
+  // --rate: the mode with the lowest KG error (the streams have the same size).
   // --quality: the mode with the lowest D + lambda R (squared error on the
   // input's vertices in finest steps, bytes), lambda the quality's slope.
   const BoundingBox box = FrameBoundingBox(*reference, 0);
   const double step = (box.diagonal() > 0 ? box.diagonal() : 1.0) * std::ldexp(1.0, -int(settings_.precision_bits));
-  const double lambda = settings_.quality >= 0 ? QualitySlope(settings_.quality, settings_.precision_bits) : 0;
+  // With no target at all (every plane down to the finest step kept), the
+  // modes' streams differ in size more than in error (horse-gallop: mode i
+  // 12.7 bpvf at KG 0.00215 %, mode iv 8.2 at 0.00222 %): the same score, at
+  // the slope of a uniform quantizer of the finest step (RMS error step / sqrt(12)).
+  const double finest_lambda = 16.0 * std::log(2.0) / 12.0;
+  const double lambda = settings_.quality >= 0 ? QualitySlope(settings_.quality, settings_.precision_bits) : finest_lambda;
   std::vector<std::vector<uint8_t>> out;
   if (reports) reports->clear();
   for (size_t i = 0; i < targets.size(); ++i) {
@@ -93,8 +99,9 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeAuto(FrameSource& input
       if (!dec.ok()) return dec.status();
       Result<double> e = KarniGotsmanError(*reference, *dec);
       const double kg = e.ok() ? *e : INFINITY;
+      const bool by_slope = settings_.quality >= 0 || !(targets[i] > 0);
       const double score =
-          settings_.quality >= 0 ? SquaredError(*reference, *dec) / (step * step) + lambda * double((*c[m].streams)[i].size()) : kg;
+          by_slope ? SquaredError(*reference, *dec) / (step * step) + lambda * double((*c[m].streams)[i].size()) : kg;
       if (pick == SIZE_MAX || score < best) pick = m, best = score, best_kg = kg;
     }
     if (pick == SIZE_MAX)  // every stream is below its minimum: the first, flagged so
