@@ -108,6 +108,24 @@ TEST_F(Cli, InfoDescribesAStreamAndItsPrefixes) {
   EXPECT_EQ(Meshwave("info " + mwv).exit_code, 0);
 }
 
+TEST_F(Cli, DecodeSaysWhatItClampsOrRefuses) {
+  const std::string mwv = dir_.path("torus.mwv");
+  ASSERT_EQ(Meshwave("encode " + dir_.path("torus.pc2") + " -o " + mwv + " --mode iv --rate 6 --gop 4").exit_code, 0);
+  CliRun r = Meshwave("decode " + mwv + " -o " + dir_.path("lod.pc2") + " --lod 99 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const unsigned levels = nlohmann::json::parse(r.out)["levels"].get<unsigned>();
+  EXPECT_NE(r.err.find("--lod 99 decoded level " + std::to_string(levels)), std::string::npos) << r.err;
+  r = Meshwave("decode " + mwv + " -o " + dir_.path("lod.pc2") + " --lod 0");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_EQ(r.err.find("note"), std::string::npos) << r.err;
+  r = Meshwave("decode " + mwv + " -o " + dir_.path("late.pc2") + " --frames 9:12");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("first frame 9 is past the stream's 8 frames"), std::string::npos) << r.err;
+  r = Meshwave("decode " + mwv + " -o " + dir_.path("one.obj") + " --original-connectivity");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(".glb/.gltf"), std::string::npos) << r.err;
+}
+
 TEST_F(Cli, EvalJsonHasTheDocumentedKeys) {
   CliRun self = Meshwave("eval --json " + dir_.path("torus.pc2") + " " + dir_.path("torus.pc2"));
   ASSERT_EQ(self.exit_code, 0);

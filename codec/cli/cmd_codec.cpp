@@ -190,6 +190,10 @@ int RunDecode(DecodeArgs& a) {
     std::vector<float>().swap(anim->positions);
     shape = std::move(*anim);
   }
+  // A level past the finest is decoded as the finest (DecodeOptions::lod): say so.
+  if (a.options.lod > int(info.levels))
+    std::fprintf(stderr, "meshwave: note: %s has levels 0-%u; --lod %d decoded level %u\n", a.input.c_str(), info.levels,
+                 a.options.lod, info.levels);
   nlohmann::ordered_json j;
   j["input"] = a.input;
   j["frames"] = frames;

@@ -71,7 +71,10 @@ Status PrepareStream(const uint8_t* data, const std::vector<ChunkRef>& chunks, c
   const uint32_t lod = opt.lod < 0 ? h.levels : uint32_t(std::min<int>(opt.lod, int(h.levels)));
   p->lod = lod;
   p->first = opt.first_frame;
-  if (p->first >= head.frame_count) return Status(StatusCode::kInvalidArgument, "decode: first frame beyond the stream's frames");
+  if (p->first >= head.frame_count)
+    return Status(StatusCode::kInvalidArgument, "decode: first frame " + std::to_string(p->first) + " is past the stream's " +
+                                                    std::to_string(head.frame_count) + " frames (0-" +
+                                                    std::to_string(head.frame_count - 1) + ")");
   p->last = opt.frame_count ? uint32_t(std::min<uint64_t>(head.frame_count, uint64_t(p->first) + opt.frame_count))
                             : head.frame_count;
   p->tlevel = std::min<uint32_t>(opt.temporal_level, 30);

@@ -132,7 +132,7 @@ Status WriteAnimation(const Animation& animation, const std::string& path, const
     if (animation.frame_count() != 1)
       return Status(StatusCode::kInvalidArgument, path + ": a single mesh file holds one frame, the animation has " +
                                                       std::to_string(animation.frame_count()) +
-                                                      "; give a directory or a .pc2/.mdd path");
+                                                      "; give a directory, a .pc2/.mdd point cache or a .glb/.gltf file");
     return WriteMeshFrame(animation, 0, path);
   }
   std::error_code ec;

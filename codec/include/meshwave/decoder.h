@@ -34,7 +34,7 @@ struct DecodeOptions {
   bool original_connectivity = false;
   uint32_t first_frame = 0;
   uint32_t frame_count = 0;     // 0: to the end
-  int lod = -1;                 // semiregular level; -1: finest
+  int lod = -1;                 // level of the hierarchy (semiregular, or mode iv's); -1 or past the finest: the finest
   uint32_t temporal_level = 0;  // k: every 2^k-th frame (the temporal low band at level k)
   uint64_t max_bytes = 0;       // decode only this prefix of the stream (0: all)
   DecodeLimits limits;
