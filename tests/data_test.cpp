@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <set>
 
 #include "meshwave/io.h"
 #include "meshwave/metrics.h"
@@ -254,6 +255,40 @@ TEST(SharedGltfBake, ClipSelectionByNameAndAll) {
   EXPECT_NE(missing.message().find("Survey"), std::string::npos) << missing.message();
   opt.gltf_clip = "all";
   EXPECT_TRUE(ReadAnimation(DataPath("gltf/RobotExpressive.glb"), opt).ok());
+}
+
+// RobotExpressive: 19 primitives over 3 materials (Grey, Main, Black).
+TEST(SharedGltfBake, PartsKeepTheirMaterialsThroughTheGltfWriter) {
+  MESHWAVE_REQUIRE_DATA();
+  ReadOptions opt;
+  opt.gltf_clip = "all";
+  Result<Animation> in = ReadAnimation(DataPath("gltf/RobotExpressive.glb"), opt);
+  ASSERT_TRUE(in.ok()) << in.status().ToString();
+  ASSERT_EQ(in->parts.size(), 19u);
+  ASSERT_EQ(in->materials.size(), 3u);
+  EXPECT_EQ(in->materials[0].name, "Grey");
+  EXPECT_NEAR(in->materials[1].base_color[0], 0.5903, 1e-4);  // Main
+  std::set<int> used;
+  for (const InputPart& p : in->parts) used.insert(p.material);
+  EXPECT_EQ(used, (std::set<int>{0, 1, 2}));
+  test::TempDir dir;
+  ASSERT_TRUE(WriteAnimation(*in, dir.path("r.glb")).ok());
+  Result<Animation> back = ReadAnimation(dir.path("r.glb"));
+  ASSERT_TRUE(back.ok()) << back.status().ToString();
+  ASSERT_EQ(back->vertex_count, in->vertex_count);
+  ASSERT_EQ(back->frame_count(), in->frame_count());
+  EXPECT_EQ(back->triangles, in->triangles);
+  EXPECT_EQ(back->materials, in->materials);
+  ASSERT_EQ(back->parts.size(), in->parts.size());
+  for (size_t k = 0; k < in->parts.size(); ++k) {
+    EXPECT_EQ(back->parts[k].first_vertex, in->parts[k].first_vertex) << k;
+    EXPECT_EQ(back->parts[k].vertex_count, in->parts[k].vertex_count) << k;
+    EXPECT_EQ(back->parts[k].triangle_count, in->parts[k].triangle_count) << k;
+    EXPECT_EQ(back->parts[k].material, in->parts[k].material) << k;
+  }
+  double worst = 0;
+  for (size_t i = 0; i < in->positions.size(); ++i) worst = std::max(worst, double(std::fabs(back->positions[i] - in->positions[i])));
+  EXPECT_LT(worst, 1e-4);
 }
 
 }  // namespace

@@ -84,6 +84,7 @@ class GltfBaker {
   Status LoadPrimitives();
   Status LoadPrimitive(int node, int mesh, int primitive);
   void MergeStatics(Animation* anim) const;
+  int MaterialOf(int index, Animation* anim);
   void LoadTexture(Animation* anim) const;
   void SampleAt(const Sampler& s, double t, bool rotation, double* out) const;
   void PoseAt(double t, std::vector<NodePose>* poses) const;
@@ -99,6 +100,7 @@ class GltfBaker {
   std::vector<int> parent_;
   std::vector<std::vector<Matrix4d>> inverse_bind_;  // per skin
   double t_begin_ = 0, t_end_ = 0;
+  std::map<int, int> material_slot_;  // glTF material -> Animation::materials
   // The frame rate the chosen clips record (meshwave's own output does), 0 if none or they differ.
   double recorded_fps_ = 0;
   double fps_ = 0;  // the baking rate
@@ -583,6 +585,7 @@ Status GltfBaker::Setup(Animation* shape, size_t* frame_count) {
     part.vertex_count = uint32_t(p.base.size() / 3);
     part.first_triangle = uint32_t(anim.triangles.size());
     part.triangle_count = uint32_t(p.indices.size() / 3);
+    part.material = p.material >= 0 && size_t(p.material) < model_.materials.size() ? MaterialOf(p.material, &anim) : -1;
     for (size_t i = 0; i < p.indices.size(); i += 3)
       anim.triangles.push_back({p.indices[i] + part.first_vertex, p.indices[i + 1] + part.first_vertex,
                                 p.indices[i + 2] + part.first_vertex});
@@ -591,6 +594,8 @@ Status GltfBaker::Setup(Animation* shape, size_t* frame_count) {
   }
   MergeStatics(&anim);
   LoadTexture(&anim);
+  // The carried texture is every part's base color texture (LoadTexture keeps one only then).
+  for (Material& m : anim.materials) m.base_color_texture = !anim.texture.empty();
   // 0: the rate the clips record, else 30.
   const double fps = options_.gltf_fps == 0 ? (recorded_fps_ > 0 ? recorded_fps_ : 30.0) : options_.gltf_fps;
   if (!(fps > 0) || fps > 10000) return Status(StatusCode::kInvalidArgument, name_ + ": bad baking rate " + std::to_string(fps));
@@ -610,6 +615,27 @@ Status GltfBaker::Setup(Animation* shape, size_t* frame_count) {
   anim.start_time = t_begin_;
   *frame_count = frames;
   return Status::Ok();
+}
+
+// glTF material `index` as a Material of `anim` (added on first use); its index there.
+int GltfBaker::MaterialOf(int index, Animation* anim) {
+  auto [it, fresh] = material_slot_.emplace(index, int(anim->materials.size()));
+  if (!fresh) return it->second;
+  const tinygltf::Material& g = model_.materials[size_t(index)];
+  Material m;
+  m.name = g.name;
+  auto unit = [](double x) { return std::isfinite(x) ? float(std::clamp(x, 0.0, 1.0)) : 0.f; };
+  const std::vector<double>& c = g.pbrMetallicRoughness.baseColorFactor;
+  for (size_t k = 0; k < 4 && k < c.size(); ++k) m.base_color[k] = unit(c[k]);
+  m.metallic = unit(g.pbrMetallicRoughness.metallicFactor);
+  m.roughness = unit(g.pbrMetallicRoughness.roughnessFactor);
+  for (size_t k = 0; k < 3 && k < g.emissiveFactor.size(); ++k)
+    m.emissive[k] = std::isfinite(g.emissiveFactor[k]) ? float(std::max(g.emissiveFactor[k], 0.0)) : 0.f;
+  m.alpha_mode = g.alphaMode == "MASK" ? Material::Alpha::kMask : g.alphaMode == "BLEND" ? Material::Alpha::kBlend : Material::Alpha::kOpaque;
+  m.alpha_cutoff = std::isfinite(g.alphaCutoff) ? float(std::max(g.alphaCutoff, 0.0)) : 0.5f;
+  m.double_sided = g.doubleSided;
+  anim->materials.push_back(m);
+  return it->second;
 }
 
 // An attribute is kept when every primitive has it with the same component count.

@@ -4,12 +4,15 @@
 // This is how vertex caches are baked into glTF for players that skin nothing:
 // three.js and Blender import it as a shape-key animation. The input's static
 // attributes (TEXCOORD_n, COLOR_0) and its base color texture, when the
-// animation carries them, go on the same primitive and its material.
+// animation carries them, go on the same primitive and its material. An
+// animation with parts (a glTF input's primitives) gets one primitive per
+// part, with the part's material, over the same buffer views.
 #include <tiny_gltf.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <functional>
 #include <map>
 
 #include "file_bytes.h"
@@ -55,6 +58,33 @@ class Builder {
     m_->bufferViews.push_back(view);
     return int(m_->bufferViews.size() - 1);
   }
+  // A view over `count` elements of `components` floats, for accessors over parts of it.
+  int AddFloatView(const float* data, size_t count, int components) {
+    std::vector<uint8_t> bytes(count * size_t(components) * 4);
+    std::memcpy(bytes.data(), data, bytes.size());
+    const int view = AddView(bytes);
+    m_->bufferViews[size_t(view)].target = TINYGLTF_TARGET_ARRAY_BUFFER;
+    return view;
+  }
+  // An accessor over elements [first, first + count) of a view from AddFloatView.
+  int SubAccessor(int view, const float* data, size_t first, size_t count, int components, bool min_max) {
+    tinygltf::Accessor acc;
+    acc.bufferView = view;
+    acc.byteOffset = first * size_t(components) * 4;
+    acc.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+    acc.count = count;
+    acc.type = components == 4 ? TINYGLTF_TYPE_VEC4 : components == 3 ? TINYGLTF_TYPE_VEC3 : TINYGLTF_TYPE_VEC2;
+    if (min_max) {
+      acc.minValues.assign(size_t(components), INFINITY);
+      acc.maxValues.assign(size_t(components), -INFINITY);
+      for (size_t i = first * size_t(components); i < (first + count) * size_t(components); ++i) {
+        acc.minValues[i % size_t(components)] = std::min(acc.minValues[i % size_t(components)], double(data[i]));
+        acc.maxValues[i % size_t(components)] = std::max(acc.maxValues[i % size_t(components)], double(data[i]));
+      }
+    }
+    m_->accessors.push_back(acc);
+    return int(m_->accessors.size() - 1);
+  }
   // A view and an accessor over `count` elements of `components` floats (or uint32 scalars).
   int Add(const void* data, size_t count, int type, int component_type, int target, bool min_max) {
     std::vector<unsigned char>& buf = m_->buffers[0].data;
@@ -90,6 +120,53 @@ class Builder {
   tinygltf::Model* m_;
 };
 
+// A primitive of the output: a block of vertices, its triangles (indices
+// local to the block) and its material (-1: none).
+struct PartSpan {
+  uint32_t first_vertex = 0, vertex_count = 0;
+  int material = -1;
+  std::vector<uint32_t> indices;
+};
+
+// One primitive per part when the parts tile the vertices in order and every
+// triangle lies in one of them (as a glTF input's and its decode's do); else one for all.
+std::vector<PartSpan> PartSpans(const Animation& a) {
+  std::vector<PartSpan> spans;
+  std::vector<uint32_t> part_of(a.vertex_count, 0);
+  uint32_t next = 0;
+  bool tiled = !a.parts.empty();
+  for (size_t k = 0; k < a.parts.size() && tiled; ++k) {
+    const InputPart& p = a.parts[k];
+    tiled = p.first_vertex == next && p.vertex_count > 0 && uint64_t(p.first_vertex) + p.vertex_count <= a.vertex_count &&
+            p.material < int(a.materials.size());
+    if (!tiled) break;
+    std::fill(part_of.begin() + p.first_vertex, part_of.begin() + p.first_vertex + p.vertex_count, uint32_t(k));
+    spans.push_back({p.first_vertex, p.vertex_count, p.material, {}});
+    next += p.vertex_count;
+  }
+  tiled = tiled && next == a.vertex_count;
+  for (const Triangle& t : a.triangles) {
+    if (!tiled) break;
+    const uint32_t k = part_of[t[0]];
+    if (part_of[t[1]] != k || part_of[t[2]] != k) {
+      tiled = false;
+      break;
+    }
+    for (uint32_t v : t) spans[k].indices.push_back(v - spans[k].first_vertex);
+  }
+  if (tiled) {
+    std::vector<PartSpan> used;  // a part without triangles has no primitive (glTF needs indices)
+    for (PartSpan& p : spans)
+      if (!p.indices.empty()) used.push_back(std::move(p));
+    if (!used.empty()) return used;
+  }
+  PartSpan all;
+  all.vertex_count = a.vertex_count;
+  all.material = a.materials.size() == 1 ? 0 : -1;
+  for (const Triangle& t : a.triangles) all.indices.insert(all.indices.end(), t.begin(), t.end());
+  return {all};
+}
+
 }  // namespace
 
 Status WriteGltf(const Animation& a, const std::string& path) {
@@ -103,29 +180,33 @@ Status WriteGltf(const Animation& a, const std::string& path) {
   m.asset.version = "2.0";
   m.asset.generator = "meshwave";
   Builder b(&m);
-  std::vector<uint32_t> indices;
-  for (const Triangle& t : a.triangles) indices.insert(indices.end(), t.begin(), t.end());
+  const std::vector<PartSpan> spans = PartSpans(a);
   const size_t width = size_t(a.vertex_count) * 3;
   std::vector<float> normals0, normals, delta(width);
   AreaWeightedNormals(a, 0, &normals0);
 
-  tinygltf::Primitive prim;
-  prim.mode = TINYGLTF_MODE_TRIANGLES;
-  prim.indices = b.Add(indices.data(), indices.size(), TINYGLTF_TYPE_SCALAR, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT,
-                       TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER, false);
-  prim.attributes["POSITION"] = b.Add(a.frame(0), a.vertex_count, TINYGLTF_TYPE_VEC3, TINYGLTF_COMPONENT_TYPE_FLOAT,
-                                      TINYGLTF_TARGET_ARRAY_BUFFER, true);
-  prim.attributes["NORMAL"] = b.Add(normals0.data(), a.vertex_count, TINYGLTF_TYPE_VEC3, TINYGLTF_COMPONENT_TYPE_FLOAT,
-                                    TINYGLTF_TARGET_ARRAY_BUFFER, false);
+  std::vector<tinygltf::Primitive> prims(spans.size());
+  for (size_t k = 0; k < spans.size(); ++k) {
+    prims[k].mode = TINYGLTF_MODE_TRIANGLES;
+    prims[k].indices = b.Add(spans[k].indices.data(), spans[k].indices.size(), TINYGLTF_TYPE_SCALAR,
+                             TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER, false);
+  }
+  // Each vertex array is one view; each primitive's accessor covers its part's vertices.
+  auto per_part = [&](const float* data, int components, bool min_max, const std::function<void(size_t, int)>& set) {
+    const int view = b.AddFloatView(data, a.vertex_count, components);
+    for (size_t k = 0; k < spans.size(); ++k)
+      set(k, b.SubAccessor(view, data, spans[k].first_vertex, spans[k].vertex_count, components, min_max));
+  };
+  per_part(a.frame(0), 3, true, [&](size_t k, int acc) { prims[k].attributes["POSITION"] = acc; });
+  per_part(normals0.data(), 3, false, [&](size_t k, int acc) { prims[k].attributes["NORMAL"] = acc; });
   bool texcoord0 = false;
   for (const VertexAttribute& at : a.attributes) {
     if (at.values.size() != size_t(a.vertex_count) * at.components || at.components < 2 || at.components > 4) continue;
-    const int type = at.components == 2 ? TINYGLTF_TYPE_VEC2 : at.components == 3 ? TINYGLTF_TYPE_VEC3 : TINYGLTF_TYPE_VEC4;
-    prim.attributes[at.name] = b.Add(at.values.data(), a.vertex_count, type, TINYGLTF_COMPONENT_TYPE_FLOAT,
-                                     TINYGLTF_TARGET_ARRAY_BUFFER, false);
+    per_part(at.values.data(), int(at.components), false, [&](size_t k, int acc) { prims[k].attributes[at.name] = acc; });
     texcoord0 |= at.name == "TEXCOORD_0";
   }
-  if (texcoord0 && !a.texture.empty()) {
+  const bool textured = texcoord0 && !a.texture.empty();
+  if (textured) {
     tinygltf::Image image;
     image.bufferView = b.AddView(a.texture.bytes);
     image.mimeType = a.texture.mime_type;
@@ -133,30 +214,45 @@ Status WriteGltf(const Animation& a, const std::string& path) {
     tinygltf::Texture texture;
     texture.source = 0;
     m.textures.push_back(texture);
+  }
+  for (const Material& mat : a.materials) {
+    tinygltf::Material g;
+    g.name = mat.name;
+    g.pbrMetallicRoughness.baseColorFactor.assign(mat.base_color.begin(), mat.base_color.end());
+    g.pbrMetallicRoughness.metallicFactor = mat.metallic;
+    g.pbrMetallicRoughness.roughnessFactor = mat.roughness;
+    g.emissiveFactor.assign(mat.emissive.begin(), mat.emissive.end());
+    g.alphaMode = mat.alpha_mode == Material::Alpha::kMask ? "MASK" : mat.alpha_mode == Material::Alpha::kBlend ? "BLEND" : "OPAQUE";
+    g.alphaCutoff = mat.alpha_cutoff;
+    g.doubleSided = mat.double_sided;
+    if (textured && mat.base_color_texture) g.pbrMetallicRoughness.baseColorTexture.index = 0;
+    m.materials.push_back(g);
+  }
+  if (a.materials.empty() && textured) {  // the texture without a material of the input's
     tinygltf::Material material;
     material.name = "meshwave";
     material.pbrMetallicRoughness.baseColorTexture.index = 0;
     material.pbrMetallicRoughness.metallicFactor = 0;
     material.doubleSided = true;
     m.materials.push_back(material);
-    prim.material = 0;
+    for (tinygltf::Primitive& p : prims) p.material = 0;
   }
+  for (size_t k = 0; k < spans.size(); ++k)
+    if (spans[k].material >= 0) prims[k].material = spans[k].material;
   // Target f - 1 moves frame 0 onto frame f.
   for (size_t f = 1; f < frames; ++f) {
     const float* p = a.frame(f);
     for (size_t i = 0; i < width; ++i) delta[i] = p[i] - a.frame(0)[i];
-    std::map<std::string, int> target;
-    target["POSITION"] = b.Add(delta.data(), a.vertex_count, TINYGLTF_TYPE_VEC3, TINYGLTF_COMPONENT_TYPE_FLOAT,
-                               TINYGLTF_TARGET_ARRAY_BUFFER, true);
+    std::vector<std::map<std::string, int>> target(spans.size());
+    per_part(delta.data(), 3, true, [&](size_t k, int acc) { target[k]["POSITION"] = acc; });
     AreaWeightedNormals(a, f, &normals);
     for (size_t i = 0; i < width; ++i) delta[i] = normals[i] - normals0[i];
-    target["NORMAL"] = b.Add(delta.data(), a.vertex_count, TINYGLTF_TYPE_VEC3, TINYGLTF_COMPONENT_TYPE_FLOAT,
-                             TINYGLTF_TARGET_ARRAY_BUFFER, false);
-    prim.targets.push_back(std::move(target));
+    per_part(delta.data(), 3, false, [&](size_t k, int acc) { target[k]["NORMAL"] = acc; });
+    for (size_t k = 0; k < spans.size(); ++k) prims[k].targets.push_back(std::move(target[k]));
   }
   tinygltf::Mesh mesh;
   mesh.name = "meshwave";
-  mesh.primitives.push_back(prim);
+  mesh.primitives = std::move(prims);
   mesh.weights.assign(frames - 1, 0.0);
   m.meshes.push_back(mesh);
   tinygltf::Node node;

@@ -20,6 +20,26 @@ struct InputPart {
   uint32_t vertex_count = 0;
   uint32_t first_triangle = 0;
   uint32_t triangle_count = 0;
+  int material = -1;  // index into Animation::materials, -1: none
+};
+
+// A part's material, as glTF 2.0's metallic-roughness model states it (the
+// factors; of the textures only the base color one, which is the animation's
+// `texture` when base_color_texture is set).
+struct Material {
+  std::string name;
+  std::array<float, 4> base_color{1, 1, 1, 1};  // linear RGBA
+  float metallic = 1, roughness = 1;
+  std::array<float, 3> emissive{0, 0, 0};
+  enum class Alpha : uint8_t { kOpaque = 0, kMask = 1, kBlend = 2 } alpha_mode = Alpha::kOpaque;
+  float alpha_cutoff = 0.5f;
+  bool double_sided = false;
+  bool base_color_texture = false;
+  bool operator==(const Material& o) const {
+    return name == o.name && base_color == o.base_color && metallic == o.metallic && roughness == o.roughness &&
+           emissive == o.emissive && alpha_mode == o.alpha_mode && alpha_cutoff == o.alpha_cutoff &&
+           double_sided == o.double_sided && base_color_texture == o.base_color_texture;
+  }
 };
 
 // A static per-vertex attribute of the input (glTF TEXCOORD_n, COLOR_0):
@@ -56,6 +76,7 @@ struct Animation {
   std::vector<uint32_t> input_to_vertex;
   std::vector<Triangle> input_triangles;  // the input's triangles when welded/split
   std::vector<InputPart> parts;
+  std::vector<Material> materials;  // the parts' (glTF inputs)
   // Static attributes of the input's vertices and its texture (glTF inputs).
   std::vector<VertexAttribute> attributes;
   TextureImage texture;
