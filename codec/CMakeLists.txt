@@ -68,6 +68,7 @@ add_library(meshwave_decoder STATIC
   decoder/gop_decode.cpp
   decoder/orig_chunk_parse.cpp
   decoder/attribute_chunk_parse.cpp
+  decoder/part_chunk_parse.cpp
   decoder/stages.cpp
   decoder/prepared_stream.cpp
   decoder/output_map.cpp
@@ -91,6 +92,7 @@ add_library(meshwave_decoder_shared SHARED
   decoder/gop_decode.cpp
   decoder/orig_chunk_parse.cpp
   decoder/attribute_chunk_parse.cpp
+  decoder/part_chunk_parse.cpp
   decoder/stages.cpp
   decoder/prepared_stream.cpp
   decoder/output_map.cpp
@@ -133,6 +135,7 @@ add_library(meshwave_encoder STATIC
   encoder/draco_connectivity_encoder.cpp
   encoder/orig_chunk.cpp
   encoder/attribute_chunk.cpp
+  encoder/part_chunk.cpp
   encoder/vertex_mode.cpp
   encoder/auto_mode.cpp
   encoder/gop_coding.cpp

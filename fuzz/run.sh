@@ -34,6 +34,9 @@ done
 "$mw" generate "$seeds/torus.glb" --frames 12 --major 24 --minor 8 --attributes > /dev/null
 "$mw" encode "$seeds/torus.glb" -o "$seeds/attr.mwv" --mode iv --rate 24 --gop 4 --vertex-base 24 --attribute-bits 12 > /dev/null
 for opt in 00 01 03 41; do { printf "\\x$opt"; cat "$seeds/attr.mwv"; } > "$seeds/attr-$opt.seed"; done
+"$mw" generate "$seeds/parts.glb" --frames 8 --major 12 --minor 6 --parts 3 > /dev/null  # PART (spec 4.8)
+"$mw" encode "$seeds/parts.glb" -o "$seeds/parts.mwv" --mode iv --rate 12 --gop 4 --vertex-base 24 > /dev/null
+for opt in 00 01 03 41; do { printf "\\x$opt"; cat "$seeds/parts.mwv"; } > "$seeds/parts-$opt.seed"; done
 for f in "$seeds"/*.seed; do { printf '\x03\x10\x40\xff\x00\x07\x80\x20'; tail -c +2 "$f"; } > "${f%.seed}.stream"; done
 /usr/bin/python3 fuzz/make_cache_seeds.py "$seeds"
 data="${MESHWAVE_DATA_DIR:-$(pwd)/../shared/data}"

@@ -23,6 +23,10 @@ done
 "$mw" generate "$work/torus.glb" --frames 12 --major 24 --minor 8 --attributes > /dev/null
 "$mw" encode "$work/torus.glb" -o "$work/attr.mwv" --mode iv --rate 24 --gop 4 --vertex-base 24 --attribute-bits 12 > /dev/null
 for opt in 00 01 03 41; do { printf "\\x$opt"; cat "$work/attr.mwv"; } > "$work/attr-$opt.seed"; done
+# PART (4.8): three tori, each an input part with its material.
+"$mw" generate "$work/parts.glb" --frames 8 --major 12 --minor 6 --parts 3 > /dev/null
+"$mw" encode "$work/parts.glb" -o "$work/parts.mwv" --mode iv --rate 12 --gop 4 --vertex-base 24 > /dev/null
+for opt in 00 01 03 41; do { printf "\\x$opt"; cat "$work/parts.mwv"; } > "$work/parts-$opt.seed"; done
 "$2" 20000 "$work"/*.seed
 "$3" 20000 "$work"/*.seed
 for f in "$work"/*.seed; do { printf '\x03\x10\x40\xff\x00\x07\x80\x20'; tail -c +2 "$f"; } > "${f%.seed}.stream"; done

@@ -55,15 +55,7 @@ double MaxError(const std::vector<VertexAttribute>& a, const std::vector<VertexA
   return e;
 }
 
-bool HasChunk(const std::vector<uint8_t>& b, const char* type) {
-  for (size_t pos = 12; pos + 12 <= b.size();) {
-    uint32_t length;
-    std::memcpy(&length, b.data() + pos + 4, 4);
-    if (std::memcmp(b.data() + pos, type, 4) == 0) return true;
-    pos += 12 + size_t(length);
-  }
-  return false;
-}
+bool HasChunk(const std::vector<uint8_t>& b, const char* type) { return test::FindChunk(b, type); }
 
 TEST(Attributes, Float32ComeBackExactlyInEveryMode) {
   const Animation input = Torus();
@@ -221,13 +213,9 @@ TEST(Attributes, HostileAttrBytes) {
   const Animation input = Torus();
   Result<std::vector<uint8_t>> full = Encoder(Settings(EncodeMode::kVertexHierarchy, 12)).Encode(input);
   ASSERT_TRUE(full.ok());
-  size_t at = 12, attr_offset = 0, attr_length = 0;
-  while (at + 12 <= full->size()) {
-    uint32_t length;
-    std::memcpy(&length, full->data() + at + 4, 4);
-    if (std::memcmp(full->data() + at, "ATTR", 4) == 0) attr_offset = at, attr_length = length;
-    at += 12 + size_t(length);
-  }
+  size_t attr_offset = 0;
+  uint32_t attr_length = 0;
+  ASSERT_TRUE(test::FindChunk(*full, "ATTR", &attr_offset, &attr_length));
   ASSERT_GT(attr_length, 0u);
   DecodeOptions o = Original();
   o.limits.max_memory_bytes = 64 << 20;

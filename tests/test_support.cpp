@@ -63,6 +63,20 @@ std::vector<uint8_t> ReadBytes(const std::string& path) {
   return std::vector<uint8_t>(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
+bool FindChunk(const std::vector<uint8_t>& b, const char* type, size_t* offset, uint32_t* length) {
+  for (size_t pos = 12; pos + 12 <= b.size();) {
+    uint32_t n;
+    std::memcpy(&n, b.data() + pos + 4, 4);
+    if (std::memcmp(b.data() + pos, type, 4) == 0) {
+      if (offset) *offset = pos;
+      if (length) *length = n;
+      return true;
+    }
+    pos += 12 + size_t(n);
+  }
+  return false;
+}
+
 CliRun RunMeshwave(const std::string& args, const TempDir& dir) {
   const std::string err_path = dir.path("stderr.txt");
   const std::string cmd = std::string(MESHWAVE_CLI_PATH) + " " + args + " 2>" + err_path;

@@ -36,6 +36,10 @@ std::string ParamName(const std::string& path);
 void WriteText(const std::string& path, const std::string& bytes);
 std::vector<uint8_t> ReadBytes(const std::string& path);
 
+// The first chunk of `type` ("ATTR", ...) in a .mwv stream: whether there is one,
+// and where (its header's offset) and its payload length.
+bool FindChunk(const std::vector<uint8_t>& stream, const char* type, size_t* offset = nullptr, uint32_t* length = nullptr);
+
 // The meshwave command run with `args`: its exit code, stdout, and stderr
 // (through a file in `dir`).
 struct CliRun {

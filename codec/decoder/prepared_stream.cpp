@@ -115,7 +115,9 @@ Status PrepareStream(const uint8_t* data, const std::vector<ChunkRef>& chunks, c
   } else {
     p->triangles = h.level_triangles[lod];
   }
-  if (!opt.original_connectivity || partial_mesh) parts.attributes = AttributeData();
+  if (!opt.original_connectivity || partial_mesh) parts.attributes = AttributeData(), parts.part_table = PartData();
+  // The input's parts: its triangles grouped by part, each part's range set.
+  GroupTrianglesByPart(&p->triangles, &parts.part_table.parts);
 
   p->levels = VertexLevels(h);
   p->output = std::make_unique<OutputMap>(head, h, lod, opt.original_connectivity, orig, std::move(out_index), unweld,
@@ -129,7 +131,8 @@ Status PrepareStream(const uint8_t* data, const std::vector<ChunkRef>& chunks, c
 
   p->header_bytes = 12 + chunks[0].size + 12 + chunks[1].size + 12;
   for (size_t i = 2; i < chunks.size(); ++i)
-    if ((chunks[i].type == kChunkOrig || chunks[i].type == kChunkAttr) && chunks[i].complete && opt.original_connectivity)
+    if ((chunks[i].type == kChunkOrig || chunks[i].type == kChunkAttr || chunks[i].type == kChunkPart) && chunks[i].complete &&
+        opt.original_connectivity)
       p->header_bytes += chunks[i].size + 12;
   return Status::Ok();
 }

@@ -12,6 +12,7 @@
 #include "meshwave/decoder.h"
 #include "attribute_chunk_parse.h"
 #include "orig_chunk_parse.h"
+#include "part_chunk_parse.h"
 
 namespace meshwave {
 
@@ -38,6 +39,8 @@ struct StreamChunks {
   bool has_orig = false;
   AttributeData attributes;
   bool has_attributes = false;
+  PartData part_table;
+  bool has_parts = false;
   std::vector<const ChunkRef*> gops;
 };
 Status ReadChunksBeforeGops(const std::vector<ChunkRef>& chunks, const uint8_t* data, const SequenceHeader& head,

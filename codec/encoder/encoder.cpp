@@ -22,6 +22,7 @@
 #include "draco_connectivity_encoder.h"
 #include "forward_transform.h"
 #include "location_coder.h"
+#include "part_chunk.h"
 #include "unweld_corners.h"
 #include "gop_coding.h"
 #include "gop_signal.h"
@@ -210,9 +211,13 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(FrameSource& input
   rep.bytes_base = prefix.size() - rep.bytes_header;
   if (!orig_payload.empty()) WriteChunk(kChunkOrig, orig_payload, &prefix);
   rep.bytes_original = prefix.size() - rep.bytes_header - rep.bytes_base;
-  if (s.original_connectivity)
+  if (s.original_connectivity) {
     MESHWAVE_RETURN_IF_ERROR(AppendAttributeChunk(input.shape(), AttributeChunkOptions{s.attribute_bits, s.texture}, &prefix,
                                                   &rep.bytes_attributes, &rep.bytes_texture));
+    uint64_t part_bytes = 0;
+    MESHWAVE_RETURN_IF_ERROR(AppendPartChunk(input.shape(), &prefix, &part_bytes));
+    rep.bytes_attributes += part_bytes;
+  }
   if (segment) WriteSegmentChunk(first_gop, end_gop - first_gop, gop_count, &prefix);
 
   // Transform and code the GOPs, a bounded number at a time. A GOP's pass

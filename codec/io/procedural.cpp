@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 namespace meshwave {
 namespace {
@@ -41,6 +42,34 @@ Animation MakeTexturedTorus(uint32_t major, uint32_t minor, uint32_t frames) {
       color.values.push_back(float(j) / float(minor));
     }
   a.attributes = {std::move(uv), std::move(color)};
+  return a;
+}
+
+Animation MakeTorusParts(uint32_t parts, uint32_t major, uint32_t minor, uint32_t frames) {
+  const Animation one = MakeWavingTorus(major, minor, frames);
+  Animation a = EmptyLike(one);
+  a.vertex_count = one.vertex_count * parts;
+  a.positions.resize(size_t(frames) * a.vertex_count * 3);
+  Material red, blue;
+  red.name = "red", red.base_color = {0.8f, 0.1f, 0.1f, 1.f}, red.metallic = 0, red.roughness = 0.5f;
+  blue.name = "blue", blue.base_color = {0.1f, 0.2f, 0.9f, 0.5f}, blue.metallic = 0.25f, blue.roughness = 0.75f;
+  blue.alpha_mode = Material::Alpha::kBlend, blue.double_sided = true, blue.emissive = {0.f, 0.f, 0.5f};
+  a.materials = {red, blue};
+  for (uint32_t k = 0; k < parts; ++k) {
+    InputPart p;
+    p.name = "torus " + std::to_string(k);
+    p.first_vertex = k * one.vertex_count, p.vertex_count = one.vertex_count;
+    p.first_triangle = uint32_t(a.triangles.size()), p.triangle_count = uint32_t(one.triangles.size());
+    p.material = k >= 2 && k % 3 == 2 ? -1 : int(k % 2);
+    a.parts.push_back(p);
+    for (const Triangle& t : one.triangles) a.triangles.push_back({t[0] + p.first_vertex, t[1] + p.first_vertex, t[2] + p.first_vertex});
+    for (uint32_t f = 0; f < frames; ++f)
+      for (uint32_t v = 0; v < one.vertex_count; ++v) {
+        const float* q = one.vertex(f, v);
+        float* o = a.frame(f) + 3 * size_t(p.first_vertex + v);
+        o[0] = q[0] + 3.f * float(k), o[1] = q[1], o[2] = q[2];
+      }
+  }
   return a;
 }
 

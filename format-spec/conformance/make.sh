@@ -37,6 +37,9 @@ cp "$work/torus.obj" "$work/loop.obj"
 "$mw" encode "$work/torus.glb" -o "$here/valid/mode1-attributes-float.mwv" --mode i --rate 32 --gop 4 --attribute-bits 0 > /dev/null
 # The seamed torus in mode 3: ORIG's map and its unweld table by corners over the map's mesh.
 "$mw" encode "$work/torus.glb" -o "$here/valid/mode3-seams.mwv" --mode iii --rate 24 --gop 4 --levels 1 > /dev/null
+# PART (4.8): three tori, each an input part; materials red, blue and none.
+"$mw" generate "$work/parts.glb" --frames 12 --major 24 --minor 8 --parts 3 > /dev/null
+"$mw" encode "$work/parts.glb" -o "$here/valid/mode4-parts.mwv" --mode iv --rate 8 --gop 4 --vertex-base 24 > /dev/null
 # name, stream, decode options (space-separated, "-" for none)
 {
   echo -e "mode1-original\tmode1\t--original-connectivity"
@@ -65,6 +68,8 @@ cp "$work/torus.obj" "$work/loop.obj"
   echo -e "mode4-period-temporal1\tmode4-period\t--original-connectivity --temporal-level 1"
   echo -e "mode4-period-frames\tmode4-period\t--original-connectivity --frames 5:9"
   echo -e "mode1-period\tmode1-period\t--original-connectivity"
+  echo -e "mode4-parts\tmode4-parts\t--original-connectivity"
+  echo -e "mode4-parts-hierarchy\tmode4-parts\t-"
 } > "$work/cases.tsv"
 {
   echo -e "# name\tstream\toptions\tframes\tvertices\ttriangles\tpositions_fnv1a64\ttriangles_fnv1a64\tattributes_fnv1a64"
@@ -185,6 +190,32 @@ ppos = chunks(srcp)[0][0]
 assert srcp[ppos + 8 + 3] & 8
 b = bytearray(srcp); struct.pack_into("<H", b, ppos + 8 + 53, struct.unpack_from("<H", b, ppos + 8 + 7)[0])
 cases.append(("head-period-gop", repair(b), "HEAD.period"))
+# PART (4.8), read with the original connectivity: parts that leave the last
+# vertex out, a material index past the materials, PART after TOC_.
+srcq = open(f"{here}/valid/mode4-parts.mwv", "rb").read()
+csq = chunks(srcq)
+qpos, _, qlen = [c for c in csq if c[1] == b"PART"][0]
+q = srcq[qpos + 8:qpos + 8 + qlen]
+materials, at = read_varint(q, 0)
+for _ in range(materials): at += 1 + q[at] + 42
+mat_end = at
+count, at = read_varint(q, at)
+parts = []
+for _ in range(count):
+    name = q[at:at + 1 + q[at]]; at += len(name)
+    n, at = read_varint(q, at)
+    m, at = read_varint(q, at)
+    parts.append((name, n, m))
+def with_parts(ps):
+    body = q[:mat_end] + varint(len(ps)) + b"".join(nm + varint(n) + varint(m) for nm, n, m in ps)
+    return repair(srcq[:qpos] + b"PART" + struct.pack("<I", len(body)) + body + b"\0\0\0\0" + srcq[qpos + 12 + qlen:])
+cases.append(("part-short", with_parts(parts[:-1] + [(parts[-1][0], parts[-1][1] - 1, parts[-1][2])]), "the parts hold",
+              "--original-connectivity"))
+cases.append(("part-material", with_parts([(parts[0][0], parts[0][1], materials + 1)] + parts[1:]), "PART.part[0].material",
+              "--original-connectivity"))
+ttpos, _, ttlen = [c for c in csq if c[1] == b"TOC_"][0]
+b = srcq[:qpos] + srcq[ttpos:ttpos + 12 + ttlen] + srcq[qpos:qpos + 12 + qlen] + srcq[ttpos + 12 + ttlen:]
+cases.append(("part-after-toc", b, "out of place", "--original-connectivity"))
 with open(f"{here}/invalid.tsv", "w") as f:
     f.write("# name\texpected error text\tdecode options (optional)\n")
     for name, data, text, *opts in cases:

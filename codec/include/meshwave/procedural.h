@@ -17,6 +17,11 @@ Animation MakeWavingTorus(uint32_t major = 64, uint32_t minor = 24, uint32_t fra
 // (RGB) from the ring angle. Welding gives MakeWavingTorus's mesh back.
 Animation MakeTexturedTorus(uint32_t major = 64, uint32_t minor = 24, uint32_t frames = 60);
 
+// `parts` waving tori side by side (x shifted by 3 per torus), each an input
+// part as a glTF primitive is: part k has material k % 2 of two ("red",
+// "blue"), except that a third and later parts have none when k % 3 == 2.
+Animation MakeTorusParts(uint32_t parts, uint32_t major = 16, uint32_t minor = 8, uint32_t frames = 12);
+
 // A flat grid of (nx + 1) x (ny + 1) vertices over [0, sx] x [0, sy] at height z:
 // one boundary loop, genus 0. `frames` identical frames.
 Animation MakeGrid(uint32_t nx, uint32_t ny, double sx, double sy, double z, uint32_t frames = 2);
