@@ -13,6 +13,7 @@
 #include "meshwave/decoder.h"
 #include "meshwave/encoder.h"
 #include "meshwave/io.h"
+#include "meshwave/meshwave_c.h"
 #include "meshwave/procedural.h"
 #include "test_support.h"
 
@@ -121,6 +122,46 @@ TEST(Parts, GltfOutputKeepsEachPartsMaterial) {
     EXPECT_TRUE(back->triangles == out->triangles);
     ExpectSameParts(input, *back);
   }
+}
+
+TEST(Parts, CApiHandsThemOut) {
+  const Animation input = MakeTorusParts(3);
+  Result<std::vector<uint8_t>> bytes = Encoder(Settings(EncodeMode::kVertexHierarchy)).Encode(input);
+  ASSERT_TRUE(bytes.ok());
+  mw_decoder_options options;
+  mw_decoder_options_init(&options);
+  options.original_connectivity = 1;
+  mw_decoder* d = mw_decoder_create(&options);
+  ASSERT_NE(d, nullptr);
+  EXPECT_EQ(mw_decoder_part_count(d), 0u);  // before the first GOP
+  ASSERT_EQ(mw_decoder_push(d, bytes->data(), bytes->size(), [](void*, uint32_t, const float*, uint32_t) { return 1; }, nullptr),
+            MW_OK)
+      << mw_decoder_error_message(d);
+  ASSERT_EQ(mw_decoder_part_count(d), 3u);
+  ASSERT_EQ(mw_decoder_material_count(d), 2u);
+  std::vector<uint32_t> triangles(size_t(mw_decoder_triangle_count(d)) * 3);
+  ASSERT_EQ(mw_decoder_triangles(d, triangles.data()), MW_OK);
+  for (uint32_t k = 0; k < 3; ++k) {
+    mw_part p;
+    const char* name = mw_decoder_part(d, k, &p);
+    ASSERT_NE(name, nullptr);
+    EXPECT_EQ(std::string(name), input.parts[k].name);
+    EXPECT_EQ(p.first_vertex, input.parts[k].first_vertex);
+    EXPECT_EQ(p.vertex_count, input.parts[k].vertex_count);
+    EXPECT_EQ(p.triangle_count, input.parts[k].triangle_count);
+    EXPECT_EQ(p.material, input.parts[k].material);
+    for (uint32_t i = p.first_triangle * 3; i < (p.first_triangle + p.triangle_count) * 3; ++i)
+      EXPECT_TRUE(triangles[i] >= p.first_vertex && triangles[i] < p.first_vertex + p.vertex_count);
+  }
+  mw_material m;
+  ASSERT_NE(mw_decoder_material(d, 1, &m), nullptr);
+  EXPECT_EQ(std::string(mw_decoder_material(d, 1, nullptr)), "blue");
+  EXPECT_EQ(m.base_color[2], input.materials[1].base_color[2]);
+  EXPECT_EQ(m.alpha_mode, 2u);
+  EXPECT_EQ(m.double_sided, 1u);
+  EXPECT_EQ(mw_decoder_part(d, 3, nullptr), nullptr);
+  EXPECT_EQ(mw_decoder_material(d, 2, nullptr), nullptr);
+  mw_decoder_destroy(d);
 }
 
 // Forged fields give errors naming the element; every prefix and flips inside

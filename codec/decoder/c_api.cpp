@@ -138,6 +138,35 @@ int mw_decoder_texture_bytes(const mw_decoder* decoder, uint8_t* out) {
   return MW_OK;
 }
 
+uint32_t mw_decoder_part_count(const mw_decoder* decoder) {
+  return decoder && decoder->stream.shape() ? uint32_t(decoder->stream.shape()->parts.size()) : 0;
+}
+
+const char* mw_decoder_part(const mw_decoder* decoder, uint32_t index, mw_part* out) {
+  if (index >= mw_decoder_part_count(decoder)) return nullptr;
+  const meshwave::InputPart& p = decoder->stream.shape()->parts[index];
+  if (out) *out = {p.first_vertex, p.vertex_count, p.first_triangle, p.triangle_count, int32_t(p.material)};
+  return p.name.c_str();
+}
+
+uint32_t mw_decoder_material_count(const mw_decoder* decoder) {
+  return decoder && decoder->stream.shape() ? uint32_t(decoder->stream.shape()->materials.size()) : 0;
+}
+
+const char* mw_decoder_material(const mw_decoder* decoder, uint32_t index, mw_material* out) {
+  if (index >= mw_decoder_material_count(decoder)) return nullptr;
+  const meshwave::Material& m = decoder->stream.shape()->materials[index];
+  if (out) {
+    std::memcpy(out->base_color, m.base_color.data(), sizeof(out->base_color));
+    out->metallic = m.metallic, out->roughness = m.roughness;
+    std::memcpy(out->emissive, m.emissive.data(), sizeof(out->emissive));
+    out->alpha_mode = uint32_t(m.alpha_mode);
+    out->alpha_cutoff = m.alpha_cutoff;
+    out->double_sided = m.double_sided, out->base_color_texture = m.base_color_texture;
+  }
+  return m.name.c_str();
+}
+
 uint32_t mw_decoder_level_count(const mw_decoder* decoder) { return decoder ? decoder->stream.levels() : 0; }
 
 }  // extern "C"

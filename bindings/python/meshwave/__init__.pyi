@@ -24,8 +24,12 @@ class Animation:
     def attributes(self) -> Dict[str, npt.NDArray[np.float32]]: ...  # glTF TEXCOORD_n, COLOR_0: (vertices, components)
     @property
     def texture(self) -> Optional[Tuple[str, bytes]]: ...  # (mime_type, bytes) of the base color texture
+    @property
+    def parts(self) -> List[Dict[str, Any]]: ...  # name, first_vertex, vertex_count, first_triangle, triangle_count, material
+    @property
+    def materials(self) -> List[Dict[str, Any]]: ...  # name, base_color, metallic, roughness, emissive, alpha_mode, ...
 
-def read_animation(path: str, fps: float = 30.0, clip: str = "", node: int = -1, mesh: str = "") -> Animation: ...
+def read_animation(path: str, fps: float = 0.0, clip: str = "", node: int = -1, mesh: str = "") -> Animation: ...
 def write_animation(path: str, animation: Animation) -> None: ...
 def encode(
     animation_or_positions: Union[Animation, npt.ArrayLike],

@@ -266,6 +266,41 @@ py::dict AttributesDict(const Animation& a) {
   return d;
 }
 
+// The input's parts and their materials as lists of dicts.
+py::list PartsList(const Animation& a) {
+  py::list out;
+  for (const meshwave::InputPart& p : a.parts) {
+    py::dict d;
+    d["name"] = p.name;
+    d["first_vertex"] = p.first_vertex;
+    d["vertex_count"] = p.vertex_count;
+    d["first_triangle"] = p.first_triangle;
+    d["triangle_count"] = p.triangle_count;
+    d["material"] = p.material;
+    out.append(d);
+  }
+  return out;
+}
+
+py::list MaterialsList(const Animation& a) {
+  static const char* const kAlpha[] = {"OPAQUE", "MASK", "BLEND"};
+  py::list out;
+  for (const meshwave::Material& m : a.materials) {
+    py::dict d;
+    d["name"] = m.name;
+    d["base_color"] = py::make_tuple(m.base_color[0], m.base_color[1], m.base_color[2], m.base_color[3]);
+    d["metallic"] = m.metallic;
+    d["roughness"] = m.roughness;
+    d["emissive"] = py::make_tuple(m.emissive[0], m.emissive[1], m.emissive[2]);
+    d["alpha_mode"] = kAlpha[uint8_t(m.alpha_mode) <= 2 ? uint8_t(m.alpha_mode) : 0];
+    d["alpha_cutoff"] = m.alpha_cutoff;
+    d["double_sided"] = m.double_sided;
+    d["base_color_texture"] = m.base_color_texture;
+    out.append(d);
+  }
+  return out;
+}
+
 class PyStreamDecoder {
  public:
   PyStreamDecoder(bool original_connectivity, int lod, uint32_t temporal_level, py::object limits, int threads)
@@ -348,6 +383,12 @@ PYBIND11_MODULE(_meshwave, m) {
                                   py::bytes(reinterpret_cast<const char*>(p.a->texture.bytes.data()), p.a->texture.bytes.size()));
           },
           "the input's base color texture as (mime_type, bytes), or None")
+      .def_property_readonly("parts", [](const PyAnimation& p) { return PartsList(*p.a); },
+                             "the input's parts (a glTF input's primitives): dicts of name, first_vertex, vertex_count, "
+                             "first_triangle, triangle_count, material (an index into materials, -1: none)")
+      .def_property_readonly("materials", [](const PyAnimation& p) { return MaterialsList(*p.a); },
+                             "the parts' materials: dicts of name, base_color, metallic, roughness, emissive, alpha_mode, "
+                             "alpha_cutoff, double_sided, base_color_texture")
       .def("__repr__", [](const PyAnimation& p) {
         return "<meshwave.Animation " + std::to_string(p.a->frame_count()) + " frames of " + std::to_string(p.a->vertex_count) +
                " vertices, " + std::to_string(p.a->triangles.size()) + " triangles>";

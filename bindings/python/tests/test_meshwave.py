@@ -178,6 +178,22 @@ def test_gltf_attributes_and_texture_travel(tmp_path):
     assert back.texture == (mime, image)
 
 
+def test_gltf_parts_and_materials_travel(tmp_path):
+    anim = meshwave.read_animation(data("gltf/RobotExpressive.glb"), clip="all")
+    assert len(anim.parts) == 19 and [m["name"] for m in anim.materials] == ["Grey", "Main", "Black"]
+    dec = meshwave.decode(meshwave.encode(anim, rate=2, mode="iv"), original_connectivity=True)
+    assert dec.materials == anim.materials
+    assert [(p["first_vertex"], p["vertex_count"], p["triangle_count"], p["material"]) for p in dec.parts] == \
+        [(p["first_vertex"], p["vertex_count"], p["triangle_count"], p["material"]) for p in anim.parts]
+    tri = dec.triangles
+    for p in dec.parts:
+        block = tri[p["first_triangle"]:p["first_triangle"] + p["triangle_count"]]
+        assert block.min() >= p["first_vertex"] and block.max() < p["first_vertex"] + p["vertex_count"]
+    out = str(tmp_path / "robot.glb")
+    meshwave.write_animation(out, dec)
+    assert meshwave.read_animation(out).materials == anim.materials
+
+
 def test_help_shows_the_api():
     text = __import__("pydoc").render_doc(meshwave)
     for name in ("read_animation", "encode", "decode", "StreamDecoder", "surface_distance"):

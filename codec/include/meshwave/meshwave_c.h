@@ -76,6 +76,29 @@ int mw_decoder_attribute_values(const mw_decoder* decoder, uint32_t index, float
 const char* mw_decoder_texture_mime_type(const mw_decoder* decoder);
 size_t mw_decoder_texture_size(const mw_decoder* decoder);
 int mw_decoder_texture_bytes(const mw_decoder* decoder, uint8_t* out);
+/* The input's parts (a glTF input's primitives) and their materials (PART),
+ * on the input's connectivity at the finest level, known once the first GOP is
+ * decoded: their numbers (0: none). mw_decoder_part fills part i (its triangles
+ * are triangle_count consecutive ones from first_triangle; material -1: none)
+ * and returns its name, mw_decoder_material material i and its name (valid
+ * until the decoder is destroyed; NULL when out of range). alpha_mode: 0
+ * opaque, 1 mask, 2 blend; base_color_texture: the carried texture is its base color. */
+typedef struct mw_part {
+  uint32_t first_vertex, vertex_count, first_triangle, triangle_count;
+  int32_t material;
+} mw_part;
+typedef struct mw_material {
+  float base_color[4];
+  float metallic, roughness;
+  float emissive[3];
+  uint32_t alpha_mode;
+  float alpha_cutoff;
+  uint32_t double_sided, base_color_texture;
+} mw_material;
+uint32_t mw_decoder_part_count(const mw_decoder* decoder);
+const char* mw_decoder_part(const mw_decoder* decoder, uint32_t index, mw_part* out);
+uint32_t mw_decoder_material_count(const mw_decoder* decoder);
+const char* mw_decoder_material(const mw_decoder* decoder, uint32_t index, mw_material* out);
 /* Spatial levels of the stream (lod 0 .. levels), known once the first GOP is decoded (0 before). */
 uint32_t mw_decoder_level_count(const mw_decoder* decoder);
 
