@@ -88,6 +88,7 @@ const attributes = decoder.attributes.map((a) => ({
   name: a.name, components: a.components, values_fnv1a64: api.fnvHex(api.fnv1a64(api.bytesOf(a.values))),
 }));
 const texture = decoder.texture;
+const parts = decoder.parts, materials = decoder.materials;
 decoder.destroy();
 if (o.json) {
   console.log(JSON.stringify({
@@ -104,6 +105,8 @@ if (o.json) {
     vertex_frames_per_second: (frames * vertices) / seconds,
     attributes,
     texture_bytes: texture ? texture.bytes.length : 0,
+    parts,
+    materials,
   }, null, 2));
 } else {
   console.log(`${frames} frames of ${vertices} vertices in ${seconds.toFixed(3)} s (${bytes.length} bytes pushed in chunks of ${o.chunk})`);

@@ -220,6 +220,49 @@ class StreamDecoder {
     return out;
   }
 
+  // The input's parts (a glTF input's primitives), on its connectivity at the
+  // finest level: [{ name, first_vertex, vertex_count, first_triangle,
+  // triangle_count, material }] (material: an index into materials, -1: none).
+  get parts() {
+    const m = this.module;
+    const out = [];
+    const ptr = m._malloc(5 * 4);
+    if (!ptr) throw new MeshwaveError(Status.LIMIT, 'out of memory for the parts');
+    try {
+      for (let i = 0, n = m._meshwave_part_count(this.handle); i < n; ++i) {
+        const name = m.UTF8ToString(m._meshwave_part(this.handle, i, ptr));
+        const v = new Int32Array(m.HEAP32.buffer, ptr, 5);
+        out.push({ name, first_vertex: v[0], vertex_count: v[1], first_triangle: v[2], triangle_count: v[3], material: v[4] });
+      }
+    } finally {
+      m._free(ptr);
+    }
+    return out;
+  }
+
+  // Their materials: [{ name, base_color, metallic, roughness, emissive,
+  // alpha_mode ('OPAQUE', 'MASK', 'BLEND'), alpha_cutoff, double_sided, base_color_texture }].
+  get materials() {
+    const m = this.module;
+    const out = [];
+    const ptr = m._malloc(13 * 4);  // mw_material
+    if (!ptr) throw new MeshwaveError(Status.LIMIT, 'out of memory for the materials');
+    try {
+      for (let i = 0, n = m._meshwave_material_count(this.handle); i < n; ++i) {
+        const name = m.UTF8ToString(m._meshwave_material(this.handle, i, ptr));
+        const f = new Float32Array(m.HEAPF32.buffer, ptr, 13), u = new Uint32Array(m.HEAPU32.buffer, ptr, 13);
+        out.push({
+          name, base_color: [f[0], f[1], f[2], f[3]], metallic: f[4], roughness: f[5], emissive: [f[6], f[7], f[8]],
+          alpha_mode: ['OPAQUE', 'MASK', 'BLEND'][u[9]] ?? 'OPAQUE', alpha_cutoff: f[10], double_sided: u[11] !== 0,
+          base_color_texture: u[12] !== 0,
+        });
+      }
+    } finally {
+      m._free(ptr);
+    }
+    return out;
+  }
+
   // The input's base color texture when the stream carries it: { mimeType, bytes } or null.
   get texture() {
     const m = this.module;

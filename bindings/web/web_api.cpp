@@ -73,6 +73,22 @@ EMSCRIPTEN_KEEPALIVE int meshwave_attribute_values(const mw_decoder* d, uint32_t
 EMSCRIPTEN_KEEPALIVE const char* meshwave_texture_mime_type(const mw_decoder* d) { return mw_decoder_texture_mime_type(d); }
 EMSCRIPTEN_KEEPALIVE uint32_t meshwave_texture_size(const mw_decoder* d) { return uint32_t(mw_decoder_texture_size(d)); }
 EMSCRIPTEN_KEEPALIVE int meshwave_texture_bytes(const mw_decoder* d, uint8_t* out) { return mw_decoder_texture_bytes(d, out); }
+EMSCRIPTEN_KEEPALIVE uint32_t meshwave_part_count(const mw_decoder* d) { return mw_decoder_part_count(d); }
+// Part i's name; its first_vertex, vertex_count, first_triangle, triangle_count and material (int32) to out[0..4].
+EMSCRIPTEN_KEEPALIVE const char* meshwave_part(const mw_decoder* d, uint32_t i, int32_t* out) {
+  mw_part p;
+  const char* name = mw_decoder_part(d, i, &p);
+  if (name && out) {
+    out[0] = int32_t(p.first_vertex), out[1] = int32_t(p.vertex_count), out[2] = int32_t(p.first_triangle);
+    out[3] = int32_t(p.triangle_count), out[4] = p.material;
+  }
+  return name;
+}
+EMSCRIPTEN_KEEPALIVE uint32_t meshwave_material_count(const mw_decoder* d) { return mw_decoder_material_count(d); }
+// Material i's name; its mw_material fields to out (13 floats-or-uint32 slots, in the struct's order).
+EMSCRIPTEN_KEEPALIVE const char* meshwave_material(const mw_decoder* d, uint32_t i, mw_material* out) {
+  return mw_decoder_material(d, i, out);
+}
 EMSCRIPTEN_KEEPALIVE uint32_t meshwave_level_count(const mw_decoder* d) { return mw_decoder_level_count(d); }
 EMSCRIPTEN_KEEPALIVE void meshwave_destroy(mw_decoder* d) { mw_decoder_destroy(d); }
 

@@ -225,6 +225,18 @@ int RunDecode(DecodeArgs& a) {
   }
   j["attributes_fnv1a64"] = hex(attr_hash);
   j["texture_bytes"] = shape.texture.bytes.size();
+  // The input's parts and their materials (format-spec 4.8).
+  j["parts"] = nlohmann::ordered_json::array();
+  for (const InputPart& p : shape.parts)
+    j["parts"].push_back({{"name", p.name}, {"first_vertex", p.first_vertex}, {"vertex_count", p.vertex_count},
+                          {"first_triangle", p.first_triangle}, {"triangle_count", p.triangle_count}, {"material", p.material}});
+  j["materials"] = nlohmann::ordered_json::array();
+  static const char* const kAlpha[] = {"OPAQUE", "MASK", "BLEND"};
+  for (const Material& m : shape.materials)
+    j["materials"].push_back({{"name", m.name}, {"base_color", m.base_color}, {"metallic", m.metallic}, {"roughness", m.roughness},
+                              {"emissive", m.emissive}, {"alpha_mode", kAlpha[uint8_t(m.alpha_mode) <= 2 ? uint8_t(m.alpha_mode) : 0]},
+                              {"alpha_cutoff", m.alpha_cutoff}, {"double_sided", m.double_sided},
+                              {"base_color_texture", m.base_color_texture}});
   if (a.json)
     std::printf("%s\n", j.dump(2).c_str());
   else

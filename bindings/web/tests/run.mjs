@@ -68,6 +68,8 @@ const horsePeriod = encode(path.join(data, 'horse-gallop.pc2'), path.join(work, 
 const samba = encode(path.join(data, 'samba.pc2'), path.join(work, 'samba.mwv'), ['--rate', '2']);
 // A textured glTF (UV seams, one JPEG): TEXCOORD_0 and the texture travel in ATTR.
 const cesium = encode(path.join(data, 'gltf', 'CesiumMan.gltf'), path.join(work, 'cesium.mwv'), ['--mode', 'iv', '--rate', '4', '--texture']);
+// A glTF asset of 19 primitives over 3 materials: they travel in PART (format-spec 4.8).
+const robot = encode(path.join(data, 'gltf', 'RobotExpressive.glb'), path.join(work, 'robot.mwv'), ['--mode', 'iv', '--rate', '2', '--clip', 'all']);
 const cases = [
   [horseIv, ['--original-connectivity']],
   [horseIv, ['--original-connectivity', '--lod', '4']],
@@ -79,6 +81,7 @@ const cases = [
   [horsePeriod, ['--original-connectivity', '--temporal-level', '1']],
   [samba, ['--original-connectivity']],
   [cesium, ['--original-connectivity']],
+  [robot, ['--original-connectivity']],
 ];
 for (const [stream, options] of cases) {
   const n = native(stream, options);
@@ -92,6 +95,10 @@ for (const [stream, options] of cases) {
     `${name}: ${w.json.frames} frames of ${w.json.vertices} vertices, ${w.json.triangles} triangles (native ${n.frames}, ${n.vertices}, ${n.triangles})`);
   check(w.json.positions_fnv1a64 === n.positions_fnv1a64 && w.json.triangles_fnv1a64 === n.triangles_fnv1a64,
     `${name}: positions ${w.json.positions_fnv1a64} triangles ${w.json.triangles_fnv1a64} (native ${n.positions_fnv1a64} ${n.triangles_fnv1a64})`);
+  if (n.parts.length || w.json.parts.length)
+    check(JSON.stringify(w.json.parts) === JSON.stringify(n.parts) && JSON.stringify(w.json.materials) === JSON.stringify(n.materials),
+      `${name}: ${w.json.parts.length} parts, materials ${w.json.materials.map((m) => m.name).join(', ')} ` +
+      `(native ${n.parts.length}, ${n.materials.map((m) => m.name).join(', ')}; every field compared)`);
   if (n.attributes.length || w.json.attributes.length)
     check(JSON.stringify(w.json.attributes) === JSON.stringify(n.attributes) && w.json.texture_bytes === n.texture_bytes,
       `${name}: attributes ${JSON.stringify(w.json.attributes)}, texture ${w.json.texture_bytes} bytes (native ${JSON.stringify(n.attributes)}, ${n.texture_bytes})`);
