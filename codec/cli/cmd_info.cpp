@@ -146,8 +146,11 @@ int RunInfo(const std::string& path, ReadOptions read, bool json) {
   j["motion"] = MotionJson(a, box.diagonal() > 0 ? box.diagonal() : 1.0);
   j["parts"] = ordered_json::array();
   for (const InputPart& p : a.parts)
-    j["parts"].push_back(p.name + ": " + std::to_string(p.vertex_count) + " vertices, " +
-                         std::to_string(p.triangle_count) + " triangles");
+    j["parts"].push_back(p.name + ": " + std::to_string(p.vertex_count) + " vertices, " + std::to_string(p.triangle_count) +
+                         " triangles" +
+                         (p.material >= 0 && size_t(p.material) < a.materials.size()
+                              ? ", material '" + a.materials[size_t(p.material)].name + "'"
+                              : std::string()));
   // What the ATTR chunk would carry (format-spec 4.7).
   j["attributes"] = ordered_json::array();
   for (const VertexAttribute& at : a.attributes) j["attributes"].push_back({{"name", at.name}, {"components", at.components}});
