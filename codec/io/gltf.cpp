@@ -577,6 +577,7 @@ Status GltfBaker::Setup(Animation* shape, size_t* frame_count) {
   MESHWAVE_RETURN_IF_ERROR(LoadPrimitives());
   Animation& anim = *shape;
   anim = Animation();
+  material_slot_.clear();
   for (const Primitive& p : prims_) {
     InputPart part;
     part.name = "node " + std::to_string(p.node) + " '" + model_.nodes[size_t(p.node)].name + "' mesh " +
