@@ -1,7 +1,8 @@
 // libFuzzer harness for the file readers that work on paths: the bytes are
 // written to a temporary file of the format chosen at compile time
 // (MESHWAVE_FUZZ_EXT: ".pc2", ".mdd" or ".glb"); point caches get a fixed
-// 4-vertex mesh beside them.
+// 4-position mesh beside them, whose texture coordinates split position 1 into
+// two vertices (the cache's points expanded to the mesh's 5 vertices).
 #include <unistd.h>
 
 #include <cstdint>
@@ -19,7 +20,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const char* d = mkdtemp(tmpl);
     const std::string s = d ? d : "/tmp";
     if (FILE* f = std::fopen((s + "/in.obj").c_str(), "w")) {
-      std::fputs("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 3 4\nf 1 4 2\nf 2 4 3\n", f);
+      std::fputs("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nvt 0 0\nvt 1 0\nvt 0 1\nvt 1 1\n"
+                 "f 1/1 2/2 3/3\nf 1/4 3/3 4/1\nf 1/1 4/1 2/2\nf 2/2 4/1 3/3\n", f);
       std::fclose(f);
     }
     return s;
@@ -39,5 +41,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     for (const auto& t : a->triangles)
       for (uint32_t v : t)
         if (v >= a->vertex_count) __builtin_trap();
+  if (a.ok() && a->vertex_count > 0 && a->positions.size() % (size_t(a->vertex_count) * 3) != 0) __builtin_trap();
+  if (a.ok())
+    for (const auto& at : a->attributes)
+      if (at.values.size() != size_t(a->vertex_count) * at.components) __builtin_trap();
   return 0;
 }

@@ -23,6 +23,15 @@ struct MeshFile {
   std::vector<float> positions;
   std::vector<Triangle> triangles;
   uint32_t polygons_triangulated = 0;  // faces with more than 3 corners, fanned
+  // An OBJ whose every face corner names a texture coordinate (vt): one vertex
+  // per distinct (position, vt) pair, by position index then vt index (a
+  // position no face uses keeps one vertex, at u = v = 0). uv: u and 1 - v of
+  // each vertex (glTF's TEXCOORD_0, whose origin is the top left); position_of:
+  // each vertex's position index in the file; file_positions: the file's
+  // number of `v` lines (what a point cache beside it holds). Empty otherwise.
+  std::vector<float> uv;
+  std::vector<uint32_t> position_of;
+  uint32_t file_positions = 0;
   uint32_t vertex_count() const { return uint32_t(positions.size() / 3); }
 };
 
@@ -38,10 +47,15 @@ struct PointCacheLayout {
   uint64_t data_offset = 0;
   size_t frames = 0;
   bool little_endian = true;
+  uint32_t points = 0;                // per frame in the file
+  std::vector<uint32_t> position_of;  // the mesh's vertices' points (MeshFile::position_of); empty: the identity
 };
 Result<PointCacheLayout> OpenPointCache(const std::string& path, const ReadOptions& options, Animation* shape);
-Status ReadPointCacheFrames(std::istream& in, const std::string& path, const PointCacheLayout& layout, uint32_t points,
+// Frames [first, first + count) as the mesh's `vertices` vertices each.
+Status ReadPointCacheFrames(std::istream& in, const std::string& path, const PointCacheLayout& layout, uint32_t vertices,
                             size_t first, size_t count, float* out);
+// The mesh's static attributes: TEXCOORD_0 from an OBJ's vt (MeshFile::uv), else none.
+std::vector<VertexAttribute> MeshAttributes(const MeshFile& mesh);
 // Frame f of a sequence against frame 0's vertex count and triangles.
 Status CheckSequenceFrame(const std::vector<std::string>& files, size_t f, const MeshFile& mesh, const Animation& shape);
 // The mesh sequence's files, in frame order (a directory or a glob).

@@ -134,27 +134,50 @@ Result<PointCacheLayout> OpenPointCache(const std::string& path, const ReadOptio
       anim.start_time = std::isfinite(t0) ? t0 : 0.0;
     }
   }
-  if (uint64_t(points) != mesh->vertex_count())
+  // An OBJ with texture coordinates has a vertex per (position, vt) pair; the
+  // cache holds the positions.
+  const uint64_t mesh_points = mesh->position_of.empty() ? mesh->vertex_count() : mesh->file_positions;
+  if (uint64_t(points) != mesh_points)
     return Status(StatusCode::kInvalidData, path + ": cache has " + std::to_string(points) + " points but the mesh " +
-                                                mesh_path + " has " + std::to_string(mesh->vertex_count()) + " vertices");
-  anim.vertex_count = uint32_t(points);
+                                                mesh_path + " has " + std::to_string(mesh_points) + " vertices");
+  if (uint64_t(mesh->vertex_count()) * uint64_t(frames) * 3 > options.limits.max_position_values)
+    return Status(StatusCode::kLimitExceeded, path + ": " + std::to_string(frames) + " frames of " +
+                                                  std::to_string(mesh->vertex_count()) + " vertices (" + mesh_path +
+                                                  "'s positions split by texture coordinates) exceed the reader's limits");
+  anim.vertex_count = mesh->vertex_count();
+  anim.attributes = MeshAttributes(*mesh);
+  layout.points = uint32_t(points);
+  layout.position_of = std::move(mesh->position_of);
   layout.frames = size_t(frames);
   return layout;
 }
 
-Status ReadPointCacheFrames(std::istream& in, const std::string& path, const PointCacheLayout& layout, uint32_t points,
+Status ReadPointCacheFrames(std::istream& in, const std::string& path, const PointCacheLayout& layout, uint32_t vertices,
                             size_t first, size_t count, float* out) {
   if (first + count > layout.frames || first + count < first)
     return Status(StatusCode::kInvalidArgument, path + ": frames " + std::to_string(first) + ".." +
                                                     std::to_string(first + count) + " past the cache's " +
                                                     std::to_string(layout.frames));
-  const size_t values = count * size_t(points) * 3;
+  const uint32_t points = layout.points;
+  const bool split = !layout.position_of.empty();
+  if ((split ? layout.position_of.size() : size_t(points)) != vertices)
+    return Status(StatusCode::kInvalidArgument, path + ": " + std::to_string(vertices) + " vertices asked of a cache of " +
+                                                    std::to_string(points) + " points");
+  std::vector<float> file_frame(split ? size_t(points) * 3 : 0);
   in.clear();
   in.seekg(std::streamoff(layout.data_offset + uint64_t(first) * points * 12));
-  if (!in.read(reinterpret_cast<char*>(out), std::streamsize(values * 4)))
-    return Status(StatusCode::kIoError, path + ": read failed at frame " + std::to_string(first));
-  if (layout.little_endian != HostIsLittleEndian())
-    for (size_t i = 0; i < values; ++i) out[i] = LoadScalar<float>(reinterpret_cast<const char*>(out + i), layout.little_endian);
+  // Frame by frame when the mesh's vertices repeat points, else in one read.
+  for (size_t f = 0; f < (split ? count : 1); ++f) {
+    const size_t values = (split ? 1 : count) * size_t(points) * 3;
+    float* to = split ? file_frame.data() : out;
+    if (!in.read(reinterpret_cast<char*>(to), std::streamsize(values * 4)))
+      return Status(StatusCode::kIoError, path + ": read failed at frame " + std::to_string(first + f));
+    if (layout.little_endian != HostIsLittleEndian())
+      for (size_t i = 0; i < values; ++i) to[i] = LoadScalar<float>(reinterpret_cast<const char*>(to + i), layout.little_endian);
+    if (!split) break;
+    float* frame = out + f * size_t(vertices) * 3;
+    for (uint32_t v = 0; v < vertices; ++v) std::memcpy(frame + 3 * size_t(v), &file_frame[3 * size_t(layout.position_of[v])], 12);
+  }
   return Status::Ok();
 }
 

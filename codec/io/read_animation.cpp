@@ -38,6 +38,11 @@ Result<std::vector<std::string>> ListSequence(const std::string& path) {
   return files;
 }
 
+std::vector<VertexAttribute> MeshAttributes(const MeshFile& mesh) {
+  if (mesh.uv.empty()) return {};
+  return {VertexAttribute{"TEXCOORD_0", 2, mesh.uv}};
+}
+
 Status CheckSequenceFrame(const std::vector<std::string>& files, size_t f, const MeshFile& mesh, const Animation& shape) {
   if (mesh.vertex_count() != shape.vertex_count)
     return Status(StatusCode::kInvalidData, files[f] + " (frame " + std::to_string(f) + "): " +
@@ -56,6 +61,20 @@ Status CheckSequenceFrame(const std::vector<std::string>& files, size_t f, const
                         " vs " + std::to_string(shape.triangles[t][0]) + " " + std::to_string(shape.triangles[t][1]) +
                         " " + std::to_string(shape.triangles[t][2]) + ")");
   }
+  // One set of texture coordinates serves every frame.
+  const std::vector<float>* uv0 = shape.attributes.empty() ? nullptr : &shape.attributes[0].values;
+  if (mesh.uv.empty() != (uv0 == nullptr))
+    return Status(StatusCode::kInvalidData, files[f] + " (frame " + std::to_string(f) + "): " +
+                                                (uv0 ? "no texture coordinates on every face corner, frame 0 has them"
+                                                     : "texture coordinates, frame 0 (" + files[0] + ") has none"));
+  if (uv0 && mesh.uv != *uv0)
+    for (size_t i = 0; i < uv0->size(); ++i)
+      if (mesh.uv[i] != (*uv0)[i])
+        return Status(StatusCode::kInvalidData, files[f] + " (frame " + std::to_string(f) + "): vertex " +
+                                                    std::to_string(i / 2) + " (position " +
+                                                    std::to_string(mesh.position_of[i / 2] + 1) +
+                                                    ") has other texture coordinates than in frame 0; a sequence "
+                                                    "carries one set for every frame");
   return Status::Ok();
 }
 
@@ -70,6 +89,7 @@ Result<Animation> ReadMeshSequence(const std::vector<std::string>& files, const 
     if (f == 0) {
       anim.vertex_count = mesh->vertex_count();
       anim.triangles = std::move(mesh->triangles);
+      anim.attributes = MeshAttributes(*mesh);
       if (uint64_t(anim.vertex_count) * files.size() * 3 > options.limits.max_position_values)
         return Status(StatusCode::kLimitExceeded, files[0] + ": " + std::to_string(files.size()) + " frames of " +
                                                       std::to_string(anim.vertex_count) + " vertices exceed the limit");
@@ -94,6 +114,7 @@ Result<Animation> ReadMesh(const std::string& path, const ReadLimits& limits) {
   Animation anim;
   anim.vertex_count = mesh->vertex_count();
   anim.triangles = std::move(mesh->triangles);
+  anim.attributes = io::MeshAttributes(*mesh);
   anim.positions = std::move(mesh->positions);
   return anim;
 }

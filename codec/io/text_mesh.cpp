@@ -2,6 +2,7 @@
 // OpenMesh's readers skip faces with bad indices and duplicate the vertices of
 // non-manifold faces with only a log line; meshwave must report both.
 #include <charconv>
+#include <algorithm>
 #include <cmath>
 
 #include "file_bytes.h"
@@ -73,6 +74,51 @@ Status CheckCounts(uint64_t vertices, uint64_t faces, const std::string& name, c
   return Status::Ok();
 }
 
+// Splits each position by the texture coordinates its corners name (see
+// MeshFile::uv). `corners` are zero-based positions, `corner_vt` zero-based vt
+// indices, both checked.
+void SplitByTexcoords(const std::vector<uint32_t>& corners, const std::vector<uint32_t>& corner_vt,
+                      const std::vector<float>& texcoords, MeshFile* mesh, std::vector<uint32_t>* vertex_of_corner) {
+  const uint32_t nv = mesh->vertex_count();
+  std::vector<uint64_t> pairs(corners.size());
+  for (size_t c = 0; c < corners.size(); ++c) pairs[c] = uint64_t(corners[c]) << 32 | corner_vt[c];
+  std::sort(pairs.begin(), pairs.end());
+  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  // first[p]: the first vertex of position p; the pairs of p follow in vt order.
+  std::vector<uint32_t> first(size_t(nv) + 1, 0);
+  std::vector<float> positions, uv;
+  std::vector<uint32_t> position_of;
+  size_t k = 0;
+  for (uint32_t p = 0; p < nv; ++p) {
+    first[p] = uint32_t(position_of.size());
+    const size_t begin = k;
+    while (k < pairs.size() && uint32_t(pairs[k] >> 32) == p) {
+      const uint32_t t = uint32_t(pairs[k]);
+      uv.push_back(texcoords[2 * size_t(t)]);
+      uv.push_back(1.f - texcoords[2 * size_t(t) + 1]);
+      position_of.push_back(p);
+      ++k;
+    }
+    if (k == begin) uv.push_back(0.f), uv.push_back(1.f), position_of.push_back(p);
+  }
+  first[nv] = uint32_t(position_of.size());
+  vertex_of_corner->resize(corners.size());
+  for (size_t c = 0; c < corners.size(); ++c) {
+    const uint64_t key = uint64_t(corners[c]) << 32 | corner_vt[c];
+    const size_t begin = first[corners[c]];
+    size_t at = size_t(std::lower_bound(pairs.begin(), pairs.end(), key) - pairs.begin());
+    // The rank of the pair among its position's pairs.
+    const size_t rank = at - size_t(std::lower_bound(pairs.begin(), pairs.end(), uint64_t(corners[c]) << 32) - pairs.begin());
+    (*vertex_of_corner)[c] = uint32_t(begin + rank);
+  }
+  positions.reserve(position_of.size() * 3);
+  for (uint32_t p : position_of) positions.insert(positions.end(), &mesh->positions[3 * size_t(p)], &mesh->positions[3 * size_t(p)] + 3);
+  mesh->file_positions = nv;
+  mesh->positions = std::move(positions);
+  mesh->uv = std::move(uv);
+  mesh->position_of = std::move(position_of);
+}
+
 }  // namespace
 
 Result<MeshFile> ParseObj(std::string_view text, const std::string& name, const ReadLimits& limits) {
@@ -83,8 +129,10 @@ Result<MeshFile> ParseObj(std::string_view text, const std::string& name, const 
     size_t line;
     size_t first, count;
   };
-  std::vector<int64_t> corners;
+  std::vector<int64_t> corners, corner_vt;  // corner_vt 0: the corner names no vt
   std::vector<PendingFace> faces;
+  std::vector<float> texcoords;  // u, v of every vt line
+  bool every_corner_vt = true;
   while (tok.NextLine()) {
     std::string_view kw = tok.Token();
     if (kw == "v") {
@@ -97,35 +145,74 @@ Result<MeshFile> ParseObj(std::string_view text, const std::string& name, const 
       mesh.positions.insert(mesh.positions.end(), xyz, xyz + 3);
       if (mesh.positions.size() / 3 > limits.max_vertices)
         return CheckCounts(mesh.positions.size() / 3, 0, name, limits);
+    } else if (kw == "vt") {
+      float uv[2] = {0, 0};  // v is optional (1D textures), w is ignored
+      for (int k = 0; k < 2; ++k) {
+        std::string_view t = tok.Token();
+        if (k == 1 && t.empty()) break;
+        if (!ParseFloat(t, &uv[k]))
+          return Status(StatusCode::kParseError, Where(name, tok.line()) + ": bad texture coordinate '" + std::string(t) + "'");
+      }
+      texcoords.insert(texcoords.end(), uv, uv + 2);
+      if (texcoords.size() / 2 > limits.max_vertices)
+        return Status(StatusCode::kLimitExceeded, name + ": more than " + std::to_string(limits.max_vertices) +
+                                                      " texture coordinates, the vertex limit");
     } else if (kw == "f") {
       PendingFace face{tok.line(), corners.size(), 0};
       for (std::string_view t = tok.Token(); !t.empty(); t = tok.Token()) {
-        std::string_view index = t.substr(0, t.find('/'));  // "7/3/2" -> position index 7
+        const size_t slash = t.find('/');
+        std::string_view index = t.substr(0, slash);  // "7/3/2" -> position index 7, vt 3
         int64_t i;
         if (!ParseInt(index, &i) || i == 0)
           return Status(StatusCode::kParseError, Where(name, tok.line()) + ": bad face index '" + std::string(t) + "'");
+        int64_t vt = 0;
+        if (slash != std::string_view::npos) {
+          std::string_view rest = t.substr(slash + 1);
+          rest = rest.substr(0, rest.find('/'));
+          if (!rest.empty() && (!ParseInt(rest, &vt) || vt == 0))
+            return Status(StatusCode::kParseError, Where(name, tok.line()) + ": bad texture coordinate index in '" +
+                                                       std::string(t) + "'");
+        }
+        every_corner_vt &= vt != 0;
         corners.push_back(i);
+        corner_vt.push_back(vt);
         ++face.count;
       }
       faces.push_back(face);
       if (faces.size() > limits.max_triangles) return CheckCounts(0, faces.size(), name, limits);
     }
-    // Other statements (vn, vt, g, o, s, usemtl, mtllib, l, p) do not affect the geometry.
+    // Other statements (vn, g, o, s, usemtl, mtllib, l, p) do not affect the geometry.
   }
   const uint32_t nv = mesh.vertex_count();
-  std::vector<uint32_t> face_corners;
-  for (const PendingFace& f : faces) {
-    face_corners.clear();
+  const int64_t nt = int64_t(texcoords.size() / 2);
+  // Texture coordinates only when every corner names one (a mesh with some
+  // untextured faces has no UVs to give them).
+  const bool textured = nt > 0 && every_corner_vt && !faces.empty();
+  std::vector<uint32_t> zero_based(corners.size()), zero_based_vt(textured ? corners.size() : 0);
+  for (const PendingFace& f : faces)
     for (size_t k = 0; k < f.count; ++k) {
-      int64_t i = corners[f.first + k];
-      int64_t zero_based = i > 0 ? i - 1 : int64_t(nv) + i;  // negative: relative to the end
-      if (zero_based < 0 || zero_based >= int64_t(nv))
+      const size_t c = f.first + k;
+      const int64_t i = corners[c];
+      const int64_t z = i > 0 ? i - 1 : int64_t(nv) + i;  // negative: relative to the end
+      if (z < 0 || z >= int64_t(nv))
         return Status(StatusCode::kInvalidData, Where(name, f.line) + ": vertex index " + std::to_string(i) +
                                                     " out of range, the file has " + std::to_string(nv) + " vertices");
-      face_corners.push_back(uint32_t(zero_based));
+      zero_based[c] = uint32_t(z);
+      if (!textured) continue;
+      const int64_t t = corner_vt[c], zt = t > 0 ? t - 1 : nt + t;
+      if (zt < 0 || zt >= nt)
+        return Status(StatusCode::kInvalidData, Where(name, f.line) + ": texture coordinate index " + std::to_string(t) +
+                                                    " out of range, the file has " + std::to_string(nt));
+      zero_based_vt[c] = uint32_t(zt);
     }
-    MESHWAVE_RETURN_IF_ERROR(AddPolygon(face_corners.data(), face_corners.size(), nv, &mesh, Where(name, f.line), 1));
+  std::vector<uint32_t> vertex_of_corner;
+  if (textured) {
+    SplitByTexcoords(zero_based, zero_based_vt, texcoords, &mesh, &vertex_of_corner);
+    MESHWAVE_RETURN_IF_ERROR(CheckCounts(mesh.vertex_count(), 0, name, limits));
   }
+  const std::vector<uint32_t>& vertex = textured ? vertex_of_corner : zero_based;
+  for (const PendingFace& f : faces)
+    MESHWAVE_RETURN_IF_ERROR(AddPolygon(vertex.data() + f.first, f.count, mesh.vertex_count(), &mesh, Where(name, f.line), 1));
   return mesh;
 }
 

@@ -1,4 +1,5 @@
 // Writers: OBJ/PLY/OFF frames and sequences, PC2 and MDD with the mesh beside.
+#include <algorithm>
 #include <charconv>
 #include <cstdio>
 #include <cstring>
@@ -22,11 +23,79 @@ void AppendUint(uint64_t v, std::string* out) {
   out->append(buf, ptr);
 }
 
-std::string ObjText(const Animation& a, size_t frame) {
+// The animation's TEXCOORD_0 when it covers its vertices (u, v per vertex), else null.
+const std::vector<float>* Texcoords(const Animation& a) {
+  for (const VertexAttribute& at : a.attributes)
+    if (at.name == "TEXCOORD_0" && at.components == 2 && at.values.size() == size_t(a.vertex_count) * 2) return &at.values;
+  return nullptr;
+}
+
+// OBJ output with texture coordinates: one `v` line for the vertices whose
+// positions are bit-identical in every frame and whose texture coordinates
+// differ (a seam: the OBJ reader splits it again by vt, into the same
+// vertices), numbered by their first vertex; vertices with the same texture
+// coordinates keep a `v` each. position_of[v] gets vertex v's line (zero-based).
+std::vector<uint32_t> SharedPositions(const Animation& a, const std::vector<float>& uv) {
+  const uint32_t n = a.vertex_count;
+  const size_t frames = a.frame_count();
+  auto bits = [&](size_t f, uint32_t v, int k) {
+    uint32_t b;
+    std::memcpy(&b, a.frame(f) + 3 * size_t(v) + k, 4);
+    return b;
+  };
+  std::vector<uint64_t> hash(n, 1469598103934665603ull);
+  for (size_t f = 0; f < frames; ++f)
+    for (uint32_t v = 0; v < n; ++v)
+      for (int k = 0; k < 3; ++k) hash[v] = (hash[v] ^ bits(f, v, k)) * 1099511628211ull;
+  std::vector<uint32_t> order(n);
+  for (uint32_t v = 0; v < n; ++v) order[v] = v;
+  std::sort(order.begin(), order.end(), [&](uint32_t x, uint32_t y) { return hash[x] != hash[y] ? hash[x] < hash[y] : x < y; });
+  std::vector<uint32_t> leader(n);
+  std::vector<uint32_t> leaders, members;  // of the current run of equal hashes
+  auto same_uv = [&](uint32_t x, uint32_t y) {
+    return std::memcmp(&uv[2 * size_t(x)], &uv[2 * size_t(y)], 8) == 0;
+  };
+  for (size_t i = 0; i < n;) {
+    size_t end = i + 1;
+    while (end < n && hash[order[end]] == hash[order[i]]) ++end;
+    leaders.clear(), members.clear();
+    for (size_t j = i; j < end; ++j) {
+      const uint32_t v = order[j];
+      leader[v] = v;
+      for (uint32_t l : leaders) {
+        bool fits = true;
+        for (size_t f = 0; f < frames && fits; ++f)
+          for (int k = 0; k < 3 && fits; ++k) fits = bits(f, v, k) == bits(f, l, k);
+        for (uint32_t m : members) fits = fits && !(leader[m] == l && same_uv(m, v));
+        if (fits) {
+          leader[v] = l;
+          break;
+        }
+      }
+      if (leader[v] == v) leaders.push_back(v);
+      members.push_back(v);
+    }
+    i = end;
+  }
+  std::vector<uint32_t> position_of(n);
+  uint32_t next = 0;
+  for (uint32_t v = 0; v < n; ++v) position_of[v] = leader[v] == v ? next++ : position_of[leader[v]];
+  return position_of;
+}
+
+// With texture coordinates, a vt per vertex (v turned back to OBJ's
+// bottom-left origin), every corner naming its vertex's, and the positions
+// `shared` gives (SharedPositions; null: a `v` per vertex).
+std::string ObjText(const Animation& a, size_t frame, const std::vector<uint32_t>* shared = nullptr) {
   std::string out = "# meshwave\n";
-  out.reserve(a.vertex_count * 36 + a.triangles.size() * 24);
+  const std::vector<float>* uv = Texcoords(a);
+  if (!uv) shared = nullptr;
+  out.reserve(a.vertex_count * (uv ? 56 : 36) + a.triangles.size() * (uv ? 40 : 24));
   const float* p = a.frame(frame);
+  uint32_t written = 0;  // `v` lines so far
   for (uint32_t v = 0; v < a.vertex_count; ++v) {
+    if (shared && (*shared)[v] != written) continue;  // a later copy of a shared position
+    ++written;
     out += 'v';
     for (int k = 0; k < 3; ++k) {
       out += ' ';
@@ -34,11 +103,23 @@ std::string ObjText(const Animation& a, size_t frame) {
     }
     out += '\n';
   }
+  if (uv)
+    for (uint32_t v = 0; v < a.vertex_count; ++v) {
+      out += "vt ";
+      AppendFloat((*uv)[2 * size_t(v)], &out);
+      out += ' ';
+      AppendFloat(1.f - (*uv)[2 * size_t(v) + 1], &out);
+      out += '\n';
+    }
   for (const Triangle& t : a.triangles) {
     out += 'f';
     for (uint32_t i : t) {
       out += ' ';
-      AppendUint(uint64_t(i) + 1, &out);
+      AppendUint(uint64_t(shared ? (*shared)[i] : i) + 1, &out);
+      if (uv) {
+        out += '/';
+        AppendUint(uint64_t(i) + 1, &out);
+      }
     }
     out += '\n';
   }
@@ -133,6 +214,10 @@ Status WriteAnimation(const Animation& animation, const std::string& path, const
       return Status(StatusCode::kInvalidArgument, path + ": a single mesh file holds one frame, the animation has " +
                                                       std::to_string(animation.frame_count()) +
                                                       "; give a directory, a .pc2/.mdd point cache or a .glb/.gltf file");
+    if (const std::vector<float>* uv = ext == ".obj" ? Texcoords(animation) : nullptr) {
+      const std::vector<uint32_t> shared = SharedPositions(animation, *uv);
+      return io::WriteFileBytes(path, ObjText(animation, 0, &shared));
+    }
     return WriteMeshFrame(animation, 0, path);
   }
   std::error_code ec;
@@ -142,10 +227,15 @@ Status WriteAnimation(const Animation& animation, const std::string& path, const
   std::filesystem::create_directories(path, ec);
   if (ec) return Status(StatusCode::kIoError, path + ": cannot create directory: " + ec.message());
   const size_t frames = animation.frame_count();
+  // OBJ frames with texture coordinates share the positions of every frame's seams.
+  const std::vector<float>* uv = options.sequence_format == SequenceFormat::kObj ? Texcoords(animation) : nullptr;
+  const std::vector<uint32_t> shared = uv ? SharedPositions(animation, *uv) : std::vector<uint32_t>();
   for (size_t f = 0; f < frames; ++f) {
     char name[32];
     std::snprintf(name, sizeof(name), "frame_%05zu%s", f, SequenceExtension(options.sequence_format));
-    MESHWAVE_RETURN_IF_ERROR(WriteMeshFrame(animation, f, (std::filesystem::path(path) / name).string()));
+    const std::string file = (std::filesystem::path(path) / name).string();
+    MESHWAVE_RETURN_IF_ERROR(uv ? io::WriteFileBytes(file, ObjText(animation, f, &shared))
+                                : WriteMeshFrame(animation, f, file));
     if (options.progress && !options.progress(double(f + 1) / double(frames)))
       return Status(StatusCode::kCancelled, "writing cancelled");
   }
