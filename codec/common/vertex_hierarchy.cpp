@@ -235,7 +235,7 @@ std::vector<Removal> RemovalRound(CollapseMesh* m, const std::vector<uint8_t>& a
 }  // namespace
 
 Status BuildVertexHierarchy(uint32_t n, const std::vector<Triangle>& triangles, uint32_t levels, uint32_t max_base,
-                            VertexHierarchy* out, const char* element) {
+                            VertexHierarchy* out, const char* element, bool between_triangles) {
   CollapseMesh m(n, triangles);
   std::vector<uint8_t> alive(n, 1);
   std::vector<std::vector<Removal>> rounds;
@@ -245,7 +245,8 @@ Status BuildVertexHierarchy(uint32_t n, const std::vector<Triangle>& triangles, 
   const uint32_t limit = choose ? kMaxVertexLevels : levels;
   while (rounds.size() < limit) {
     if (choose && left <= max_base) break;
-    std::vector<Triangle> before = m.AliveFaces();
+    // The mesh before each round is level L - round's; the finest always.
+    std::vector<Triangle> before = rounds.empty() || between_triangles ? m.AliveFaces() : std::vector<Triangle>();
     std::vector<Removal> r = RemovalRound(&m, alive);
     if (r.empty() || (choose && r.size() * 100 < left)) {
       if (!choose) return Status(StatusCode::kParseError, std::string(element) + ": the connectivity allows only " +

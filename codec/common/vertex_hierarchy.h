@@ -60,8 +60,13 @@ constexpr uint32_t kChooseVertexLevels = UINT32_MAX;
 // Runs exactly `levels` rounds (0 is none; fewer possible rounds is an error
 // naming `element`), or, with kChooseVertexLevels, rounds until at most
 // `max_base` vertices are left, a round removes under 1 % of them, or
-// kMaxVertexLevels rounds are done.
+// kMaxVertexLevels rounds are done. Without `between_triangles`, the levels
+// strictly between the base and the finest get no triangles (level_triangles[j]
+// empty): a decode that outputs the finest level needs none of them, and
+// copying every level's faces took a fifth of the hierarchy's time on a
+// 500,000-vertex mesh.
 Status BuildVertexHierarchy(uint32_t vertex_count, const std::vector<Triangle>& triangles, uint32_t levels,
-                            uint32_t max_base, VertexHierarchy* out, const char* element = "HEAD.spatial_levels");
+                            uint32_t max_base, VertexHierarchy* out, const char* element = "HEAD.spatial_levels",
+                            bool between_triangles = true);
 
 }  // namespace meshwave

@@ -33,7 +33,9 @@ Status PrepareStream(const uint8_t* data, const std::vector<ChunkRef>& chunks, c
   const bool vertex_mode = head.mode == CodecMode::kVertexHierarchy;
   p->vertex_mode = vertex_mode;
   BaseMesh& base = p->base;
-  MESHWAVE_RETURN_IF_ERROR(ParseBase(chunks[1], data, head, opt.limits, &base));
+  // The output is one level of the hierarchy: the finest unless `lod` names a coarser one.
+  const bool between_levels = opt.lod >= 0 && uint32_t(opt.lod) < head.spatial_levels;
+  MESHWAVE_RETURN_IF_ERROR(ParseBase(chunks[1], data, head, opt.limits, between_levels, &base));
   const Hierarchy& h = base.h;
   const VertexHierarchy& vh = base.vh;
   const std::vector<uint32_t>& base_input_index = base.input_index;  // modes 1, 4: Draco vertex k is input vertex base_input_index[k]

@@ -59,7 +59,8 @@ Status ReadContainer(const uint8_t* data, size_t avail, std::vector<ChunkRef>* c
   return Status::Ok();
 }
 
-Status ParseBase(const ChunkRef& c, const uint8_t* data, const SequenceHeader& head, const DecodeLimits& limits, BaseMesh* out) {
+Status ParseBase(const ChunkRef& c, const uint8_t* data, const SequenceHeader& head, const DecodeLimits& limits,
+                 bool between_levels, BaseMesh* out) {
   const bool vertex_mode = head.mode == CodecMode::kVertexHierarchy;
   Hierarchy& h = out->h;
   VertexHierarchy& vh = out->vh;
@@ -97,7 +98,8 @@ Status ParseBase(const ChunkRef& c, const uint8_t* data, const SequenceHeader& h
         return Status(StatusCode::kLimitExceeded, "BASE: the vertex hierarchy of " + std::to_string(vcount) +
                                                       " vertices needs about " + std::to_string(need) +
                                                       " bytes, above the memory limit");
-      MESHWAVE_RETURN_IF_ERROR(BuildVertexHierarchy(vcount, conn->triangles, head.spatial_levels, 0, &vh));
+      MESHWAVE_RETURN_IF_ERROR(
+          BuildVertexHierarchy(vcount, conn->triangles, head.spatial_levels, 0, &vh, "HEAD.spatial_levels", between_levels));
       h = std::move(vh.h);
     }
     if (!vertex_mode) {

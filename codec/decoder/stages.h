@@ -28,8 +28,11 @@ struct BaseMesh {
 };
 
 // BASE: counts checked against the limits before anything is allocated, the
-// Draco connectivity, and the hierarchy HEAD asks for.
-Status ParseBase(const ChunkRef& c, const uint8_t* data, const SequenceHeader& head, const DecodeLimits& limits, BaseMesh* out);
+// Draco connectivity, and the hierarchy HEAD asks for. Mode 4 derives the
+// triangles of the levels between its base and its finest only with
+// `between_levels` (a decode whose output is one of them).
+Status ParseBase(const ChunkRef& c, const uint8_t* data, const SequenceHeader& head, const DecodeLimits& limits,
+                 bool between_levels, BaseMesh* out);
 
 // The chunks after BASE: ORIG and ATTR (parsed when the caller wants the
 // original connectivity), TOC_ (checked against the GOPs) and the GOP_ chunks,
