@@ -41,7 +41,7 @@ for f in "$seeds"/*.seed; do { printf '\x03\x10\x40\xff\x00\x07\x80\x20'; tail -
 /usr/bin/python3 fuzz/make_cache_seeds.py "$seeds"
 data="${MESHWAVE_DATA_DIR:-$(pwd)/../shared/data}"
 declare -A seedglob=([decoder]="$seeds/*.seed" [decoder_nocrc]="$seeds/*.seed" [stream]="$seeds/*.stream"
-  [headers]="$seeds/*.seed" [pc2]="$seeds/seed.pc2" [mdd]="$seeds/seed.mdd" [glb]="$data/gltf/Fox.glb")
+  [headers]="$seeds/*.seed" [pc2]="$seeds/seed.pc2" [mdd]="$seeds/seed.mdd" [glb]="$data/gltf/Fox.glb $seeds/parts.glb")
 for name in decoder decoder_nocrc stream headers pc2 mdd glb; do
   corpus="build-fuzz/corpus-$name"
   mkdir -p "$corpus"
