@@ -35,6 +35,8 @@ if(NOT MESHWAVE_DECODER_ONLY)
 add_library(meshwave_io STATIC
   io/file_bytes.cpp
   io/text_mesh.cpp
+  io/mtl.cpp
+  io/mesh_extras.cpp
   io/ply.cpp
   io/point_cache.cpp
   io/read_animation.cpp

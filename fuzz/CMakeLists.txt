@@ -18,17 +18,17 @@ endforeach()
 target_compile_definitions(fuzz_decoder_nocrc PRIVATE MESHWAVE_FUZZ_REPAIR_CRC)
 
 # The streaming decoder with fuzzer-chosen piece sizes, the header parsers,
-# and the path-based readers (PC2, MDD, glTF binary).
+# and the path-based readers (PC2, MDD, glTF binary, an OBJ's material library).
 add_executable(fuzz_stream fuzz_stream.cpp)
 target_link_libraries(fuzz_stream PRIVATE meshwave_decoder meshwave_build_flags)
 add_executable(fuzz_headers fuzz_headers.cpp)
 target_link_libraries(fuzz_headers PRIVATE meshwave_common meshwave_build_flags)
-foreach(ext pc2 mdd glb)
+foreach(ext pc2 mdd glb mtl)
   add_executable(fuzz_${ext} fuzz_file.cpp)
   target_compile_definitions(fuzz_${ext} PRIVATE MESHWAVE_FUZZ_EXT=.${ext})
   target_link_libraries(fuzz_${ext} PRIVATE meshwave_io meshwave_build_flags)
 endforeach()
-foreach(name stream headers pc2 mdd glb)
+foreach(name stream headers pc2 mdd glb mtl)
   target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined)
 endforeach()

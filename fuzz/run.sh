@@ -8,7 +8,7 @@ cmake -S . -B build-fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYP
   -DMESHWAVE_BUILD_FUZZ=ON -DMESHWAVE_BUILD_TESTS=OFF -DMESHWAVE_BUILD_BENCH=OFF -DMESHWAVE_BUILD_CLI=ON \
   -DMESHWAVE_SANITIZE=ON >/dev/null
 cmake --build build-fuzz --target fuzz_obj fuzz_off fuzz_ply fuzz_decoder fuzz_decoder_nocrc fuzz_stream fuzz_headers \
-  fuzz_pc2 fuzz_mdd fuzz_glb meshwave
+  fuzz_pc2 fuzz_mdd fuzz_glb fuzz_mtl meshwave
 for name in obj off ply; do
   corpus="build-fuzz/corpus-$name"
   mkdir -p "$corpus"
@@ -41,8 +41,8 @@ for f in "$seeds"/*.seed; do { printf '\x03\x10\x40\xff\x00\x07\x80\x20'; tail -
 /usr/bin/python3 fuzz/make_cache_seeds.py "$seeds"
 data="${MESHWAVE_DATA_DIR:-$(pwd)/../shared/data}"
 declare -A seedglob=([decoder]="$seeds/*.seed" [decoder_nocrc]="$seeds/*.seed" [stream]="$seeds/*.stream"
-  [headers]="$seeds/*.seed" [pc2]="$seeds/seed.pc2" [mdd]="$seeds/seed.mdd" [glb]="$data/gltf/Fox.glb $seeds/parts.glb")
-for name in decoder decoder_nocrc stream headers pc2 mdd glb; do
+  [headers]="$seeds/*.seed" [pc2]="$seeds/seed.pc2" [mdd]="$seeds/seed.mdd" [glb]="$data/gltf/Fox.glb $seeds/parts.glb" [mtl]="fuzz/seeds/*.mtl")
+for name in decoder decoder_nocrc stream headers pc2 mdd glb mtl; do
   corpus="build-fuzz/corpus-$name"
   mkdir -p "$corpus"
   cp ${seedglob[$name]} "$corpus"/ 2>/dev/null || true

@@ -32,6 +32,15 @@ struct MeshFile {
   std::vector<float> uv;
   std::vector<uint32_t> position_of;
   uint32_t file_positions = 0;
+  // An OBJ whose faces `usemtl` a material: one part per usemtl statement that
+  // faces follow, in file order (faces before the first: a part of material
+  // ""), named after the latest g or o (else its material); its triangles
+  // contiguous (part_triangle_begin, one more than parts) and its vertices too
+  // (part_vertex_begin): a position used by several parts is split as by vt,
+  // vertices numbered by (part, position, vt). Empty otherwise.
+  std::vector<std::string> part_materials, part_names;
+  std::vector<uint32_t> part_vertex_begin, part_triangle_begin;
+  std::vector<std::string> material_libraries;  // mtllib names, as written (relative to the file)
   uint32_t vertex_count() const { return uint32_t(positions.size() / 3); }
 };
 
@@ -54,8 +63,16 @@ Result<PointCacheLayout> OpenPointCache(const std::string& path, const ReadOptio
 // Frames [first, first + count) as the mesh's `vertices` vertices each.
 Status ReadPointCacheFrames(std::istream& in, const std::string& path, const PointCacheLayout& layout, uint32_t vertices,
                             size_t first, size_t count, float* out);
-// The mesh's static attributes: TEXCOORD_0 from an OBJ's vt (MeshFile::uv), else none.
-std::vector<VertexAttribute> MeshAttributes(const MeshFile& mesh);
+// What a mesh file gives an animation besides positions and triangles: TEXCOORD_0
+// from an OBJ's vt (MeshFile::uv); its usemtl groups as parts, their materials
+// from the mtllib libraries beside `path` (a library that cannot be read leaves
+// the materials at their defaults, named; a malformed one is an error), and the
+// base color texture when every textured material names the same PNG or JPEG.
+Status ApplyMeshFile(const MeshFile& mesh, const std::string& path, Animation* anim);
+// Frame f's parts against frame 0's (`shape`): the same usemtl groups.
+Status CheckSequenceParts(const std::vector<std::string>& files, size_t f, const MeshFile& mesh, const Animation& shape);
+// "image/png" or "image/jpeg" from a file's first bytes, else "".
+std::string ImageMimeType(const std::vector<uint8_t>& bytes);
 // Frame f of a sequence against frame 0's vertex count and triangles.
 Status CheckSequenceFrame(const std::vector<std::string>& files, size_t f, const MeshFile& mesh, const Animation& shape);
 // The mesh sequence's files, in frame order (a directory or a glob).

@@ -151,7 +151,7 @@ Result<std::unique_ptr<FrameSource>> OpenFrameSource(const std::string& path, co
     Animation shape;
     shape.vertex_count = first->vertex_count();
     shape.triangles = std::move(first->triangles);
-    shape.attributes = io::MeshAttributes(*first);
+    MESHWAVE_RETURN_IF_ERROR(io::ApplyMeshFile(*first, files->front(), &shape));
     if (uint64_t(shape.vertex_count) * files->size() * 3 > options.limits.max_position_values)
       return Status(StatusCode::kLimitExceeded, files->front() + ": " + std::to_string(files->size()) + " frames of " +
                                                     std::to_string(shape.vertex_count) + " vertices exceed the limit");

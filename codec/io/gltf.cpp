@@ -686,9 +686,8 @@ void GltfBaker::LoadTexture(Animation* anim) const {
   } else {
     return;  // data URIs are not carried
   }
-  std::string mime = img.mimeType;
-  if (bytes.size() >= 8 && bytes[0] == 0x89 && bytes[1] == 'P') mime = "image/png";
-  else if (bytes.size() >= 3 && bytes[0] == 0xff && bytes[1] == 0xd8) mime = "image/jpeg";
+  std::string mime = ImageMimeType(bytes);
+  if (mime.empty()) mime = img.mimeType;
   if (mime != "image/png" && mime != "image/jpeg") return;
   anim->texture.mime_type = mime;
   anim->texture.bytes = std::move(bytes);

@@ -145,7 +145,7 @@ Result<PointCacheLayout> OpenPointCache(const std::string& path, const ReadOptio
                                                   std::to_string(mesh->vertex_count()) + " vertices (" + mesh_path +
                                                   "'s positions split by texture coordinates) exceed the reader's limits");
   anim.vertex_count = mesh->vertex_count();
-  anim.attributes = MeshAttributes(*mesh);
+  MESHWAVE_RETURN_IF_ERROR(ApplyMeshFile(*mesh, mesh_path, &anim));
   layout.points = uint32_t(points);
   layout.position_of = std::move(mesh->position_of);
   layout.frames = size_t(frames);

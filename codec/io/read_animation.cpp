@@ -38,11 +38,6 @@ Result<std::vector<std::string>> ListSequence(const std::string& path) {
   return files;
 }
 
-std::vector<VertexAttribute> MeshAttributes(const MeshFile& mesh) {
-  if (mesh.uv.empty()) return {};
-  return {VertexAttribute{"TEXCOORD_0", 2, mesh.uv}};
-}
-
 Status CheckSequenceFrame(const std::vector<std::string>& files, size_t f, const MeshFile& mesh, const Animation& shape) {
   if (mesh.vertex_count() != shape.vertex_count)
     return Status(StatusCode::kInvalidData, files[f] + " (frame " + std::to_string(f) + "): " +
@@ -61,6 +56,7 @@ Status CheckSequenceFrame(const std::vector<std::string>& files, size_t f, const
                         " vs " + std::to_string(shape.triangles[t][0]) + " " + std::to_string(shape.triangles[t][1]) +
                         " " + std::to_string(shape.triangles[t][2]) + ")");
   }
+  MESHWAVE_RETURN_IF_ERROR(CheckSequenceParts(files, f, mesh, shape));
   // One set of texture coordinates serves every frame.
   const std::vector<float>* uv0 = shape.attributes.empty() ? nullptr : &shape.attributes[0].values;
   if (mesh.uv.empty() != (uv0 == nullptr))
@@ -89,7 +85,7 @@ Result<Animation> ReadMeshSequence(const std::vector<std::string>& files, const 
     if (f == 0) {
       anim.vertex_count = mesh->vertex_count();
       anim.triangles = std::move(mesh->triangles);
-      anim.attributes = MeshAttributes(*mesh);
+      MESHWAVE_RETURN_IF_ERROR(ApplyMeshFile(*mesh, files[0], &anim));
       if (uint64_t(anim.vertex_count) * files.size() * 3 > options.limits.max_position_values)
         return Status(StatusCode::kLimitExceeded, files[0] + ": " + std::to_string(files.size()) + " frames of " +
                                                       std::to_string(anim.vertex_count) + " vertices exceed the limit");
@@ -114,7 +110,7 @@ Result<Animation> ReadMesh(const std::string& path, const ReadLimits& limits) {
   Animation anim;
   anim.vertex_count = mesh->vertex_count();
   anim.triangles = std::move(mesh->triangles);
-  anim.attributes = io::MeshAttributes(*mesh);
+  MESHWAVE_RETURN_IF_ERROR(io::ApplyMeshFile(*mesh, path, &anim));
   anim.positions = std::move(mesh->positions);
   return anim;
 }

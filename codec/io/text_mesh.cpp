@@ -3,6 +3,7 @@
 // non-manifold faces with only a log line; meshwave must report both.
 #include <charconv>
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "file_bytes.h"
@@ -74,45 +75,47 @@ Status CheckCounts(uint64_t vertices, uint64_t faces, const std::string& name, c
   return Status::Ok();
 }
 
-// Splits each position by the texture coordinates its corners name (see
-// MeshFile::uv). `corners` are zero-based positions, `corner_vt` zero-based vt
-// indices, both checked.
-void SplitByTexcoords(const std::vector<uint32_t>& corners, const std::vector<uint32_t>& corner_vt,
-                      const std::vector<float>& texcoords, MeshFile* mesh, std::vector<uint32_t>* vertex_of_corner) {
+// Splits the positions into vertices, one per (part, position, vt) of the
+// corners (see MeshFile::uv and MeshFile::parts), numbered in that order; a
+// position no corner uses keeps one vertex, in part 0. `corners` are checked
+// zero-based positions; `corner_vt` (empty: no texture coordinates) checked
+// vt indices; `corner_part` (empty: one part) each corner's part.
+void SplitCorners(const std::vector<uint32_t>& corners, const std::vector<uint32_t>& corner_vt,
+                  const std::vector<uint32_t>& corner_part, const std::vector<float>& texcoords, MeshFile* mesh,
+                  std::vector<uint32_t>* vertex_of_corner) {
   const uint32_t nv = mesh->vertex_count();
-  std::vector<uint64_t> pairs(corners.size());
-  for (size_t c = 0; c < corners.size(); ++c) pairs[c] = uint64_t(corners[c]) << 32 | corner_vt[c];
-  std::sort(pairs.begin(), pairs.end());
-  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
-  // first[p]: the first vertex of position p; the pairs of p follow in vt order.
-  std::vector<uint32_t> first(size_t(nv) + 1, 0);
+  using Key = std::array<uint32_t, 3>;  // part, position, vt
+  auto key = [&](size_t c) {
+    return Key{corner_part.empty() ? 0 : corner_part[c], corners[c], corner_vt.empty() ? 0 : corner_vt[c]};
+  };
+  std::vector<Key> keys(corners.size());
+  std::vector<uint8_t> used(nv, 0);
+  for (size_t c = 0; c < corners.size(); ++c) keys[c] = key(c), used[corners[c]] = 1;
+  for (uint32_t p = 0; p < nv; ++p)
+    if (!used[p]) keys.push_back(Key{0, p, UINT32_MAX});  // after any real vt of (0, p): there is none
+  std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
   std::vector<float> positions, uv;
   std::vector<uint32_t> position_of;
-  size_t k = 0;
-  for (uint32_t p = 0; p < nv; ++p) {
-    first[p] = uint32_t(position_of.size());
-    const size_t begin = k;
-    while (k < pairs.size() && uint32_t(pairs[k] >> 32) == p) {
-      const uint32_t t = uint32_t(pairs[k]);
-      uv.push_back(texcoords[2 * size_t(t)]);
-      uv.push_back(1.f - texcoords[2 * size_t(t) + 1]);
-      position_of.push_back(p);
-      ++k;
-    }
-    if (k == begin) uv.push_back(0.f), uv.push_back(1.f), position_of.push_back(p);
+  positions.reserve(keys.size() * 3);
+  position_of.reserve(keys.size());
+  for (const Key& k : keys) {
+    positions.insert(positions.end(), &mesh->positions[3 * size_t(k[1])], &mesh->positions[3 * size_t(k[1])] + 3);
+    position_of.push_back(k[1]);
+    if (corner_vt.empty()) continue;
+    const bool none = k[2] == UINT32_MAX;
+    uv.push_back(none ? 0.f : texcoords[2 * size_t(k[2])]);
+    uv.push_back(none ? 1.f : 1.f - texcoords[2 * size_t(k[2]) + 1]);
   }
-  first[nv] = uint32_t(position_of.size());
   vertex_of_corner->resize(corners.size());
-  for (size_t c = 0; c < corners.size(); ++c) {
-    const uint64_t key = uint64_t(corners[c]) << 32 | corner_vt[c];
-    const size_t begin = first[corners[c]];
-    size_t at = size_t(std::lower_bound(pairs.begin(), pairs.end(), key) - pairs.begin());
-    // The rank of the pair among its position's pairs.
-    const size_t rank = at - size_t(std::lower_bound(pairs.begin(), pairs.end(), uint64_t(corners[c]) << 32) - pairs.begin());
-    (*vertex_of_corner)[c] = uint32_t(begin + rank);
+  for (size_t c = 0; c < corners.size(); ++c)
+    (*vertex_of_corner)[c] = uint32_t(std::lower_bound(keys.begin(), keys.end(), key(c)) - keys.begin());
+  if (!corner_part.empty()) {
+    mesh->part_vertex_begin.assign(mesh->part_materials.size() + 1, uint32_t(keys.size()));
+    for (size_t i = keys.size(); i-- > 0;) mesh->part_vertex_begin[keys[i][0]] = uint32_t(i);
+    for (size_t q = mesh->part_materials.size(); q-- > 0;)
+      mesh->part_vertex_begin[q] = std::min(mesh->part_vertex_begin[q], mesh->part_vertex_begin[q + 1]);
   }
-  positions.reserve(position_of.size() * 3);
-  for (uint32_t p : position_of) positions.insert(positions.end(), &mesh->positions[3 * size_t(p)], &mesh->positions[3 * size_t(p)] + 3);
   mesh->file_positions = nv;
   mesh->positions = std::move(positions);
   mesh->uv = std::move(uv);
@@ -133,9 +136,31 @@ Result<MeshFile> ParseObj(std::string_view text, const std::string& name, const 
   std::vector<PendingFace> faces;
   std::vector<float> texcoords;  // u, v of every vt line
   bool every_corner_vt = true;
+  // usemtl groups: each usemtl followed by faces starts a part (the faces
+  // before the first one are a part of material ""), named after the latest
+  // g or o, else after its material.
+  std::vector<uint32_t> face_part;
+  uint32_t part = UINT32_MAX;  // the current part; UINT32_MAX: the next face starts one
+  std::string material, group;
+  bool any_usemtl = false;
+  // The rest of the line as one name (material and file names may hold spaces).
+  auto rest_of_line = [&]() {
+    std::string out;
+    for (std::string_view t = tok.Token(); !t.empty(); t = tok.Token()) out += (out.empty() ? "" : " ") + std::string(t);
+    return out;
+  };
   while (tok.NextLine()) {
     std::string_view kw = tok.Token();
-    if (kw == "v") {
+    if (kw == "usemtl") {
+      material = rest_of_line();
+      any_usemtl = true;
+      part = UINT32_MAX;
+    } else if (kw == "g" || kw == "o") {
+      group = rest_of_line();
+    } else if (kw == "mtllib") {
+      const std::string lib = rest_of_line();
+      if (!lib.empty()) mesh.material_libraries.push_back(lib);
+    } else if (kw == "v") {
       float xyz[3];
       for (float& c : xyz) {
         std::string_view t = tok.Token();
@@ -178,10 +203,16 @@ Result<MeshFile> ParseObj(std::string_view text, const std::string& name, const 
         corner_vt.push_back(vt);
         ++face.count;
       }
+      if (part == UINT32_MAX) {
+        part = uint32_t(mesh.part_materials.size());
+        mesh.part_materials.push_back(material);
+        mesh.part_names.push_back(group.empty() ? material : group);
+      }
       faces.push_back(face);
+      face_part.push_back(part);
       if (faces.size() > limits.max_triangles) return CheckCounts(0, faces.size(), name, limits);
     }
-    // Other statements (vn, g, o, s, usemtl, mtllib, l, p) do not affect the geometry.
+    // Other statements (vn, s, l, p) do not affect the geometry.
   }
   const uint32_t nv = mesh.vertex_count();
   const int64_t nt = int64_t(texcoords.size() / 2);
@@ -205,14 +236,31 @@ Result<MeshFile> ParseObj(std::string_view text, const std::string& name, const 
                                                     " out of range, the file has " + std::to_string(nt));
       zero_based_vt[c] = uint32_t(zt);
     }
+  // Parts only where a usemtl names a material (a file of one unnamed group has none).
+  const bool parted = any_usemtl && !faces.empty();
+  if (!parted) mesh.part_materials.clear(), mesh.part_names.clear();
+  std::vector<uint32_t> corner_part;
+  if (parted) {
+    corner_part.resize(corners.size());
+    for (size_t f = 0; f < faces.size(); ++f)
+      for (size_t k = 0; k < faces[f].count; ++k) corner_part[faces[f].first + k] = face_part[f];
+  }
   std::vector<uint32_t> vertex_of_corner;
-  if (textured) {
-    SplitByTexcoords(zero_based, zero_based_vt, texcoords, &mesh, &vertex_of_corner);
+  if (textured || parted) {
+    SplitCorners(zero_based, zero_based_vt, corner_part, texcoords, &mesh, &vertex_of_corner);
     MESHWAVE_RETURN_IF_ERROR(CheckCounts(mesh.vertex_count(), 0, name, limits));
   }
-  const std::vector<uint32_t>& vertex = textured ? vertex_of_corner : zero_based;
-  for (const PendingFace& f : faces)
-    MESHWAVE_RETURN_IF_ERROR(AddPolygon(vertex.data() + f.first, f.count, mesh.vertex_count(), &mesh, Where(name, f.line), 1));
+  const std::vector<uint32_t>& vertex = textured || parted ? vertex_of_corner : zero_based;
+  // The triangles part by part, each part's faces in file order.
+  const uint32_t parts = parted ? uint32_t(mesh.part_materials.size()) : 1;
+  for (uint32_t q = 0; q < parts; ++q) {
+    if (parted) mesh.part_triangle_begin.push_back(uint32_t(mesh.triangles.size()));
+    for (size_t f = 0; f < faces.size(); ++f)
+      if (!parted || face_part[f] == q)
+        MESHWAVE_RETURN_IF_ERROR(
+            AddPolygon(vertex.data() + faces[f].first, faces[f].count, mesh.vertex_count(), &mesh, Where(name, faces[f].line), 1));
+  }
+  if (parted) mesh.part_triangle_begin.push_back(uint32_t(mesh.triangles.size()));
   return mesh;
 }
 

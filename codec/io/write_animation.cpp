@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "file_bytes.h"
+#include "mtl.h"
 
 namespace meshwave {
 namespace {
@@ -83,11 +84,49 @@ std::vector<uint32_t> SharedPositions(const Animation& a, const std::vector<floa
   return position_of;
 }
 
+// The material library of an OBJ output: its file name (empty: none), each
+// material's name in it, and each vertex's material (its part's; -1: none).
+struct ObjMaterials {
+  std::string library;
+  std::vector<std::string> names;
+  std::vector<int> part_of_vertex;  // -1: in no part
+};
+
+// Writes the library of the animation's materials as `mtl_path` (and the base
+// color texture beside it, as <stem>_basecolor.png or .jpg) when a part uses one.
+Result<ObjMaterials> WriteMaterialLibrary(const Animation& a, const std::filesystem::path& mtl_path) {
+  ObjMaterials out;
+  bool used = false;
+  for (const InputPart& p : a.parts) used = used || (p.material >= 0 && size_t(p.material) < a.materials.size());
+  if (!used) return out;
+  std::string texture;
+  bool textured = false;
+  for (const Material& m : a.materials) textured = textured || m.base_color_texture;
+  if (textured && !a.texture.empty()) {
+    texture = mtl_path.stem().string() + "_basecolor" + (a.texture.mime_type == "image/jpeg" ? ".jpg" : ".png");
+    const std::string bytes(a.texture.bytes.begin(), a.texture.bytes.end());
+    MESHWAVE_RETURN_IF_ERROR(io::WriteFileBytes((mtl_path.parent_path() / texture).string(), bytes));
+  }
+  MESHWAVE_RETURN_IF_ERROR(io::WriteFileBytes(mtl_path.string(), io::MtlText(a.materials, texture, &out.names)));
+  out.library = mtl_path.filename().string();
+  out.part_of_vertex.assign(a.vertex_count, -1);
+  for (size_t q = 0; q < a.parts.size(); ++q)
+    for (uint64_t v = a.parts[q].first_vertex; v < uint64_t(a.parts[q].first_vertex) + a.parts[q].vertex_count && v < a.vertex_count; ++v)
+      out.part_of_vertex[v] = int(q);
+  return out;
+}
+
 // With texture coordinates, a vt per vertex (v turned back to OBJ's
 // bottom-left origin), every corner naming its vertex's, and the positions
-// `shared` gives (SharedPositions; null: a `v` per vertex).
-std::string ObjText(const Animation& a, size_t frame, const std::vector<uint32_t>* shared = nullptr) {
+// `shared` gives (SharedPositions; null: a `v` per vertex). With a material
+// library, a g (the part's name) and a usemtl wherever the triangles' part
+// changes (a triangle's part is its first vertex's, format-spec 4.8), so that
+// the reader finds the same parts.
+std::string ObjText(const Animation& a, size_t frame, const std::vector<uint32_t>* shared = nullptr,
+                    const ObjMaterials* materials = nullptr) {
   std::string out = "# meshwave\n";
+  if (materials && materials->library.empty()) materials = nullptr;
+  if (materials) out += "mtllib " + materials->library + "\n";
   const std::vector<float>* uv = Texcoords(a);
   if (!uv) shared = nullptr;
   out.reserve(a.vertex_count * (uv ? 56 : 36) + a.triangles.size() * (uv ? 40 : 24));
@@ -111,7 +150,17 @@ std::string ObjText(const Animation& a, size_t frame, const std::vector<uint32_t
       AppendFloat(1.f - (*uv)[2 * size_t(v) + 1], &out);
       out += '\n';
     }
+  int part = -2;
   for (const Triangle& t : a.triangles) {
+    if (materials && materials->part_of_vertex[t[0]] != part) {
+      part = materials->part_of_vertex[t[0]];
+      const InputPart* pt = part >= 0 ? &a.parts[size_t(part)] : nullptr;
+      std::string name = pt ? pt->name : std::string();
+      for (char& c : name) c = c == '\n' || c == '\r' ? ' ' : c;
+      out += name.empty() ? std::string("g\n") : "g " + name + "\n";  // a bare g: the reader names it after its material
+      const bool named = pt && pt->material >= 0 && size_t(pt->material) < materials->names.size();
+      out += named ? "usemtl " + materials->names[size_t(pt->material)] + "\n" : std::string("usemtl\n");
+    }
     out += 'f';
     for (uint32_t i : t) {
       out += ' ';
@@ -193,7 +242,11 @@ Status WriteMeshFrame(const Animation& animation, size_t frame, const std::strin
     return Status(StatusCode::kInvalidArgument, path + ": frame " + std::to_string(frame) + " does not exist (" +
                                                     std::to_string(animation.frame_count()) + " frames)");
   const std::string ext = io::Extension(path);
-  if (ext == ".obj") return io::WriteFileBytes(path, ObjText(animation, frame));
+  if (ext == ".obj") {
+    Result<ObjMaterials> materials = WriteMaterialLibrary(animation, std::filesystem::path(path).replace_extension(".mtl"));
+    if (!materials.ok()) return materials.status();
+    return io::WriteFileBytes(path, ObjText(animation, frame, nullptr, &*materials));
+  }
   if (ext == ".off") return io::WriteFileBytes(path, OffText(animation, frame));
   if (ext == ".ply") return io::WriteFileBytes(path, PlyBytes(animation, frame));
   return Status(StatusCode::kUnsupported, path + ": unknown mesh extension '" + ext + "' (use .obj, .ply or .off)");
@@ -216,7 +269,9 @@ Status WriteAnimation(const Animation& animation, const std::string& path, const
                                                       "; give a directory, a .pc2/.mdd point cache or a .glb/.gltf file");
     if (const std::vector<float>* uv = ext == ".obj" ? Texcoords(animation) : nullptr) {
       const std::vector<uint32_t> shared = SharedPositions(animation, *uv);
-      return io::WriteFileBytes(path, ObjText(animation, 0, &shared));
+      Result<ObjMaterials> materials = WriteMaterialLibrary(animation, std::filesystem::path(path).replace_extension(".mtl"));
+      if (!materials.ok()) return materials.status();
+      return io::WriteFileBytes(path, ObjText(animation, 0, &shared, &*materials));
     }
     return WriteMeshFrame(animation, 0, path);
   }
@@ -228,14 +283,19 @@ Status WriteAnimation(const Animation& animation, const std::string& path, const
   if (ec) return Status(StatusCode::kIoError, path + ": cannot create directory: " + ec.message());
   const size_t frames = animation.frame_count();
   // OBJ frames with texture coordinates share the positions of every frame's seams.
-  const std::vector<float>* uv = options.sequence_format == SequenceFormat::kObj ? Texcoords(animation) : nullptr;
+  // OBJ frames share one material library, materials.mtl.
+  const bool obj = options.sequence_format == SequenceFormat::kObj;
+  const std::vector<float>* uv = obj ? Texcoords(animation) : nullptr;
   const std::vector<uint32_t> shared = uv ? SharedPositions(animation, *uv) : std::vector<uint32_t>();
+  Result<ObjMaterials> materials = obj ? WriteMaterialLibrary(animation, std::filesystem::path(path) / "materials.mtl")
+                                       : Result<ObjMaterials>(ObjMaterials());
+  if (!materials.ok()) return materials.status();
   for (size_t f = 0; f < frames; ++f) {
     char name[32];
     std::snprintf(name, sizeof(name), "frame_%05zu%s", f, SequenceExtension(options.sequence_format));
     const std::string file = (std::filesystem::path(path) / name).string();
-    MESHWAVE_RETURN_IF_ERROR(uv ? io::WriteFileBytes(file, ObjText(animation, f, &shared))
-                                : WriteMeshFrame(animation, f, file));
+    MESHWAVE_RETURN_IF_ERROR(obj ? io::WriteFileBytes(file, ObjText(animation, f, uv ? &shared : nullptr, &*materials))
+                                 : WriteMeshFrame(animation, f, file));
     if (options.progress && !options.progress(double(f + 1) / double(frames)))
       return Status(StatusCode::kCancelled, "writing cancelled");
   }
