@@ -138,6 +138,15 @@ TEST(ObjMaterials, TheLibraryAndItsTextureComeAlong) {
   EXPECT_EQ(bare->materials[1].name, "green");
   EXPECT_EQ(bare->materials[1].base_color, (std::array<float, 4>{1, 1, 1, 1}));
   EXPECT_TRUE(bare->texture.empty());
+  // A map_Kd that names a directory gives no texture (the reader refuses to
+  // read a directory as a file; a fuzzer found it throwing instead).
+  WriteText(dir.path("two.mtl"), "newmtl red\nmap_Kd -bm 1 .\n");
+  Result<Animation> folder = ReadAnimation(dir.path("two.obj"));
+  ASSERT_TRUE(folder.ok()) << folder.status().ToString();
+  EXPECT_TRUE(folder->texture.empty());
+  Result<std::string> bytes = io::ReadFileBytes(dir.path());
+  ASSERT_FALSE(bytes.ok());
+  EXPECT_NE(bytes.status().message().find("a directory"), std::string::npos) << bytes.status().message();
   // A malformed library is an error naming it.
   WriteText(dir.path("two.mtl"), "newmtl red\nKd 1 0\n");
   Result<Animation> bad = ReadAnimation(dir.path("two.obj"));

@@ -5,18 +5,27 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 
 namespace meshwave::io {
 
 Result<std::string> ReadFileBytes(const std::string& path) {
+  // A directory opens as a stream whose end is at 2^63 - 1: refused by name.
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) return Status(StatusCode::kIoError, path + ": a directory, not a file");
   std::ifstream in(path, std::ios::binary);
   if (!in) return Status(StatusCode::kIoError, path + ": cannot open: " + std::strerror(errno));
   in.seekg(0, std::ios::end);
   std::streamoff size = in.tellg();
   if (size < 0) return Status(StatusCode::kIoError, path + ": cannot determine size");
   in.seekg(0, std::ios::beg);
-  std::string bytes(size_t(size), '\0');
+  std::string bytes;
+  try {
+    bytes.assign(size_t(size), '\0');
+  } catch (const std::exception&) {  // bad_alloc, length_error
+    return Status(StatusCode::kLimitExceeded, path + ": " + std::to_string(size) + " bytes do not fit in memory");
+  }
   if (size > 0 && !in.read(bytes.data(), size)) return Status(StatusCode::kIoError, path + ": read failed");
   return bytes;
 }
