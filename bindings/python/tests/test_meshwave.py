@@ -194,6 +194,28 @@ def test_gltf_parts_and_materials_travel(tmp_path):
     assert meshwave.read_animation(out).materials == anim.materials
 
 
+def test_obj_texcoords_and_materials_travel(tmp_path):
+    # RobotExpressive as an OBJ sequence (materials.mtl beside it), read back and through the codec.
+    robot = meshwave.read_animation(data("gltf/RobotExpressive.glb"))
+    seq = tmp_path / "robot"
+    meshwave.write_animation(str(seq) + "/", robot)
+    assert (seq / "materials.mtl").exists()
+    anim = meshwave.read_animation(str(seq))
+    assert [p["name"] for p in anim.parts] == [p["name"] for p in robot.parts]
+    assert [m["name"] for m in anim.materials] == ["Grey", "Main", "Black"]
+    assert np.array_equal(anim.positions, robot.positions)
+    dec = meshwave.decode(meshwave.encode(anim, rate=2, mode="iv"), original_connectivity=True)
+    assert dec.materials == anim.materials
+    # A square of two UV islands: four positions, six (position, vt) vertices.
+    square = tmp_path / "square.obj"
+    square.write_text("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 0.5\nvt 1 1\nvt 0 1\n"
+                      "f 1/1 2/2 3/3\nf 1/4 3/5 4/6\n")
+    sq = meshwave.read_animation(str(square))
+    assert sq.vertex_count == 6
+    uv = sq.attributes["TEXCOORD_0"]
+    assert uv.shape == (6, 2) and uv[0].tolist() == [0.0, 1.0]  # glTF's top-left origin
+
+
 def test_help_shows_the_api():
     text = __import__("pydoc").render_doc(meshwave)
     for name in ("read_animation", "encode", "decode", "StreamDecoder", "surface_distance"):
