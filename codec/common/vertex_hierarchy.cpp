@@ -1,10 +1,21 @@
 #include "vertex_hierarchy.h"
 
+#include "huge_pages.h"
+
 #include <algorithm>
 #include <string>
 
 namespace meshwave {
 namespace {
+
+// Room for n elements, on huge pages where the block holds whole ones: a
+// large block is a fresh mapping, whose first touch otherwise takes a page
+// fault per 4 KiB (common/huge_pages.h).
+template <typename T>
+void ReserveHuge(std::vector<T>* v, size_t n) {
+  v->reserve(n);
+  AdviseHugePages(v->data(), n * sizeof(T));
+}
 
 // The mesh being simplified: faces with their corners, and each vertex's faces.
 struct CollapseMesh {
@@ -13,7 +24,10 @@ struct CollapseMesh {
   size_t alive_count = 0;
   std::vector<std::vector<uint32_t>> faces_of;
 
-  CollapseMesh(uint32_t n, const std::vector<Triangle>& t) : faces(t), face_alive(t.size(), 1), faces_of(n) {
+  CollapseMesh(uint32_t n, const std::vector<Triangle>& t) : faces_of(n) {
+    ReserveHuge(&faces, t.size());
+    faces.assign(t.begin(), t.end());
+    face_alive.assign(t.size(), 1);
     std::vector<uint32_t> count(n, 0);  // each list allocated once, with room for a few collapses
     for (const Triangle& x : t)
       if (x[0] < n && x[1] < n && x[2] < n) ++count[x[0]], ++count[x[1]], ++count[x[2]];
@@ -32,7 +46,9 @@ struct CollapseMesh {
   // The faces alive, in face order. Branch-free: every face is copied, the
   // cursor moves past the alive ones (a slot to spare for the dead ones after).
   std::vector<Triangle> AliveFaces() const {
-    std::vector<Triangle> t(alive_count + 1);
+    std::vector<Triangle> t;
+    ReserveHuge(&t, alive_count + 1);
+    t.resize(alive_count + 1);
     size_t k = 0;
     for (size_t f = 0; f < faces.size(); ++f) {
       t[std::min(k, alive_count)] = faces[f];
@@ -298,9 +314,9 @@ Status BuildVertexHierarchy(uint32_t n, const std::vector<Triangle>& triangles, 
   size_t ring_total = 0, fan_total = 0;
   for (const std::vector<Removal>& round : rounds)
     for (const Removal& r : round) ring_total += r.StencilSize(), fan_total += r.fan.size();
-  vh.stencils.index.reserve(ring_total);
-  vh.stencils.weight.reserve(ring_total);
-  vh.stencils.fan.reserve(fan_total);
+  ReserveHuge(&vh.stencils.index, ring_total);
+  ReserveHuge(&vh.stencils.weight, ring_total);
+  ReserveHuge(&vh.stencils.fan, fan_total);
   vh.stencils.begin.reserve(n + 1);
   vh.stencils.fan_begin.reserve(n + 1);
   for (uint32_t j = 1; j <= L; ++j)
@@ -329,6 +345,7 @@ Status BuildVertexHierarchy(uint32_t n, const std::vector<Triangle>& triangles, 
   // the input and move to the coarser level through the prediction weights).
   std::vector<double> integral(n, 1.0);
   Stencils& st = vh.stencils;
+  ReserveHuge(&st.update, st.weight.size());
   st.update.assign(st.weight.size(), 0.f);
   for (uint32_t j = L; j >= 1; --j) {
     const uint32_t lo = h.level_vertices[j - 1] - base, hi = h.level_vertices[j] - base;
