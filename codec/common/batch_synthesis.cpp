@@ -6,6 +6,7 @@
 #include <cstring>
 #include <vector>
 
+#include "huge_pages.h"
 #include "parallel.h"
 
 #if defined(__SSE2__)
@@ -244,6 +245,11 @@ void InverseSpatialRows(const SpatialTransform& t, float* rows, size_t width, co
     thread_local std::vector<float> lanes;
     thread_local std::vector<float> offsets;
     thread_local std::vector<double> turns;
+    if (lanes.capacity() < cols * B) {  // on huge pages before the first touch (48 MB at 500,000 vertices)
+      std::vector<float>().swap(lanes);
+      lanes.reserve(cols * B);
+      AdviseHugePages(lanes.data(), cols * B * sizeof(float));
+    }
     lanes.resize(cols * B);
     const size_t r0 = batch * B;
     // A last batch of fewer rows repeats its last row in the spare lanes.
