@@ -120,7 +120,7 @@ TEST(ObjTexcoords, ASequenceCarriesOneSetForEveryFrame) {
   ASSERT_FALSE(bad.ok());
   EXPECT_EQ(bad.status().code(), StatusCode::kInvalidData);
   EXPECT_NE(bad.status().message().find("f2.obj (frame 2): vertex 0 (position 1)"), std::string::npos) << bad.status().message();
-  EXPECT_NE(bad.status().message().find("other texture coordinates"), std::string::npos);
+  EXPECT_NE(bad.status().message().find("has another TEXCOORD_0 than in frame 0"), std::string::npos) << bad.status().message();
 }
 
 TEST(ObjTexcoords, APointCacheHoldsTheFilesPositions) {

@@ -31,6 +31,11 @@ struct MeshFile {
   // number of `v` lines (what a point cache beside it holds). Empty otherwise.
   std::vector<float> uv;
   std::vector<uint32_t> position_of;
+  // Per-vertex attributes of a PLY: TEXCOORD_0 from (u, v), (s, t),
+  // (texture_u, texture_v) or (texture_s, texture_t), v turned to 1 - v as
+  // OBJ's; COLOR_0 from red, green, blue [, alpha] (integers read as sRGB and
+  // made linear, floats as they are).
+  std::vector<VertexAttribute> attributes;
   uint32_t file_positions = 0;
   // An OBJ whose faces `usemtl` a material: one part per usemtl statement that
   // faces follow, in file order (faces before the first: a part of material
@@ -47,6 +52,8 @@ struct MeshFile {
 Result<MeshFile> ParseObj(std::string_view text, const std::string& name, const ReadLimits& limits);
 Result<MeshFile> ParseOff(std::string_view text, const std::string& name, const ReadLimits& limits);
 Result<MeshFile> ParsePly(std::string_view bytes, const std::string& name, const ReadLimits& limits);
+// A linear colour channel as the sRGB byte a PLY holds (0 .. 255, as a float).
+float LinearToSrgbByte(float linear);
 Result<MeshFile> ReadMeshFile(const std::string& path, const ReadLimits& limits);
 
 Result<Animation> ReadPointCache(const std::string& path, const ReadOptions& options);
@@ -69,6 +76,8 @@ Status ReadPointCacheFrames(std::istream& in, const std::string& path, const Poi
 // the materials at their defaults, named; a malformed one is an error), and the
 // base color texture when every textured material names the same PNG or JPEG.
 Status ApplyMeshFile(const MeshFile& mesh, const std::string& path, Animation* anim);
+// Frame f's attributes against frame 0's (`shape`): one set serves every frame.
+Status CheckSequenceAttributes(const std::vector<std::string>& files, size_t f, const MeshFile& mesh, const Animation& shape);
 // Frame f's parts against frame 0's (`shape`): the same usemtl groups.
 Status CheckSequenceParts(const std::vector<std::string>& files, size_t f, const MeshFile& mesh, const Animation& shape);
 // "image/png" or "image/jpeg" from a file's first bytes, else "".

@@ -18,6 +18,7 @@ Status ApplyMeshFile(const MeshFile& mesh, const std::string& path, Animation* a
   anim->parts.clear();
   anim->materials.clear();
   anim->texture = TextureImage();
+  anim->attributes = mesh.attributes;
   if (!mesh.uv.empty()) anim->attributes.push_back(VertexAttribute{"TEXCOORD_0", 2, mesh.uv});
   if (mesh.part_materials.empty()) return Status::Ok();
   // The libraries' entries, later libraries after earlier ones (the first of a name wins).
@@ -83,6 +84,35 @@ Status ApplyMeshFile(const MeshFile& mesh, const std::string& path, Animation* a
         for (size_t k = 0; k < anim->materials.size(); ++k) anim->materials[k].base_color_texture = !texture_of[k].empty();
       }
     }
+  }
+  return Status::Ok();
+}
+
+Status CheckSequenceAttributes(const std::vector<std::string>& files, size_t f, const MeshFile& mesh, const Animation& shape) {
+  std::vector<VertexAttribute> own = mesh.attributes;
+  if (!mesh.uv.empty()) own.push_back(VertexAttribute{"TEXCOORD_0", 2, mesh.uv});
+  const std::string frame = files[f] + " (frame " + std::to_string(f) + "): ";
+  auto names = [](const std::vector<VertexAttribute>& list) {
+    std::string out;
+    for (const VertexAttribute& a : list) out += (out.empty() ? "" : ", ") + a.name;
+    return out.empty() ? std::string("none") : out;
+  };
+  bool same_names = own.size() == shape.attributes.size();
+  for (size_t i = 0; same_names && i < own.size(); ++i)
+    same_names = own[i].name == shape.attributes[i].name && own[i].components == shape.attributes[i].components &&
+                 own[i].values.size() == shape.attributes[i].values.size();
+  if (!same_names)
+    return Status(StatusCode::kInvalidData, frame + "vertex attributes " + names(own) + ", frame 0 (" + files[0] +
+                                                ") has " + names(shape.attributes));
+  for (size_t i = 0; i < own.size(); ++i) {
+    const VertexAttribute& a = own[i];
+    if (a.values == shape.attributes[i].values) continue;
+    size_t k = 0;
+    while (a.values[k] == shape.attributes[i].values[k]) ++k;
+    const size_t v = k / a.components;
+    const std::string position = mesh.position_of.empty() ? "" : " (position " + std::to_string(mesh.position_of[v] + 1) + ")";
+    return Status(StatusCode::kInvalidData, frame + "vertex " + std::to_string(v) + position + " has another " + a.name +
+                                                " than in frame 0; a sequence carries one set for every frame");
   }
   return Status::Ok();
 }

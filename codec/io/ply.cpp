@@ -1,6 +1,8 @@
-// PLY reader (ascii, binary little and big endian). Vertex x, y, z and the face
+// PLY reader (ascii, binary little and big endian). Vertex x, y, z, the
+// vertex texture coordinates and colours (MeshFile::attributes) and the face
 // list vertex_indices / vertex_index are read; every other property and element
 // is parsed and skipped.
+#include <algorithm>
 #include <cmath>
 #include <charconv>
 #include <cstring>
@@ -170,7 +172,61 @@ Status ParseHeader(std::string_view bytes, const std::string& name, PlyFormat* f
   return Status::Ok();
 }
 
+
+// The vertex properties read as attributes: a texture coordinate pair, and
+// red, green, blue (and alpha) as COLOR_0.
+struct PlyAttributes {
+  int uv[2] = {-1, -1};
+  int color[4] = {-1, -1, -1, -1};
+  PlyType color_type = PlyType::kUint8;
+};
+
+PlyAttributes FindAttributes(const PlyElement& e) {
+  PlyAttributes a;
+  static const char* kPairs[][2] = {{"u", "v"}, {"s", "t"}, {"texture_u", "texture_v"}, {"texture_s", "texture_t"}};
+  for (const auto& pair : kPairs) {
+    int found[2] = {-1, -1};
+    for (size_t p = 0; p < e.properties.size(); ++p)
+      for (int k = 0; k < 2; ++k)
+        if (!e.properties[p].is_list && e.properties[p].name == pair[k]) found[k] = int(p);
+    if (found[0] >= 0 && found[1] >= 0 && a.uv[0] < 0) a.uv[0] = found[0], a.uv[1] = found[1];
+  }
+  static const char* kColors[] = {"red", "green", "blue", "alpha"};
+  for (size_t p = 0; p < e.properties.size(); ++p)
+    for (int k = 0; k < 4; ++k)
+      if (!e.properties[p].is_list && e.properties[p].name == kColors[k]) a.color[k] = int(p);
+  if (a.color[0] < 0 || a.color[1] < 0 || a.color[2] < 0) a.color[0] = a.color[1] = a.color[2] = a.color[3] = -1;
+  // One type for all channels, else no colours (a file that mixes them is not one we can scale).
+  if (a.color[0] >= 0) {
+    a.color_type = e.properties[size_t(a.color[0])].value_type;
+    for (int k = 1; k < 4; ++k)
+      if (a.color[k] >= 0 && e.properties[size_t(a.color[k])].value_type != a.color_type) a.color[0] = a.color[1] = a.color[2] = a.color[3] = -1;
+  }
+  return a;
+}
+
+// A colour channel in [0, 1]: integers over their range, read as sRGB and
+// made linear (glTF's COLOR_0); floats as they are, clamped.
+float ChannelValue(double v, PlyType t, bool alpha) {
+  double x;
+  switch (t) {
+    case PlyType::kUint8: x = v / 255.0; break;
+    case PlyType::kUint16: x = v / 65535.0; break;
+    case PlyType::kFloat32: case PlyType::kFloat64: return float(std::min(1.0, std::max(0.0, std::isnan(v) ? 0.0 : v)));
+    default: x = v / 255.0; break;
+  }
+  x = std::min(1.0, std::max(0.0, x));
+  if (alpha) return float(x);
+  return float(x <= 0.04045 ? x / 12.92 : std::pow((x + 0.055) / 1.055, 2.4));
+}
+
 }  // namespace
+
+float LinearToSrgbByte(float linear) {
+  const double x = std::min(1.0, std::max(0.0, double(linear)));
+  const double s = x <= 0.0031308 ? x * 12.92 : 1.055 * std::pow(x, 1 / 2.4) - 0.055;
+  return float(std::floor(s * 255.0 + 0.5));
+}
 
 Result<MeshFile> ParsePly(std::string_view bytes, const std::string& name, const ReadLimits& limits) {
   PlyFormat format = PlyFormat::kAscii;
@@ -201,11 +257,18 @@ Result<MeshFile> ParsePly(std::string_view bytes, const std::string& name, const
       }
       if (is_face && prop.is_list && (prop.name == "vertex_indices" || prop.name == "vertex_index")) index_list = int(p);
     }
+    PlyAttributes attr;
+    std::vector<float> uv, color;
+    int color_components = 0;
     if (is_vertex) {
       if (coord[0] < 0 || coord[1] < 0 || coord[2] < 0)
         return Status(StatusCode::kParseError, name + ": vertex element lacks x, y or z");
       mesh.positions.resize(e.count * 3);
       have_vertices = true;
+      attr = FindAttributes(e);
+      if (attr.uv[0] >= 0) uv.resize(e.count * 2);
+      color_components = attr.color[0] < 0 ? 0 : attr.color[3] < 0 ? 3 : 4;
+      color.resize(e.count * size_t(color_components));
     }
     if (is_face && index_list < 0) return Status(StatusCode::kParseError, name + ": face element has no vertex_indices list");
     if (is_face && !have_vertices) return Status(StatusCode::kParseError, name + ": face element before vertex element");
@@ -215,8 +278,14 @@ Result<MeshFile> ParsePly(std::string_view bytes, const std::string& name, const
         double value = 0;
         if (!prop.is_list) {
           if (!body.Read(prop.value_type, &value)) return Status(StatusCode::kParseError, body.error());
+          if (!is_vertex) continue;
           for (int k = 0; k < 3; ++k)
-            if (is_vertex && coord[k] == int(p)) mesh.positions[r * 3 + k] = float(value);
+            if (coord[k] == int(p)) mesh.positions[r * 3 + k] = float(value);
+          // Texture coordinates with v turned to glTF's top-left origin, as OBJ's.
+          if (attr.uv[0] == int(p)) uv[r * 2] = float(value);
+          if (attr.uv[1] == int(p)) uv[r * 2 + 1] = 1.f - float(value);
+          for (int k = 0; k < color_components; ++k)
+            if (attr.color[k] == int(p)) color[r * size_t(color_components) + size_t(k)] = ChannelValue(value, attr.color_type, k == 3);
           continue;
         }
         double count_value = 0;
@@ -241,6 +310,8 @@ Result<MeshFile> ParsePly(std::string_view bytes, const std::string& name, const
                                               name + ": face " + std::to_string(r), 0));
       }
     }
+    if (!uv.empty()) mesh.attributes.push_back(VertexAttribute{"TEXCOORD_0", 2, std::move(uv)});
+    if (color_components) mesh.attributes.push_back(VertexAttribute{"COLOR_0", uint32_t(color_components), std::move(color)});
   }
   return mesh;
 }

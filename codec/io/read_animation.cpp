@@ -57,20 +57,7 @@ Status CheckSequenceFrame(const std::vector<std::string>& files, size_t f, const
                         " " + std::to_string(shape.triangles[t][2]) + ")");
   }
   MESHWAVE_RETURN_IF_ERROR(CheckSequenceParts(files, f, mesh, shape));
-  // One set of texture coordinates serves every frame.
-  const std::vector<float>* uv0 = shape.attributes.empty() ? nullptr : &shape.attributes[0].values;
-  if (mesh.uv.empty() != (uv0 == nullptr))
-    return Status(StatusCode::kInvalidData, files[f] + " (frame " + std::to_string(f) + "): " +
-                                                (uv0 ? "no texture coordinates on every face corner, frame 0 has them"
-                                                     : "texture coordinates, frame 0 (" + files[0] + ") has none"));
-  if (uv0 && mesh.uv != *uv0)
-    for (size_t i = 0; i < uv0->size(); ++i)
-      if (mesh.uv[i] != (*uv0)[i])
-        return Status(StatusCode::kInvalidData, files[f] + " (frame " + std::to_string(f) + "): vertex " +
-                                                    std::to_string(i / 2) + " (position " +
-                                                    std::to_string(mesh.position_of[i / 2] + 1) +
-                                                    ") has other texture coordinates than in frame 0; a sequence "
-                                                    "carries one set for every frame");
+  MESHWAVE_RETURN_IF_ERROR(CheckSequenceAttributes(files, f, mesh, shape));
   return Status::Ok();
 }
 

@@ -1,6 +1,7 @@
 // Writers: OBJ/PLY/OFF frames and sequences, PC2 and MDD with the mesh beside.
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -200,12 +201,27 @@ std::string OffText(const Animation& a, size_t frame) {
   return out;
 }
 
-// Binary little-endian PLY: float32 positions are stored bit for bit.
+// The animation's COLOR_0 when it covers its vertices with 3 or 4 components, else null.
+const VertexAttribute* Colors(const Animation& a) {
+  for (const VertexAttribute& at : a.attributes)
+    if (at.name == "COLOR_0" && (at.components == 3 || at.components == 4) &&
+        at.values.size() == size_t(a.vertex_count) * at.components)
+      return &at;
+  return nullptr;
+}
+
+// Binary little-endian PLY: float32 positions are stored bit for bit; with
+// TEXCOORD_0, s and t (v turned back to 1 - v); with COLOR_0, red, green, blue
+// [, alpha] as sRGB bytes (what the reader makes linear again).
 std::string PlyBytes(const Animation& a, size_t frame) {
+  const std::vector<float>* uv = Texcoords(a);
+  const VertexAttribute* color = Colors(a);
   std::string out = "ply\nformat binary_little_endian 1.0\ncomment meshwave\nelement vertex " +
-                    std::to_string(a.vertex_count) + "\nproperty float x\nproperty float y\nproperty float z\n" +
-                    "element face " + std::to_string(a.triangles.size()) +
-                    "\nproperty list uchar uint vertex_indices\nend_header\n";
+                    std::to_string(a.vertex_count) + "\nproperty float x\nproperty float y\nproperty float z\n";
+  if (uv) out += "property float s\nproperty float t\n";
+  if (color) out += std::string("property uchar red\nproperty uchar green\nproperty uchar blue\n") +
+                    (color->components == 4 ? "property uchar alpha\n" : "");
+  out += "element face " + std::to_string(a.triangles.size()) + "\nproperty list uchar uint vertex_indices\nend_header\n";
   auto put = [&out](const void* p, size_t n) { out.append(static_cast<const char*>(p), n); };
   uint16_t probe = 1;
   const bool little_host = *reinterpret_cast<const unsigned char*>(&probe) == 1;
@@ -213,11 +229,19 @@ std::string PlyBytes(const Animation& a, size_t frame) {
     if (!little_host) bits = __builtin_bswap32(bits);
     put(&bits, 4);
   };
-  const float* p = a.frame(frame);
-  for (size_t i = 0; i < size_t(a.vertex_count) * 3; ++i) {
+  auto put_float = [&](float x) {
     uint32_t bits;
-    std::memcpy(&bits, &p[i], 4);
+    std::memcpy(&bits, &x, 4);
     put32(bits);
+  };
+  const float* p = a.frame(frame);
+  for (uint32_t v = 0; v < a.vertex_count; ++v) {
+    for (int k = 0; k < 3; ++k) put_float(p[3 * size_t(v) + k]);
+    if (uv) put_float((*uv)[2 * size_t(v)]), put_float(1.f - (*uv)[2 * size_t(v) + 1]);
+    for (uint32_t k = 0; color && k < color->components; ++k) {
+      const float x = color->values[size_t(v) * color->components + k];
+      out += char(uint8_t(k == 3 ? std::floor(std::min(1.f, std::max(0.f, x)) * 255.f + 0.5f) : io::LinearToSrgbByte(x)));
+    }
   }
   for (const Triangle& t : a.triangles) {
     out += char(3);
