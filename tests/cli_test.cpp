@@ -126,6 +126,22 @@ TEST_F(Cli, DecodeSaysWhatItClampsOrRefuses) {
   EXPECT_NE(r.err.find(".glb/.gltf"), std::string::npos) << r.err;
 }
 
+TEST_F(Cli, AttributesCanBeLeftOutAndTheRateErrorSaysSo) {
+  // A textured torus as an OBJ sequence: its vt come along as TEXCOORD_0.
+  ASSERT_EQ(Meshwave("generate " + dir_.path("tex.glb") + " --frames 4 --attributes").exit_code, 0);
+  ASSERT_EQ(Meshwave("convert " + dir_.path("tex.glb") + " " + dir_.path("tex/") + " --format obj").exit_code, 0);
+  CliRun low = Meshwave("encode " + dir_.path("tex") + " -o " + dir_.path("t.mwv") + " --rate 2.5");
+  EXPECT_EQ(low.exit_code, 2);
+  EXPECT_NE(low.err.find("the vertex attributes and parts take"), std::string::npos) << low.err;
+  EXPECT_NE(low.err.find("--no-attributes"), std::string::npos) << low.err;
+  CliRun without = Meshwave("encode " + dir_.path("tex") + " -o " + dir_.path("t.mwv") + " --rate 2.5 --no-attributes --json");
+  ASSERT_EQ(without.exit_code, 0) << without.err;
+  EXPECT_EQ(nlohmann::json::parse(without.out)["bytes_attributes"], 0);
+  CliRun with = Meshwave("encode " + dir_.path("tex") + " -o " + dir_.path("u.mwv") + " --rate 12 --json");
+  ASSERT_EQ(with.exit_code, 0) << with.err;
+  EXPECT_GT(nlohmann::json::parse(with.out)["bytes_attributes"].get<int>(), 0);
+}
+
 TEST_F(Cli, EvalJsonHasTheDocumentedKeys) {
   CliRun self = Meshwave("eval --json " + dir_.path("torus.pc2") + " " + dir_.path("torus.pc2"));
   ASSERT_EQ(self.exit_code, 0);

@@ -307,6 +307,8 @@ void RegisterCodec(CLI::App& app, int* exit_code) {
   enc->add_flag("--keep-triangle-order", ea->settings.keep_triangle_order,
                 "On a welded input (seams), keep the input's triangle order (a larger unweld table)");
   enc->add_flag("--texture", ea->settings.texture, "Also carry the input's base color texture (glTF), for players and glTF output");
+  enc->add_flag("--no-attributes", [ea](int64_t) { ea->settings.attributes = false; },
+                "Do not carry the input's vertex attributes (UVs, colours) nor its texture");
   enc->add_option("--threads", ea->settings.threads, "Worker threads (0 = all cores)")->capture_default_str();
   enc->add_flag("--json", ea->json, "Print one JSON object");
   AddReadOptions(enc, &ea->read);

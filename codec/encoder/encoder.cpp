@@ -212,8 +212,9 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(FrameSource& input
   if (!orig_payload.empty()) WriteChunk(kChunkOrig, orig_payload, &prefix);
   rep.bytes_original = prefix.size() - rep.bytes_header - rep.bytes_base;
   if (s.original_connectivity) {
-    MESHWAVE_RETURN_IF_ERROR(AppendAttributeChunk(input.shape(), AttributeChunkOptions{s.attribute_bits, s.texture}, &prefix,
-                                                  &rep.bytes_attributes, &rep.bytes_texture));
+    if (s.attributes)
+      MESHWAVE_RETURN_IF_ERROR(AppendAttributeChunk(input.shape(), AttributeChunkOptions{s.attribute_bits, s.texture}, &prefix,
+                                                    &rep.bytes_attributes, &rep.bytes_texture));
     uint64_t part_bytes = 0;
     MESHWAVE_RETURN_IF_ERROR(AppendPartChunk(input.shape(), &prefix, &part_bytes));
     rep.bytes_attributes += part_bytes;
@@ -393,7 +394,12 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(FrameSource& input
         return Status(StatusCode::kInvalidArgument,
                       "encode: --rate " + std::to_string(rate_target) + " is below what the headers, base mesh, map and attributes need (" +
                           std::to_string(double(minimum - rep.bytes_texture) * 8 / vertex_frames) + " bpvf" +
-                          (rep.bytes_texture ? ", the texture aside" : "") + ")");
+                          (rep.bytes_texture ? ", the texture aside" : "") + ")" +
+                          (rep.bytes_attributes > rep.bytes_texture
+                               ? "; the vertex attributes and parts take " +
+                                     std::to_string(rep.bytes_attributes - rep.bytes_texture) +
+                                     " bytes of it (fewer --attribute-bits, or --no-attributes)"
+                               : ""));
       } else {
         chosen = allocator.Allocate(target);
       }

@@ -80,6 +80,7 @@ struct EncoderSettings {
   // attribute's box (0: float32 as is); texture: also the base color texture.
   uint32_t attribute_bits = 16;
   bool texture = false;
+  bool attributes = true;  // false: no ATTR chunk (neither attributes nor texture)
   // A welded input: keep the input's triangle order in ORIG's unweld table
   // (the per-triangle table). Off: the table codes only which copy each corner
   // uses, and the triangles come in the order of the mesh the decoder holds
