@@ -161,11 +161,13 @@ void ApplySetting(EncoderSettings* s, const std::string& k, py::handle v) {
   else if (k == "auto_remesh") s->auto_remeshed_mode = v.cast<bool>();
   else if (k == "attribute_bits") s->attribute_bits = v.cast<uint32_t>();
   else if (k == "texture") s->texture = v.cast<bool>();
+  else if (k == "attributes") s->attributes = v.cast<bool>();
   else if (k == "keep_triangle_order") s->keep_triangle_order = v.cast<bool>();
   else if (k == "period") s->period = v.cast<int>();
   else throw py::type_error("encode: unknown setting '" + k +
                             "' (gop, threads, precision, levels, temporal_levels, vertex_base, vertex_blocks, "
-                            "original_connectivity, max_memory, auto_remesh, attribute_bits, texture, keep_triangle_order, period)");
+                            "original_connectivity, max_memory, auto_remesh, attribute_bits, texture, attributes, keep_triangle_order, "
+                            "period)");
 }
 
 py::bytes Encode(py::object animation_or_positions, py::object triangles, py::object rate, py::object quality,
@@ -435,7 +437,7 @@ PYBIND11_MODULE(_meshwave, m) {
         "distance, % of the diagonal). `report`: a dict that receives the encoder's report (the keys of\n"
         "`meshwave encode --json`). Settings: gop, threads, precision, levels, temporal_levels, vertex_base,\n"
         "vertex_blocks, original_connectivity, max_memory, auto_remesh, attribute_bits, texture,\n"
-        "keep_triangle_order, period (-1: found by the encoder, the default; 0: none; P: frames repeat every P).");
+        "attributes (False: no vertex attributes nor texture), keep_triangle_order, period (-1: found by the encoder, the default; 0: none; P: frames repeat every P).");
   m.def("decode", &Decode, py::arg("data"), py::arg("original_connectivity") = false, py::arg("lod") = -1,
         py::arg("frames") = py::none(), py::arg("temporal_level") = 0, py::arg("max_bytes") = 0, py::arg("limits") = py::none(),
         py::arg("threads") = 0,

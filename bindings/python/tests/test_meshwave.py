@@ -206,6 +206,11 @@ def test_obj_texcoords_and_materials_travel(tmp_path):
     assert np.array_equal(anim.positions, robot.positions)
     dec = meshwave.decode(meshwave.encode(anim, rate=2, mode="iv"), original_connectivity=True)
     assert dec.materials == anim.materials
+    # attributes=False leaves CesiumMan's UVs out.
+    cesium = meshwave.read_animation(data("gltf/CesiumMan.gltf"))
+    with_uv = meshwave.decode(meshwave.encode(cesium, rate=4, mode="iv"), original_connectivity=True)
+    without = meshwave.decode(meshwave.encode(cesium, rate=4, mode="iv", attributes=False), original_connectivity=True)
+    assert "TEXCOORD_0" in with_uv.attributes and not without.attributes
     # A square of two UV islands: four positions, six (position, vt) vertices.
     square = tmp_path / "square.obj"
     square.write_text("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 0.5\nvt 1 1\nvt 0 1\n"
