@@ -60,6 +60,17 @@ TEST(PlyAttributes, TexcoordsAndColoursAreRead) {
   EXPECT_EQ(Find(f->attributes, "TEXCOORD_0"), nullptr);
 }
 
+TEST(PlyAttributes, ASecondVertexElementIsRefused) {
+  // Its attributes would not match the vertices (found by fuzz_ply).
+  Result<io::MeshFile> m = io::ParsePly(
+      "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nproperty float s\n"
+      "property float t\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\nend_header\n"
+      "0 0 0 0 0\n1 1 1\n2 2 2\n",
+      "two.ply", ReadLimits{});
+  ASSERT_FALSE(m.ok());
+  EXPECT_NE(m.status().message().find("two.ply: a second vertex element"), std::string::npos) << m.status().message();
+}
+
 TEST(PlyAttributes, EverySrgbByteComesBackFromLinear) {
   for (int b = 0; b < 256; ++b) {
     const float linear = float(SrgbToLinear(b / 255.0));

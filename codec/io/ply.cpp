@@ -263,6 +263,7 @@ Result<MeshFile> ParsePly(std::string_view bytes, const std::string& name, const
     if (is_vertex) {
       if (coord[0] < 0 || coord[1] < 0 || coord[2] < 0)
         return Status(StatusCode::kParseError, name + ": vertex element lacks x, y or z");
+      if (have_vertices) return Status(StatusCode::kParseError, name + ": a second vertex element");
       mesh.positions.resize(e.count * 3);
       have_vertices = true;
       attr = FindAttributes(e);
