@@ -291,5 +291,60 @@ TEST(SharedGltfBake, PartsKeepTheirMaterialsThroughTheGltfWriter) {
   EXPECT_LT(worst, 1e-4);
 }
 
+// The shared glTF characters as OBJ sequences, as a user converts them: the
+// robot's parts and materials and CesiumMan's UVs come back from the files.
+TEST(SharedGltfBake, ObjSequencesKeepPartsMaterialsAndUvs) {
+  MESHWAVE_REQUIRE_DATA();
+  ReadOptions opt;
+  opt.gltf_clip = "0";
+  Result<Animation> robot = ReadAnimation(DataPath("gltf/RobotExpressive.glb"), opt);
+  ASSERT_TRUE(robot.ok()) << robot.status().ToString();
+  robot->positions.resize(size_t(robot->vertex_count) * 3 * 4);  // four frames are enough
+  test::TempDir dir;
+  ASSERT_TRUE(WriteAnimation(*robot, dir.path("robot/")).ok());
+  Result<Animation> back = ReadAnimation(dir.path("robot"));
+  ASSERT_TRUE(back.ok()) << back.status().ToString();
+  EXPECT_EQ(back->positions, robot->positions);
+  EXPECT_EQ(back->triangles, robot->triangles);
+  ASSERT_EQ(back->parts.size(), 19u);
+  for (size_t k = 0; k < robot->parts.size(); ++k) {
+    EXPECT_EQ(back->parts[k].name, robot->parts[k].name) << k;
+    EXPECT_EQ(back->parts[k].first_vertex, robot->parts[k].first_vertex) << k;
+    EXPECT_EQ(back->parts[k].material, robot->parts[k].material) << k;
+  }
+  ASSERT_EQ(back->materials.size(), 3u);
+  for (size_t k = 0; k < 3; ++k) {
+    EXPECT_EQ(back->materials[k].name, robot->materials[k].name);
+    EXPECT_EQ(back->materials[k].base_color, robot->materials[k].base_color);
+    EXPECT_EQ(back->materials[k].metallic, robot->materials[k].metallic);
+    EXPECT_EQ(back->materials[k].roughness, robot->materials[k].roughness);
+  }
+
+  Result<Animation> cesium = ReadAnimation(DataPath("gltf/CesiumMan.gltf"));
+  ASSERT_TRUE(cesium.ok()) << cesium.status().ToString();
+  cesium->positions.resize(size_t(cesium->vertex_count) * 3 * 4);
+  ASSERT_TRUE(WriteAnimation(*cesium, dir.path("cesium/")).ok());
+  Result<Animation> man = ReadAnimation(dir.path("cesium"));
+  ASSERT_TRUE(man.ok()) << man.status().ToString();
+  ASSERT_EQ(man->vertex_count, cesium->vertex_count);
+  ASSERT_EQ(man->attributes.size(), 1u);
+  EXPECT_EQ(man->attributes[0].name, "TEXCOORD_0");
+  // The same (position in every frame, UV) vertices: the multiset of each vertex's key.
+  auto keys = [](const Animation& a, const std::vector<float>& uv) {
+    std::vector<std::vector<float>> k(a.vertex_count);
+    for (uint32_t v = 0; v < a.vertex_count; ++v) {
+      for (size_t f = 0; f < a.frame_count(); ++f) k[v].insert(k[v].end(), a.vertex(f, v), a.vertex(f, v) + 3);
+      k[v].push_back(std::round(uv[2 * v] * 1e6f)), k[v].push_back(std::round(uv[2 * v + 1] * 1e6f));
+    }
+    std::sort(k.begin(), k.end());
+    return k;
+  };
+  const VertexAttribute* uv = nullptr;
+  for (const VertexAttribute& at : cesium->attributes)
+    if (at.name == "TEXCOORD_0") uv = &at;
+  ASSERT_NE(uv, nullptr);
+  EXPECT_EQ(keys(*man, man->attributes[0].values), keys(*cesium, uv->values));
+}
+
 }  // namespace
 }  // namespace meshwave
