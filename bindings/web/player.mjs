@@ -31,10 +31,24 @@ const sun = new THREE.DirectionalLight(0xffffff, 1.8);
 sun.position.set(1, 2, 1.5);
 scene.add(sun);
 const material = new THREE.MeshStandardMaterial({ color: 0xc8b8a0, roughness: 0.7, metalness: 0.0, side: THREE.DoubleSide });
+let partMaterials = [];  // one per material of the input's parts (decoder.materials), when it has them
 let mesh = null;
 
+// A part's material (glTF's metallic-roughness factors, linear colours).
+function partMaterial(m, vertexColors) {
+  const [r, g, b, a] = m.base_color;
+  return new THREE.MeshStandardMaterial({
+    color: new THREE.Color().setRGB(r, g, b, THREE.LinearSRGBColorSpace),
+    emissive: new THREE.Color().setRGB(m.emissive[0], m.emissive[1], m.emissive[2], THREE.LinearSRGBColorSpace),
+    metalness: m.metallic, roughness: m.roughness, vertexColors,
+    transparent: m.alpha_mode === 'BLEND', opacity: m.alpha_mode === 'BLEND' ? a : 1,
+    alphaTest: m.alpha_mode === 'MASK' ? m.alpha_cutoff : 0,
+    side: m.double_sided ? THREE.DoubleSide : THREE.FrontSide,
+  });
+}
+
 const status = {
-  state: 'idle', attributes: [], texture: null, frames: 0, vertices: 0, triangles: 0, levels: 0, bytes: 0, totalBytes: 0,
+  state: 'idle', attributes: [], materials: 0, texture: null, frames: 0, vertices: 0, triangles: 0, levels: 0, bytes: 0, totalBytes: 0,
   firstFrameBytes: 0, firstFrameHash: null, decodeMs: 0, error: null,
   cachedFrames: 0, cacheCapacity: 0, replays: 0, shown: -1, nonBlankPixels,
 };
@@ -79,6 +93,17 @@ function setupMesh(decoder) {
   material.vertexColors = !!geometry.getAttribute('color');
   material.map = null;
   material.color.set(0xc8b8a0);
+  // The input's parts (glTF primitives, OBJ usemtl groups) each with its material, as
+  // groups of the one geometry; a part without one gets the default.
+  for (const m of partMaterials) m.dispose();
+  partMaterials = [];
+  const parts = decoder.parts, materials = decoder.materials;
+  if (parts.length && materials.length) {
+    partMaterials = materials.map((m) => partMaterial(m, material.vertexColors));
+    for (const p of parts)
+      geometry.addGroup(p.first_triangle * 3, p.triangle_count * 3, p.material >= 0 ? p.material : partMaterials.length);
+  }
+  status.materials = partMaterials.length;
   status.texture = null;
   const texture = decoder.texture;
   if (texture && geometry.getAttribute('uv')) {
@@ -90,12 +115,17 @@ function setupMesh(decoder) {
       material.map = map;
       material.color.set(0xffffff);
       material.needsUpdate = true;
+      materials.forEach((m, k) => {
+        if (!m.base_color_texture) return;
+        partMaterials[k].map = map;
+        partMaterials[k].needsUpdate = true;
+      });
       status.texture.loaded = true;
       URL.revokeObjectURL(url);
     });
   }
   material.needsUpdate = true;
-  mesh = new THREE.Mesh(geometry, material);
+  mesh = new THREE.Mesh(geometry, partMaterials.length ? [...partMaterials, material] : material);
   scene.add(mesh);
   frames.resize(frameMemory / (decoder.vertexCount * 12));
   status.cacheCapacity = frames.capacity;

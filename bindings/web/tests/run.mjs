@@ -210,6 +210,22 @@ async function browserTest() {
       `player with 4 MiB for frames: ${b.frames} frames, at most ${b.cacheCapacity} kept (${b.cachedFrames}), ` +
       `${b.replays} decodes of the kept bytes, back at frame ${b.shown} (state ${b.state}${b.error ? ', ' + b.error : ''})`);
 
+    // RobotExpressive: its 19 parts drawn with their 3 materials.
+    const rn = native(robot, ['--original-connectivity']);
+    await page.goto(`${url}index.html?src=/data/${path.basename(robot)}`);
+    await page.waitForFunction(() => window.meshwavePlayer && ['done', 'error'].includes(window.meshwavePlayer.state),
+      { timeout: 120000 }).catch(() => {});
+    const r = await page.evaluate(() => {
+      const p = window.meshwavePlayer;
+      return { ...p, nonBlank: p.nonBlankPixels() };
+    });
+    check(r.state === 'done' && r.vertices === rn.vertices && r.materials === rn.materials.length && r.nonBlank > 2000,
+      `player, RobotExpressive: ${r.vertices} vertices in ${r.materials} materials, ${r.nonBlank} pixels not background ` +
+      `(native ${rn.vertices}, ${rn.materials.length})${r.error ? ', ' + r.error : ''}`);
+    const parted = path.join(work, 'player-parts.png');
+    await page.screenshot({ path: parted });
+    console.log(`     screenshot: ${parted}`);
+
     // The textured glTF source, on its own connectivity with its UVs and texture.
     const cn = native(cesium, ['--original-connectivity']);
     await page.goto(`${url}index.html?src=/data/${path.basename(cesium)}`);
