@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <set>
 
 #include "../codec/io/file_bytes.h"
 #include "meshwave/decoder.h"
@@ -20,6 +21,12 @@ namespace {
 
 using test::TempDir;
 using test::WriteText;
+
+const VertexAttribute* Find(const std::vector<VertexAttribute>& list, const std::string& name) {
+  for (const VertexAttribute& a : list)
+    if (a.name == name) return &a;
+  return nullptr;
+}
 
 // A unit square of 4 positions cut along its diagonal into two UV islands:
 // positions 1 and 3 (one-based) are on the cut and get two texture coordinates each.
@@ -44,6 +51,30 @@ TEST(ObjTexcoords, EachPositionAndTexcoordPairIsAVertex) {
   const float file[4][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
   for (uint32_t v = 0; v < 6; ++v)
     for (int k = 0; k < 3; ++k) EXPECT_EQ(m->positions[3 * v + k], file[m->position_of[v]][k]) << v;
+}
+
+TEST(ObjTexcoords, VertexColoursWhenEveryVLineHasOne) {
+  // sRGB floats after x y z, made linear; the split copies share their position's.
+  Result<io::MeshFile> m = io::ParseObj(std::string("v 0 0 0 1 0.5 0\nv 1 0 0 0 0 0\nv 1 1 0 0.2 0.2 0.2\nv 0 1 0 1 1 1\n") +
+                                            "vt 0 0\nvt 1 1\nf 1/1 2/1 3/1\nf 1/2 3/2 4/2\n",
+                                        "c.obj", ReadLimits{});
+  ASSERT_TRUE(m.ok()) << m.status().ToString();
+  ASSERT_EQ(m->attributes.size(), 1u);
+  const VertexAttribute& c = m->attributes[0];
+  EXPECT_EQ(c.name, "COLOR_0");
+  ASSERT_EQ(c.values.size(), size_t(m->vertex_count()) * 3);
+  ASSERT_EQ(m->vertex_count(), 6u);  // positions 1 and 3 split by vt
+  EXPECT_EQ(c.values[0], 1.f);
+  EXPECT_FLOAT_EQ(c.values[1], io::SrgbToLinear(0.5f));
+  EXPECT_EQ(std::vector<float>(c.values.begin(), c.values.begin() + 3), std::vector<float>(c.values.begin() + 3, c.values.begin() + 6));
+  EXPECT_NEAR(io::LinearToSrgb(io::SrgbToLinear(0.2f)), 0.2f, 1e-7);
+  // One v line without a colour, or "v x y z w": no colours.
+  Result<io::MeshFile> some = io::ParseObj("v 0 0 0 1 0 0\nv 1 0 0\nv 0 1 0 0 0 1\nf 1 2 3\n", "s.obj", ReadLimits{});
+  ASSERT_TRUE(some.ok());
+  EXPECT_TRUE(some->attributes.empty());
+  Result<io::MeshFile> w = io::ParseObj("v 0 0 0 1\nv 1 0 0 1\nv 0 1 0 1\nf 1 2 3\n", "w.obj", ReadLimits{});
+  ASSERT_TRUE(w.ok());
+  EXPECT_TRUE(w->attributes.empty());
 }
 
 TEST(ObjTexcoords, OnlyWhenEveryCornerNamesOne) {
@@ -170,22 +201,32 @@ TEST(ObjTexcoords, TheWriterSharesSeamPositionsAndReadsBack) {
   WriteOptions w;
   w.sequence_format = SequenceFormat::kObj;
   ASSERT_TRUE(WriteAnimation(input, dir.path("out/"), w).ok());
-  // One `v` per position of the 16 x 8 grid, a vt per vertex.
+  // One `v` per (position, colour) of the input (a `v` line holds one colour:
+  // the 16 x 8 grid's positions, and one seam whose two sides differ in colour), a vt per vertex.
+  std::set<std::vector<float>> distinct;
+  const VertexAttribute* input_color = Find(input.attributes, "COLOR_0");
+  ASSERT_NE(input_color, nullptr);
+  for (uint32_t v = 0; v < input.vertex_count; ++v)
+    distinct.insert({input.vertex(0, v)[0], input.vertex(0, v)[1], input.vertex(0, v)[2], input_color->values[3 * v],
+                     input_color->values[3 * v + 1], input_color->values[3 * v + 2]});
+  EXPECT_GT(distinct.size(), 16u * 8u);
   std::ifstream in(dir.path("out/frame_00000.obj"));
   size_t v_lines = 0, vt_lines = 0;
   for (std::string line; std::getline(in, line);) v_lines += line.rfind("v ", 0) == 0, vt_lines += line.rfind("vt ", 0) == 0;
-  EXPECT_EQ(v_lines, 16u * 8u);
+  EXPECT_EQ(v_lines, distinct.size());
+  EXPECT_LT(v_lines, size_t(input.vertex_count));
   EXPECT_EQ(vt_lines, size_t(input.vertex_count));
   Result<Animation> back = ReadAnimation(dir.path("out"));
   ASSERT_TRUE(back.ok()) << back.status().ToString();
   ASSERT_EQ(back->vertex_count, input.vertex_count);
   ASSERT_EQ(back->frame_count(), input.frame_count());
-  ASSERT_EQ(back->attributes.size(), 1u);
+  ASSERT_EQ(back->attributes.size(), 2u);  // TEXCOORD_0 and, from `v x y z r g b`, COLOR_0
   // The same vertices, renumbered by (position, vt): each read-back vertex is
   // an input vertex with its positions in every frame bit for bit and its UV
   // (v goes through 1 - v twice: exact from 0.5 up, within 2^-24 below).
   std::vector<uint32_t> input_of(back->vertex_count, UINT32_MAX);
-  const std::vector<float>& buv = back->attributes[0].values;
+  ASSERT_NE(Find(back->attributes, "TEXCOORD_0"), nullptr);
+  const std::vector<float>& buv = Find(back->attributes, "TEXCOORD_0")->values;
   for (uint32_t b = 0; b < back->vertex_count; ++b)
     for (uint32_t i = 0; i < input.vertex_count && input_of[b] == UINT32_MAX; ++i) {
       bool same = std::fabs(buv[2 * b] - uv->values[2 * i]) <= std::ldexp(1.0, -24) &&
@@ -200,6 +241,11 @@ TEST(ObjTexcoords, TheWriterSharesSeamPositionsAndReadsBack) {
   ASSERT_EQ(back->triangles.size(), input.triangles.size());
   for (size_t t = 0; t < input.triangles.size(); ++t)
     for (int k = 0; k < 3; ++k) EXPECT_EQ(input_of[back->triangles[t][k]], input.triangles[t][k]) << t;
+  // Colours through sRGB text and back: within 1e-6.
+  const VertexAttribute *color = Find(back->attributes, "COLOR_0"), *color_in = Find(input.attributes, "COLOR_0");
+  ASSERT_TRUE(color && color_in);
+  for (uint32_t b = 0; b < back->vertex_count; ++b)
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(color->values[3 * b + k], color_in->values[3 * input_of[b] + k], 1e-6) << b;
   // A point cache holds a point per vertex, so its OBJ keeps a `v` per vertex:
   // it reads back in the input's own order.
   ASSERT_TRUE(WriteAnimation(input, dir.path("t.pc2"), w).ok());
@@ -207,9 +253,9 @@ TEST(ObjTexcoords, TheWriterSharesSeamPositionsAndReadsBack) {
   ASSERT_TRUE(cache.ok()) << cache.status().ToString();
   EXPECT_EQ(cache->triangles, input.triangles);
   EXPECT_EQ(cache->positions, input.positions);
-  ASSERT_EQ(cache->attributes.size(), 1u);
+  ASSERT_NE(Find(cache->attributes, "TEXCOORD_0"), nullptr);
   for (size_t i = 0; i < uv->values.size(); ++i)
-    EXPECT_NEAR(cache->attributes[0].values[i], uv->values[i], std::ldexp(1.0, -24)) << i;
+    EXPECT_NEAR(Find(cache->attributes, "TEXCOORD_0")->values[i], uv->values[i], std::ldexp(1.0, -24)) << i;
 }
 
 TEST(ObjTexcoords, AnObjWithSeamsComesBackAsWritten) {

@@ -34,7 +34,8 @@ struct MeshFile {
   // Per-vertex attributes of a PLY: TEXCOORD_0 from (u, v), (s, t),
   // (texture_u, texture_v) or (texture_s, texture_t), v turned to 1 - v as
   // OBJ's; COLOR_0 from red, green, blue [, alpha] (integers read as sRGB and
-  // made linear, floats as they are).
+  // made linear, floats as they are). An OBJ's COLOR_0 from `v x y z r g b`
+  // on every v line (sRGB floats, made linear), on its vertices after the split.
   std::vector<VertexAttribute> attributes;
   uint32_t file_positions = 0;
   // An OBJ whose faces `usemtl` a material: one part per usemtl statement that
@@ -52,7 +53,10 @@ struct MeshFile {
 Result<MeshFile> ParseObj(std::string_view text, const std::string& name, const ReadLimits& limits);
 Result<MeshFile> ParseOff(std::string_view text, const std::string& name, const ReadLimits& limits);
 Result<MeshFile> ParsePly(std::string_view bytes, const std::string& name, const ReadLimits& limits);
-// A linear colour channel as the sRGB byte a PLY holds (0 .. 255, as a float).
+// sRGB and linear colour channels, each clamped to [0, 1] first; LinearToSrgbByte:
+// the sRGB byte a PLY holds (0 .. 255, as a float).
+float SrgbToLinear(float srgb);
+float LinearToSrgb(float linear);
 float LinearToSrgbByte(float linear);
 Result<MeshFile> ReadMeshFile(const std::string& path, const ReadLimits& limits);
 

@@ -216,17 +216,22 @@ float ChannelValue(double v, PlyType t, bool alpha) {
     default: x = v / 255.0; break;
   }
   x = std::min(1.0, std::max(0.0, x));
-  if (alpha) return float(x);
-  return float(x <= 0.04045 ? x / 12.92 : std::pow((x + 0.055) / 1.055, 2.4));
+  return alpha ? float(x) : SrgbToLinear(float(x));
 }
 
 }  // namespace
 
-float LinearToSrgbByte(float linear) {
-  const double x = std::min(1.0, std::max(0.0, double(linear)));
-  const double s = x <= 0.0031308 ? x * 12.92 : 1.055 * std::pow(x, 1 / 2.4) - 0.055;
-  return float(std::floor(s * 255.0 + 0.5));
+float SrgbToLinear(float srgb) {
+  const double x = std::min(1.0, std::max(0.0, double(srgb)));
+  return float(x <= 0.04045 ? x / 12.92 : std::pow((x + 0.055) / 1.055, 2.4));
 }
+
+float LinearToSrgb(float linear) {
+  const double x = std::min(1.0, std::max(0.0, double(linear)));
+  return float(x <= 0.0031308 ? x * 12.92 : 1.055 * std::pow(x, 1 / 2.4) - 0.055);
+}
+
+float LinearToSrgbByte(float linear) { return float(std::floor(double(LinearToSrgb(linear)) * 255.0 + 0.5)); }
 
 Result<MeshFile> ParsePly(std::string_view bytes, const std::string& name, const ReadLimits& limits) {
   PlyFormat format = PlyFormat::kAscii;

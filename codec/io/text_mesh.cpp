@@ -136,6 +136,8 @@ Result<MeshFile> ParseObj(std::string_view text, const std::string& name, const 
   std::vector<PendingFace> faces;
   std::vector<float> texcoords;  // u, v of every vt line
   bool every_corner_vt = true;
+  std::vector<float> colors;  // r, g, b of every v line (0 where it has none)
+  size_t colored = 0;         // v lines with a colour
   // usemtl groups: each usemtl followed by faces starts a part (the faces
   // before the first one are a part of material ""), named after the latest
   // g or o, else after its material.
@@ -170,6 +172,12 @@ Result<MeshFile> ParseObj(std::string_view text, const std::string& name, const 
       mesh.positions.insert(mesh.positions.end(), xyz, xyz + 3);
       if (mesh.positions.size() / 3 > limits.max_vertices)
         return CheckCounts(mesh.positions.size() / 3, 0, name, limits);
+      // "v x y z r g b" (MeshLab, Open3D): a colour; one more number alone is w.
+      float rgb[3];
+      int extra = 0;
+      for (std::string_view t = tok.Token(); !t.empty() && extra < 3 && ParseFloat(t, &rgb[extra]); t = tok.Token()) ++extra;
+      if (extra == 3) colors.insert(colors.end(), rgb, rgb + 3), ++colored;
+      else colors.insert(colors.end(), 3, 0.f);
     } else if (kw == "vt") {
       float uv[2] = {0, 0};  // v is optional (1D textures), w is ignored
       for (int k = 0; k < 2; ++k) {
@@ -251,6 +259,16 @@ Result<MeshFile> ParseObj(std::string_view text, const std::string& name, const 
     MESHWAVE_RETURN_IF_ERROR(CheckCounts(mesh.vertex_count(), 0, name, limits));
   }
   const std::vector<uint32_t>& vertex = textured || parted ? vertex_of_corner : zero_based;
+  // Colours only when every v line has one; each vertex its position's.
+  if (colored == nv && nv > 0) {
+    VertexAttribute c{"COLOR_0", 3, {}};
+    c.values.reserve(size_t(mesh.vertex_count()) * 3);
+    for (uint32_t v = 0; v < mesh.vertex_count(); ++v) {
+      const uint32_t p = mesh.position_of.empty() ? v : mesh.position_of[v];
+      for (int k = 0; k < 3; ++k) c.values.push_back(SrgbToLinear(colors[3 * size_t(p) + size_t(k)]));
+    }
+    mesh.attributes.push_back(std::move(c));
+  }
   // The triangles part by part, each part's faces in file order.
   const uint32_t parts = parted ? uint32_t(mesh.part_materials.size()) : 1;
   for (uint32_t q = 0; q < parts; ++q) {

@@ -32,12 +32,22 @@ const std::vector<float>* Texcoords(const Animation& a) {
   return nullptr;
 }
 
+// The animation's COLOR_0 when it covers its vertices with 3 or 4 components, else null.
+const VertexAttribute* Colors(const Animation& a) {
+  for (const VertexAttribute& at : a.attributes)
+    if (at.name == "COLOR_0" && (at.components == 3 || at.components == 4) &&
+        at.values.size() == size_t(a.vertex_count) * at.components)
+      return &at;
+  return nullptr;
+}
+
 // OBJ output with texture coordinates: one `v` line for the vertices whose
 // positions are bit-identical in every frame and whose texture coordinates
 // differ (a seam: the OBJ reader splits it again by vt, into the same
 // vertices), numbered by their first vertex; vertices with the same texture
 // coordinates keep a `v` each. position_of[v] gets vertex v's line (zero-based).
 std::vector<uint32_t> SharedPositions(const Animation& a, const std::vector<float>& uv) {
+  const VertexAttribute* color = Colors(a);
   const uint32_t n = a.vertex_count;
   const size_t frames = a.frame_count();
   auto bits = [&](size_t f, uint32_t v, int k) {
@@ -69,6 +79,9 @@ std::vector<uint32_t> SharedPositions(const Animation& a, const std::vector<floa
         for (size_t f = 0; f < frames && fits; ++f)
           for (int k = 0; k < 3 && fits; ++k) fits = bits(f, v, k) == bits(f, l, k);
         for (uint32_t m : members) fits = fits && !(leader[m] == l && same_uv(m, v));
+        // One `v` line holds one colour.
+        if (color) fits = fits && std::memcmp(&color->values[size_t(v) * color->components],
+                                              &color->values[size_t(l) * color->components], 4 * color->components) == 0;
         if (fits) {
           leader[v] = l;
           break;
@@ -129,6 +142,7 @@ std::string ObjText(const Animation& a, size_t frame, const std::vector<uint32_t
   if (materials && materials->library.empty()) materials = nullptr;
   if (materials) out += "mtllib " + materials->library + "\n";
   const std::vector<float>* uv = Texcoords(a);
+  const VertexAttribute* color = Colors(a);
   if (!uv) shared = nullptr;
   out.reserve(a.vertex_count * (uv ? 56 : 36) + a.triangles.size() * (uv ? 40 : 24));
   const float* p = a.frame(frame);
@@ -140,6 +154,10 @@ std::string ObjText(const Animation& a, size_t frame, const std::vector<uint32_t
     for (int k = 0; k < 3; ++k) {
       out += ' ';
       AppendFloat(p[3 * v + k], &out);
+    }
+    for (uint32_t k = 0; color && k < 3; ++k) {  // as sRGB, what the reader makes linear again
+      out += ' ';
+      AppendFloat(io::LinearToSrgb(color->values[size_t(v) * color->components + k]), &out);
     }
     out += '\n';
   }
@@ -201,14 +219,6 @@ std::string OffText(const Animation& a, size_t frame) {
   return out;
 }
 
-// The animation's COLOR_0 when it covers its vertices with 3 or 4 components, else null.
-const VertexAttribute* Colors(const Animation& a) {
-  for (const VertexAttribute& at : a.attributes)
-    if (at.name == "COLOR_0" && (at.components == 3 || at.components == 4) &&
-        at.values.size() == size_t(a.vertex_count) * at.components)
-      return &at;
-  return nullptr;
-}
 
 // Binary little-endian PLY: float32 positions are stored bit for bit; with
 // TEXCOORD_0, s and t (v turned back to 1 - v); with COLOR_0, red, green, blue
