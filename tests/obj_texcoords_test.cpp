@@ -22,11 +22,6 @@ namespace {
 using test::TempDir;
 using test::WriteText;
 
-const VertexAttribute* Find(const std::vector<VertexAttribute>& list, const std::string& name) {
-  for (const VertexAttribute& a : list)
-    if (a.name == name) return &a;
-  return nullptr;
-}
 
 // A unit square of 4 positions cut along its diagonal into two UV islands:
 // positions 1 and 3 (one-based) are on the cut and get two texture coordinates each.
@@ -162,22 +157,20 @@ TEST(ObjTexcoords, APointCacheHoldsTheFilesPositions) {
   cache.vertex_count = 4;
   cache.positions = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 1, 1, 1, 0, 1, 0};
   ASSERT_TRUE(WritePointCache2(cache, dir.path("sq.pc2")).ok());
-  for (const char* name : {"sq.pc2"}) {
-    Result<Animation> a = ReadAnimation(dir.path(name));
-    ASSERT_TRUE(a.ok()) << a.status().ToString();
-    ASSERT_EQ(a->vertex_count, 6u);
-    ASSERT_EQ(a->frame_count(), 2u);
-    ASSERT_EQ(a->attributes.size(), 1u);
-    // Vertices 3 and 4 are position 3: both moved in frame 1.
-    EXPECT_EQ(a->vertex(1, 3)[2], 1.f);
-    EXPECT_EQ(a->vertex(1, 4)[2], 1.f);
-    EXPECT_EQ(a->vertex(1, 2)[2], 0.f);
-    Result<std::unique_ptr<FrameSource>> src = OpenFrameSource(dir.path(name));
-    ASSERT_TRUE(src.ok()) << src.status().ToString();
-    Result<Animation> streamed = ReadSourceFrames(**src, 1, 1);
-    ASSERT_TRUE(streamed.ok()) << streamed.status().ToString();
-    EXPECT_EQ(std::vector<float>(a->frame(1), a->frame(1) + 18), streamed->positions);
-  }
+  Result<Animation> a = ReadAnimation(dir.path("sq.pc2"));
+  ASSERT_TRUE(a.ok()) << a.status().ToString();
+  ASSERT_EQ(a->vertex_count, 6u);
+  ASSERT_EQ(a->frame_count(), 2u);
+  ASSERT_EQ(a->attributes.size(), 1u);
+  // Vertices 3 and 4 are position 3: both moved in frame 1.
+  EXPECT_EQ(a->vertex(1, 3)[2], 1.f);
+  EXPECT_EQ(a->vertex(1, 4)[2], 1.f);
+  EXPECT_EQ(a->vertex(1, 2)[2], 0.f);
+  Result<std::unique_ptr<FrameSource>> src = OpenFrameSource(dir.path("sq.pc2"));
+  ASSERT_TRUE(src.ok()) << src.status().ToString();
+  Result<Animation> streamed = ReadSourceFrames(**src, 1, 1);
+  ASSERT_TRUE(streamed.ok()) << streamed.status().ToString();
+  EXPECT_EQ(std::vector<float>(a->frame(1), a->frame(1) + 18), streamed->positions);
   // A cache of as many points as the split vertices does not fit the file's positions.
   Animation wrong;
   wrong.vertex_count = 6;
@@ -204,7 +197,7 @@ TEST(ObjTexcoords, TheWriterSharesSeamPositionsAndReadsBack) {
   // One `v` per (position, colour) of the input (a `v` line holds one colour:
   // the 16 x 8 grid's positions, and one seam whose two sides differ in colour), a vt per vertex.
   std::set<std::vector<float>> distinct;
-  const VertexAttribute* input_color = Find(input.attributes, "COLOR_0");
+  const VertexAttribute* input_color = test::FindAttribute(input.attributes, "COLOR_0");
   ASSERT_NE(input_color, nullptr);
   for (uint32_t v = 0; v < input.vertex_count; ++v)
     distinct.insert({input.vertex(0, v)[0], input.vertex(0, v)[1], input.vertex(0, v)[2], input_color->values[3 * v],
@@ -225,8 +218,8 @@ TEST(ObjTexcoords, TheWriterSharesSeamPositionsAndReadsBack) {
   // an input vertex with its positions in every frame bit for bit and its UV
   // (v goes through 1 - v twice: exact from 0.5 up, within 2^-24 below).
   std::vector<uint32_t> input_of(back->vertex_count, UINT32_MAX);
-  ASSERT_NE(Find(back->attributes, "TEXCOORD_0"), nullptr);
-  const std::vector<float>& buv = Find(back->attributes, "TEXCOORD_0")->values;
+  ASSERT_NE(test::FindAttribute(back->attributes, "TEXCOORD_0"), nullptr);
+  const std::vector<float>& buv = test::FindAttribute(back->attributes, "TEXCOORD_0")->values;
   for (uint32_t b = 0; b < back->vertex_count; ++b)
     for (uint32_t i = 0; i < input.vertex_count && input_of[b] == UINT32_MAX; ++i) {
       bool same = std::fabs(buv[2 * b] - uv->values[2 * i]) <= std::ldexp(1.0, -24) &&
@@ -242,7 +235,7 @@ TEST(ObjTexcoords, TheWriterSharesSeamPositionsAndReadsBack) {
   for (size_t t = 0; t < input.triangles.size(); ++t)
     for (int k = 0; k < 3; ++k) EXPECT_EQ(input_of[back->triangles[t][k]], input.triangles[t][k]) << t;
   // Colours through sRGB text and back: within 1e-6.
-  const VertexAttribute *color = Find(back->attributes, "COLOR_0"), *color_in = Find(input.attributes, "COLOR_0");
+  const VertexAttribute *color = test::FindAttribute(back->attributes, "COLOR_0"), *color_in = test::FindAttribute(input.attributes, "COLOR_0");
   ASSERT_TRUE(color && color_in);
   for (uint32_t b = 0; b < back->vertex_count; ++b)
     for (int k = 0; k < 3; ++k) EXPECT_NEAR(color->values[3 * b + k], color_in->values[3 * input_of[b] + k], 1e-6) << b;
@@ -253,9 +246,9 @@ TEST(ObjTexcoords, TheWriterSharesSeamPositionsAndReadsBack) {
   ASSERT_TRUE(cache.ok()) << cache.status().ToString();
   EXPECT_EQ(cache->triangles, input.triangles);
   EXPECT_EQ(cache->positions, input.positions);
-  ASSERT_NE(Find(cache->attributes, "TEXCOORD_0"), nullptr);
+  ASSERT_NE(test::FindAttribute(cache->attributes, "TEXCOORD_0"), nullptr);
   for (size_t i = 0; i < uv->values.size(); ++i)
-    EXPECT_NEAR(Find(cache->attributes, "TEXCOORD_0")->values[i], uv->values[i], std::ldexp(1.0, -24)) << i;
+    EXPECT_NEAR(test::FindAttribute(cache->attributes, "TEXCOORD_0")->values[i], uv->values[i], std::ldexp(1.0, -24)) << i;
 }
 
 TEST(ObjTexcoords, AnObjWithSeamsComesBackAsWritten) {

@@ -19,11 +19,6 @@ namespace {
 using test::TempDir;
 using test::WriteText;
 
-const VertexAttribute* Find(const std::vector<VertexAttribute>& list, const std::string& name) {
-  for (const VertexAttribute& a : list)
-    if (a.name == name) return &a;
-  return nullptr;
-}
 
 double SrgbToLinear(double x) { return x <= 0.04045 ? x / 12.92 : std::pow((x + 0.055) / 1.055, 2.4); }
 
@@ -35,10 +30,10 @@ TEST(PlyAttributes, TexcoordsAndColoursAreRead) {
       "0 0 0 0 0 255 0 0 255\n1 0 0 1 0.25 0 128 0 128\n0 1 0 0.5 1 0 0 10 0\n3 0 1 2\n";
   Result<io::MeshFile> m = io::ParsePly(ply, "c.ply", ReadLimits{});
   ASSERT_TRUE(m.ok()) << m.status().ToString();
-  const VertexAttribute* uv = Find(m->attributes, "TEXCOORD_0");
+  const VertexAttribute* uv = test::FindAttribute(m->attributes, "TEXCOORD_0");
   ASSERT_NE(uv, nullptr);
   EXPECT_EQ(uv->values, (std::vector<float>{0, 1, 1, 0.75f, 0.5f, 0}));  // v turned to 1 - v
-  const VertexAttribute* color = Find(m->attributes, "COLOR_0");
+  const VertexAttribute* color = test::FindAttribute(m->attributes, "COLOR_0");
   ASSERT_NE(color, nullptr);
   ASSERT_EQ(color->components, 4u);
   EXPECT_EQ(color->values[0], 1.f);
@@ -53,11 +48,11 @@ TEST(PlyAttributes, TexcoordsAndColoursAreRead) {
       "end_header\n0 0 0 0.5 2 -1\n1 0 0 0 0 0\n0 1 0 0 0 0\n3 0 1 2\n",
       "f.ply", ReadLimits{});
   ASSERT_TRUE(f.ok()) << f.status().ToString();
-  ASSERT_NE(Find(f->attributes, "COLOR_0"), nullptr);
-  EXPECT_EQ(Find(f->attributes, "COLOR_0")->values[0], 0.5f);
-  EXPECT_EQ(Find(f->attributes, "COLOR_0")->values[1], 1.f);  // clamped
-  EXPECT_EQ(Find(f->attributes, "COLOR_0")->values[2], 0.f);
-  EXPECT_EQ(Find(f->attributes, "TEXCOORD_0"), nullptr);
+  ASSERT_NE(test::FindAttribute(f->attributes, "COLOR_0"), nullptr);
+  EXPECT_EQ(test::FindAttribute(f->attributes, "COLOR_0")->values[0], 0.5f);
+  EXPECT_EQ(test::FindAttribute(f->attributes, "COLOR_0")->values[1], 1.f);  // clamped
+  EXPECT_EQ(test::FindAttribute(f->attributes, "COLOR_0")->values[2], 0.f);
+  EXPECT_EQ(test::FindAttribute(f->attributes, "TEXCOORD_0"), nullptr);
 }
 
 TEST(PlyAttributes, ASecondVertexElementIsRefused) {
@@ -88,8 +83,8 @@ TEST(PlyAttributes, WrittenAndReadBack) {
   ASSERT_TRUE(back.ok()) << back.status().ToString();
   EXPECT_EQ(back->positions, input.positions);
   EXPECT_EQ(back->triangles, input.triangles);
-  const VertexAttribute *uv = Find(back->attributes, "TEXCOORD_0"), *uv_in = Find(input.attributes, "TEXCOORD_0");
-  const VertexAttribute *color = Find(back->attributes, "COLOR_0"), *color_in = Find(input.attributes, "COLOR_0");
+  const VertexAttribute *uv = test::FindAttribute(back->attributes, "TEXCOORD_0"), *uv_in = test::FindAttribute(input.attributes, "TEXCOORD_0");
+  const VertexAttribute *color = test::FindAttribute(back->attributes, "COLOR_0"), *color_in = test::FindAttribute(input.attributes, "COLOR_0");
   ASSERT_TRUE(uv && uv_in && color && color_in);
   for (size_t i = 0; i < uv->values.size(); ++i) EXPECT_NEAR(uv->values[i], uv_in->values[i], std::ldexp(1.0, -24)) << i;
   // Colours as sRGB bytes: each comes back as the byte it was written as.
@@ -99,7 +94,7 @@ TEST(PlyAttributes, WrittenAndReadBack) {
   ASSERT_TRUE(WriteAnimation(*back, dir.path("again/"), w).ok());
   Result<Animation> again = ReadAnimation(dir.path("again"));
   ASSERT_TRUE(again.ok());
-  EXPECT_EQ(Find(again->attributes, "COLOR_0")->values, color->values);
+  EXPECT_EQ(test::FindAttribute(again->attributes, "COLOR_0")->values, color->values);
   EXPECT_EQ(again->positions, back->positions);
 
   // Frames that change their colours are refused, naming the vertex.

@@ -63,6 +63,12 @@ std::vector<uint8_t> ReadBytes(const std::string& path) {
   return std::vector<uint8_t>(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
+const VertexAttribute* FindAttribute(const std::vector<VertexAttribute>& list, const std::string& name) {
+  for (const VertexAttribute& a : list)
+    if (a.name == name) return &a;
+  return nullptr;
+}
+
 bool FindChunk(const std::vector<uint8_t>& b, const char* type, size_t* offset, uint32_t* length) {
   for (size_t pos = 12; pos + 12 <= b.size();) {
     uint32_t n;

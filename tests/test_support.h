@@ -36,6 +36,9 @@ std::string ParamName(const std::string& path);
 void WriteText(const std::string& path, const std::string& bytes);
 std::vector<uint8_t> ReadBytes(const std::string& path);
 
+// The attribute of `name` in `list`, or null.
+const VertexAttribute* FindAttribute(const std::vector<VertexAttribute>& list, const std::string& name);
+
 // The first chunk of `type` ("ATTR", ...) in a .mwv stream: whether there is one,
 // and where (its header's offset) and its payload length.
 bool FindChunk(const std::vector<uint8_t>& stream, const char* type, size_t* offset = nullptr, uint32_t* length = nullptr);

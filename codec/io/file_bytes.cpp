@@ -1,6 +1,7 @@
 #include "file_bytes.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cctype>
 #include <cerrno>
 #include <cstdio>
@@ -28,6 +29,12 @@ Result<std::string> ReadFileBytes(const std::string& path) {
   }
   if (size > 0 && !in.read(bytes.data(), size)) return Status(StatusCode::kIoError, path + ": read failed");
   return bytes;
+}
+
+void AppendFloat(float v, std::string* out) {
+  char buf[32];
+  auto [ptr, ec] = std::to_chars(buf, buf + sizeof(buf), v);
+  out->append(buf, ptr);
 }
 
 Status WriteFileBytes(const std::string& path, std::string_view bytes) {

@@ -17,6 +17,8 @@ namespace meshwave::io {
 
 Result<std::string> ReadFileBytes(const std::string& path);
 Status WriteFileBytes(const std::string& path, std::string_view bytes);
+// The shortest text that reads back as the same float32, appended to `out`.
+void AppendFloat(float v, std::string* out);
 
 // One mesh file as read: positions (x, y, z per vertex) and triangles.
 struct MeshFile {

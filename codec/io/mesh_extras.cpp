@@ -89,30 +89,31 @@ Status ApplyMeshFile(const MeshFile& mesh, const std::string& path, Animation* a
 }
 
 Status CheckSequenceAttributes(const std::vector<std::string>& files, size_t f, const MeshFile& mesh, const Animation& shape) {
-  std::vector<VertexAttribute> own = mesh.attributes;
-  if (!mesh.uv.empty()) own.push_back(VertexAttribute{"TEXCOORD_0", 2, mesh.uv});
+  // The frame's attributes as ApplyMeshFile lists them (its own, then TEXCOORD_0 from vt), not copied.
+  const VertexAttribute uv{"TEXCOORD_0", 2, {}};
+  std::vector<std::pair<const VertexAttribute*, const std::vector<float>*>> own;
+  for (const VertexAttribute& a : mesh.attributes) own.emplace_back(&a, &a.values);
+  if (!mesh.uv.empty()) own.emplace_back(&uv, &mesh.uv);
   const std::string frame = files[f] + " (frame " + std::to_string(f) + "): ";
-  auto names = [](const std::vector<VertexAttribute>& list) {
-    std::string out;
-    for (const VertexAttribute& a : list) out += (out.empty() ? "" : ", ") + a.name;
-    return out.empty() ? std::string("none") : out;
-  };
+  std::string names, names0;
+  for (const auto& a : own) names += (names.empty() ? "" : ", ") + a.first->name;
+  for (const VertexAttribute& a : shape.attributes) names0 += (names0.empty() ? "" : ", ") + a.name;
   bool same_names = own.size() == shape.attributes.size();
   for (size_t i = 0; same_names && i < own.size(); ++i)
-    same_names = own[i].name == shape.attributes[i].name && own[i].components == shape.attributes[i].components &&
-                 own[i].values.size() == shape.attributes[i].values.size();
+    same_names = own[i].first->name == shape.attributes[i].name && own[i].first->components == shape.attributes[i].components &&
+                 own[i].second->size() == shape.attributes[i].values.size();
   if (!same_names)
-    return Status(StatusCode::kInvalidData, frame + "vertex attributes " + names(own) + ", frame 0 (" + files[0] +
-                                                ") has " + names(shape.attributes));
+    return Status(StatusCode::kInvalidData, frame + "vertex attributes " + (names.empty() ? "none" : names) + ", frame 0 (" +
+                                                files[0] + ") has " + (names0.empty() ? "none" : names0));
   for (size_t i = 0; i < own.size(); ++i) {
-    const VertexAttribute& a = own[i];
-    if (a.values == shape.attributes[i].values) continue;
+    const std::vector<float>& values = *own[i].second;
+    if (values == shape.attributes[i].values) continue;
     size_t k = 0;
-    while (a.values[k] == shape.attributes[i].values[k]) ++k;
-    const size_t v = k / a.components;
+    while (values[k] == shape.attributes[i].values[k]) ++k;
+    const size_t v = k / own[i].first->components;
     const std::string position = mesh.position_of.empty() ? "" : " (position " + std::to_string(mesh.position_of[v] + 1) + ")";
-    return Status(StatusCode::kInvalidData, frame + "vertex " + std::to_string(v) + position + " has another " + a.name +
-                                                " than in frame 0; a sequence carries one set for every frame");
+    return Status(StatusCode::kInvalidData, frame + "vertex " + std::to_string(v) + position + " has another " +
+                                                own[i].first->name + " than in frame 0; a sequence carries one set for every frame");
   }
   return Status::Ok();
 }

@@ -1,5 +1,7 @@
 #include "mtl.h"
 
+#include "file_bytes.h"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -23,12 +25,6 @@ std::vector<std::string_view> Words(std::string_view line) {
 }
 
 float Clamp01(float x) { return std::min(1.f, std::max(0.f, x)); }
-
-void AppendNumber(float v, std::string* out) {
-  char buf[32];
-  auto [ptr, ec] = std::to_chars(buf, buf + sizeof(buf), v);
-  out->append(buf, ptr);
-}
 
 }  // namespace
 
@@ -123,15 +119,15 @@ std::string MtlText(const std::vector<Material>& materials, const std::string& t
     taken.insert(n);
     names->push_back(n);
     out += "newmtl " + n + "\nKd";
-    for (int c = 0; c < 3; ++c) out += ' ', AppendNumber(m.base_color[size_t(c)], &out);
+    for (int c = 0; c < 3; ++c) out += ' ', AppendFloat(m.base_color[size_t(c)], &out);
     out += "\nd ";
-    AppendNumber(m.base_color[3], &out);
+    AppendFloat(m.base_color[3], &out);
     out += "\nKe";
-    for (int c = 0; c < 3; ++c) out += ' ', AppendNumber(m.emissive[size_t(c)], &out);
+    for (int c = 0; c < 3; ++c) out += ' ', AppendFloat(m.emissive[size_t(c)], &out);
     out += "\nPm ";
-    AppendNumber(m.metallic, &out);
+    AppendFloat(m.metallic, &out);
     out += "\nPr ";
-    AppendNumber(m.roughness, &out);
+    AppendFloat(m.roughness, &out);
     out += '\n';
     if (m.base_color_texture && !texture.empty()) out += "map_Kd " + texture + "\n";
     out += '\n';

@@ -136,8 +136,7 @@ Result<MeshFile> ParseObj(std::string_view text, const std::string& name, const 
   std::vector<PendingFace> faces;
   std::vector<float> texcoords;  // u, v of every vt line
   bool every_corner_vt = true;
-  std::vector<float> colors;  // r, g, b of every v line (0 where it has none)
-  size_t colored = 0;         // v lines with a colour
+  std::vector<float> colors;  // r, g, b of the v lines, while every one so far has a colour
   // usemtl groups: each usemtl followed by faces starts a part (the faces
   // before the first one are a part of material ""), named after the latest
   // g or o, else after its material.
@@ -176,8 +175,7 @@ Result<MeshFile> ParseObj(std::string_view text, const std::string& name, const 
       float rgb[3];
       int extra = 0;
       for (std::string_view t = tok.Token(); !t.empty() && extra < 3 && ParseFloat(t, &rgb[extra]); t = tok.Token()) ++extra;
-      if (extra == 3) colors.insert(colors.end(), rgb, rgb + 3), ++colored;
-      else colors.insert(colors.end(), 3, 0.f);
+      if (extra == 3 && colors.size() + 3 == mesh.positions.size()) colors.insert(colors.end(), rgb, rgb + 3);
     } else if (kw == "vt") {
       float uv[2] = {0, 0};  // v is optional (1D textures), w is ignored
       for (int k = 0; k < 2; ++k) {
@@ -260,7 +258,7 @@ Result<MeshFile> ParseObj(std::string_view text, const std::string& name, const 
   }
   const std::vector<uint32_t>& vertex = textured || parted ? vertex_of_corner : zero_based;
   // Colours only when every v line has one; each vertex its position's.
-  if (colored == nv && nv > 0) {
+  if (nv > 0 && colors.size() == size_t(nv) * 3) {
     VertexAttribute c{"COLOR_0", 3, {}};
     c.values.reserve(size_t(mesh.vertex_count()) * 3);
     for (uint32_t v = 0; v < mesh.vertex_count(); ++v) {

@@ -12,13 +12,6 @@
 namespace meshwave {
 namespace {
 
-// Shortest text that reads back as the same float32 (round trips exactly).
-void AppendFloat(float v, std::string* out) {
-  char buf[32];
-  auto [ptr, ec] = std::to_chars(buf, buf + sizeof(buf), v);
-  out->append(buf, ptr);
-}
-
 void AppendUint(uint64_t v, std::string* out) {
   char buf[24];
   auto [ptr, ec] = std::to_chars(buf, buf + sizeof(buf), v);
@@ -153,20 +146,20 @@ std::string ObjText(const Animation& a, size_t frame, const std::vector<uint32_t
     out += 'v';
     for (int k = 0; k < 3; ++k) {
       out += ' ';
-      AppendFloat(p[3 * v + k], &out);
+      io::AppendFloat(p[3 * v + k], &out);
     }
     for (uint32_t k = 0; color && k < 3; ++k) {  // as sRGB, what the reader makes linear again
       out += ' ';
-      AppendFloat(io::LinearToSrgb(color->values[size_t(v) * color->components + k]), &out);
+      io::AppendFloat(io::LinearToSrgb(color->values[size_t(v) * color->components + k]), &out);
     }
     out += '\n';
   }
   if (uv)
     for (uint32_t v = 0; v < a.vertex_count; ++v) {
       out += "vt ";
-      AppendFloat((*uv)[2 * size_t(v)], &out);
+      io::AppendFloat((*uv)[2 * size_t(v)], &out);
       out += ' ';
-      AppendFloat(1.f - (*uv)[2 * size_t(v) + 1], &out);
+      io::AppendFloat(1.f - (*uv)[2 * size_t(v) + 1], &out);
       out += '\n';
     }
   int part = -2;
@@ -204,7 +197,7 @@ std::string OffText(const Animation& a, size_t frame) {
   for (uint32_t v = 0; v < a.vertex_count; ++v) {
     for (int k = 0; k < 3; ++k) {
       if (k) out += ' ';
-      AppendFloat(p[3 * v + k], &out);
+      io::AppendFloat(p[3 * v + k], &out);
     }
     out += '\n';
   }
