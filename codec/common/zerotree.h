@@ -101,6 +101,7 @@ struct PassSpan {
 struct ZerotreeWorkspace {
   std::vector<uint32_t> mag;
   std::vector<uint8_t> negative, significant, refined;
+  std::vector<uint8_t> significant_children;  // capped at 2
   std::vector<uint32_t> lip, lis, lsp;
 };
 

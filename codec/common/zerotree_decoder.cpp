@@ -1,5 +1,6 @@
 #include "zerotree.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace meshwave {
@@ -29,11 +30,17 @@ Status DecodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& level
     ws->negative.assign(n, 0);
     ws->significant.assign(n, 0);
     ws->refined.assign(n, 0);
+    ws->significant_children.assign(n, 0);
   }
   uint32_t* mag = ws->mag.data();
   uint8_t* negative = ws->negative.data();
   uint8_t* significant = ws->significant.data();
   uint8_t* refined = ws->refined.data();
+  // Significant children per vertex, so that a coefficient's significant
+  // siblings (all children of its parent but itself, which is not yet
+  // significant when asked) are one load, not a scan of the parent's children.
+  uint8_t* significant_children = ws->significant_children.data();
+  const uint32_t* tree_parent = h.tree_parent.data();
   std::vector<uint32_t>& lip = ws->lip;
   std::vector<uint32_t>& lis = ws->lis;
   std::vector<uint32_t>& lsp = ws->lsp;
@@ -44,21 +51,22 @@ Status DecodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& level
     RangeDecoder rc(span.data, span.size);
     const uint32_t bit = 1u << plane;
     const size_t old_lsp = lsp.size();
-    auto parent_state = [&](uint32_t v) {
-      const uint32_t p = h.tree_parent[v];
-      return p == UINT32_MAX ? 2 : significant[p];
-    };
     auto become_significant = [&](uint32_t v, int cl) {
       significant[v] = 1;
       mag[v] = bit;
       negative[v] = uint8_t(rc.Decode(m.sign[cl]));
       lsp.push_back(v);
+      const uint32_t p = tree_parent[v];
+      if (p != UINT32_MAX) significant_children[p] = uint8_t(std::min(significant_children[p] + 1, 2));
     };
     size_t keep = 0;
     for (size_t i = 0; i < lip.size(); ++i) {
       const uint32_t v = lip[i];
       const int cl = ContextLevel(h, levels[v]);
-      if (rc.Decode(m.significance[cl][parent_state(v)][SignificantSiblings(h, significant, v)]))
+      const uint32_t p = tree_parent[v];
+      BitModel& model = p == UINT32_MAX ? m.significance[cl][2][0]
+                                        : m.significance[cl][significant[p]][significant_children[p]];
+      if (rc.Decode(model))
         become_significant(v, cl);
       else
         lip[keep++] = v;
@@ -102,6 +110,7 @@ Status DecodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& level
     out_values->push_back(negative[v] ? -value : value);
     significant[v] = 0;
     refined[v] = 0;
+    if (tree_parent[v] != UINT32_MAX) significant_children[tree_parent[v]] = 0;
   }
   return Status::Ok();
 }
