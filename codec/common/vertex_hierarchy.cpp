@@ -17,31 +17,77 @@ void ReserveHuge(std::vector<T>* v, size_t n) {
   AdviseHugePages(v->data(), n * sizeof(T));
 }
 
+// Each vertex's faces, in one pool: vertex v's list is pool[begin[v] ..
+// begin[v] + size[v]), with room up to cap[v]; a list that outgrows its room
+// moves to the pool's end with twice the room. One block instead of a heap
+// block per vertex: the lists are walked for every candidate of every round,
+// and a first decode touches each new page once (a page fault apiece).
+class FaceLists {
+ public:
+  void Init(const std::vector<uint32_t>& count) {
+    const size_t n = count.size();
+    begin_.resize(n), size_.assign(n, 0), cap_.resize(n);
+    size_t total = 0;
+    for (size_t v = 0; v < n; ++v) begin_[v] = uint32_t(total), cap_[v] = count[v] + 4, total += cap_[v];
+    ReserveHuge(&pool_, total + total / 8);
+    pool_.resize(total);
+  }
+  size_t vertex_count() const { return begin_.size(); }
+  uint32_t size(uint32_t v) const { return size_[v]; }
+  const uint32_t* begin(uint32_t v) const { return pool_.data() + begin_[v]; }
+  const uint32_t* end(uint32_t v) const { return begin(v) + size_[v]; }
+  void Push(uint32_t v, uint32_t f) {
+    if (size_[v] == cap_[v]) {
+      const uint32_t at = uint32_t(pool_.size()), cap = 2 * cap_[v];
+      pool_.resize(size_t(at) + cap);
+      std::copy(pool_.begin() + begin_[v], pool_.begin() + begin_[v] + size_[v], pool_.begin() + at);
+      begin_[v] = at, cap_[v] = cap;
+    }
+    pool_[size_t(begin_[v]) + size_[v]++] = f;
+  }
+  // Removes f's first entry from v's list (a degenerate face is listed twice
+  // at a vertex it names twice), keeping the others' order.
+  void Erase(uint32_t v, uint32_t f) {
+    uint32_t* l = pool_.data() + begin_[v];
+    uint32_t* end = l + size_[v];
+    uint32_t* at = std::find(l, end, f);
+    if (at == end) return;
+    std::copy(at + 1, end, at);
+    --size_[v];
+  }
+  void Clear(uint32_t v) { size_[v] = 0; }
+
+ private:
+  std::vector<uint32_t> begin_, size_, cap_, pool_;
+};
+
 // The mesh being simplified: faces with their corners, and each vertex's faces.
 struct CollapseMesh {
   std::vector<Triangle> faces;
   std::vector<uint8_t> face_alive;
   size_t alive_count = 0;
-  std::vector<std::vector<uint32_t>> faces_of;
+  FaceLists faces_of;
 
-  CollapseMesh(uint32_t n, const std::vector<Triangle>& t) : faces_of(n) {
+  CollapseMesh(uint32_t n, const std::vector<Triangle>& t) {
     ReserveHuge(&faces, t.size());
     faces.assign(t.begin(), t.end());
     face_alive.assign(t.size(), 1);
-    std::vector<uint32_t> count(n, 0);  // each list allocated once, with room for a few collapses
+    std::vector<uint32_t> count(n, 0);  // each list with room for a few collapses
     for (const Triangle& x : t)
       if (x[0] < n && x[1] < n && x[2] < n) ++count[x[0]], ++count[x[1]], ++count[x[2]];
-    for (uint32_t v = 0; v < n; ++v) faces_of[v].reserve(count[v] + 4);
+    faces_of.Init(count);
     for (uint32_t f = 0; f < t.size(); ++f) {
       const Triangle& x = t[f];
       if (x[0] >= n || x[1] >= n || x[2] >= n) {
         face_alive[f] = 0;
         continue;
       }
-      for (int k = 0; k < 3; ++k) faces_of[x[size_t(k)]].push_back(f);
+      for (int k = 0; k < 3; ++k) faces_of.Push(x[size_t(k)], f);
       ++alive_count;
     }
   }
+
+  uint32_t vertex_count() const { return uint32_t(faces_of.vertex_count()); }
 
   // The faces alive, in face order. Branch-free: every face is copied, the
   // cursor moves past the alive ones (a slot to spare for the dead ones after).
@@ -66,8 +112,8 @@ struct CollapseMesh {
   bool Fan(uint32_t v, std::vector<uint32_t>* ring, bool* boundary) const;
 
   bool HasFace(uint32_t u, uint32_t a, uint32_t b) const {
-    for (uint32_t f : faces_of[u]) {
-      const Triangle& t = faces[f];
+    for (const uint32_t* f = faces_of.begin(u); f != faces_of.end(u); ++f) {
+      const Triangle& t = faces[*f];
       const bool ha = t[0] == a || t[1] == a || t[2] == a, hb = t[0] == b || t[1] == b || t[2] == b;
       if (ha && hb) return true;
     }
@@ -75,24 +121,22 @@ struct CollapseMesh {
   }
 
   void Collapse(uint32_t v, uint32_t u) {
-    for (uint32_t f : faces_of[v]) {
+    for (uint32_t i = 0; i < faces_of.size(v); ++i) {
+      const uint32_t f = faces_of.begin(v)[i];  // v's list is not moved below: v is no target
       Triangle& t = faces[f];
       const bool has_u = t[0] == u || t[1] == u || t[2] == u;
       if (has_u) {
         face_alive[f] = 0;
         --alive_count;
-        for (uint32_t x : t) {
-          if (x == v) continue;
-          std::vector<uint32_t>& l = faces_of[x];
-          l.erase(std::find(l.begin(), l.end(), f));
-        }
+        for (uint32_t x : t)
+          if (x != v) faces_of.Erase(x, f);
       } else {
         for (uint32_t& x : t)
           if (x == v) x = u;
-        faces_of[u].push_back(f);
+        faces_of.Push(u, f);
       }
     }
-    faces_of[v].clear();
+    faces_of.Clear(v);
   }
 };
 
@@ -103,8 +147,8 @@ constexpr size_t kMaxTargetFaces = 48;
 
 bool CollapseMesh::Fan(uint32_t v, std::vector<uint32_t>* ring, bool* boundary) const {
   ring->clear();
-  const std::vector<uint32_t>& fs = faces_of[v];
-  const size_t n = fs.size();
+  const uint32_t* fs = faces_of.begin(v);
+  const size_t n = faces_of.size(v);
   if (n == 0 || n > kMaxRemovalFaces) return false;
   uint32_t a[kMaxRemovalFaces], b[kMaxRemovalFaces];  // face (v, a, b) in rotation order
   for (size_t i = 0; i < n; ++i) {
@@ -144,12 +188,29 @@ bool CollapseMesh::Fan(uint32_t v, std::vector<uint32_t>* ring, bool* boundary) 
   return ring->size() == n + (*boundary ? 1 : 0);  // else more than one fan
 }
 
-struct Removal {
-  uint32_t v, u;              // removed vertex, collapse target
-  bool boundary;              // the prediction stencil is the fan's two ends, else the whole fan
-  std::vector<uint32_t> fan;  // the whole ring in fan order (input numbering; local frame)
-  size_t StencilSize() const { return boundary ? 2 : fan.size(); }
-  uint32_t Stencil(size_t k) const { return boundary ? (k == 0 ? fan.front() : fan.back()) : fan[k]; }
+// The vertices one round removes, in removal order, with their fans in one pool.
+struct Round {
+  std::vector<uint32_t> v;          // removed vertices
+  std::vector<uint8_t> boundary;    // the prediction stencil is the fan's two ends, else the whole fan
+  std::vector<uint32_t> fan_begin;  // fan of removal i: fan[fan_begin[i] .. fan_begin[i + 1])
+  std::vector<uint32_t> fan;        // each whole ring in fan order (input numbering; local frame)
+
+  Round() : fan_begin(1, 0) {}
+  size_t size() const { return v.size(); }
+  bool empty() const { return v.empty(); }
+  void Add(uint32_t x, bool on_boundary, const std::vector<uint32_t>& ring) {
+    v.push_back(x);
+    boundary.push_back(on_boundary);
+    fan.insert(fan.end(), ring.begin(), ring.end());
+    fan_begin.push_back(uint32_t(fan.size()));
+  }
+  const uint32_t* FanBegin(size_t i) const { return fan.data() + fan_begin[i]; }
+  const uint32_t* FanEnd(size_t i) const { return fan.data() + fan_begin[i + 1]; }
+  size_t FanSize(size_t i) const { return fan_begin[i + 1] - fan_begin[i]; }
+  size_t StencilSize(size_t i) const { return boundary[i] ? 2 : FanSize(i); }
+  uint32_t Stencil(size_t i, size_t k) const {
+    return boundary[i] ? (k == 0 ? FanBegin(i)[0] : FanEnd(i)[-1]) : FanBegin(i)[k];
+  }
 };
 
 // Marks of the neighbours of one vertex at a time: x is marked when mark[x] == stamp.
@@ -158,13 +219,13 @@ struct NeighbourMarks {
   uint32_t stamp = 0;
   // Marks the neighbours of u (the other corners of its faces) and returns their number.
   size_t Mark(const CollapseMesh& m, uint32_t u) {
-    if (mark.size() != m.faces_of.size() || ++stamp == 0) mark.assign(m.faces_of.size(), 0), stamp = 1;
+    if (mark.size() != m.vertex_count() || ++stamp == 0) mark.assign(m.vertex_count(), 0), stamp = 1;
     // Branch-free (whether a corner is new is a coin toss): u is marked
     // first, so that it is never counted; callers test x == u themselves.
     mark[u] = stamp;
     size_t count = 0;
-    for (uint32_t f : m.faces_of[u])
-      for (uint32_t x : m.faces[f]) {
+    for (const uint32_t* f = m.faces_of.begin(u); f != m.faces_of.end(u); ++f)
+      for (uint32_t x : m.faces[*f]) {
         count += mark[x] != stamp;
         mark[x] = stamp;
       }
@@ -181,7 +242,7 @@ uint32_t ChooseTarget(const CollapseMesh& m, const std::vector<uint32_t>& ring, 
   for (size_t i = 0; i < k; ++i) {
     if (boundary && i != 0 && i != k - 1) continue;
     const uint32_t u = ring[i];
-    if (m.faces_of[u].size() > kMaxTargetFaces) continue;
+    if (m.faces_of.size(u) > kMaxTargetFaces) continue;
     // Fan neighbours of u in v's ring: they must be the only vertices common to both rings.
     const uint32_t prev = i > 0 ? ring[i - 1] : (boundary ? UINT32_MAX : ring[k - 1]);
     const uint32_t next = i + 1 < k ? ring[i + 1] : (boundary ? UINT32_MAX : ring[0]);
@@ -213,12 +274,12 @@ uint32_t ChooseTarget(const CollapseMesh& m, const std::vector<uint32_t>& ring, 
 }
 
 // One round: the independent set removed, in removal order.
-std::vector<Removal> RemovalRound(CollapseMesh* m, const std::vector<uint8_t>& alive) {
-  const uint32_t n = uint32_t(m->faces_of.size());
+Round RemovalRound(CollapseMesh* m, const std::vector<uint8_t>& alive) {
+  const uint32_t n = m->vertex_count();
   // Vertices by (valence measure, index), those above kMaxRemovalFaces left
   // out: a counting sort on the measure, each bucket in index order.
   auto measure = [&](uint32_t v) -> size_t {  // 0: not a candidate
-    const size_t valence = m->faces_of[v].size();
+    const size_t valence = m->faces_of.size(v);
     return alive[v] && valence <= kMaxRemovalFaces ? valence : 0;
   };
   std::vector<uint32_t> first(kMaxRemovalFaces + 2, 0), order;
@@ -229,7 +290,7 @@ std::vector<Removal> RemovalRound(CollapseMesh* m, const std::vector<uint8_t>& a
   for (uint32_t v = 0; v < n; ++v)
     if (const size_t k = measure(v)) order[first[k]++] = v;
   std::vector<uint8_t> locked(n, 0);
-  std::vector<Removal> out;
+  Round out;
   std::vector<uint32_t> ring;
   NeighbourMarks marks;
   for (const uint32_t v : order) {
@@ -239,11 +300,10 @@ std::vector<Removal> RemovalRound(CollapseMesh* m, const std::vector<uint8_t>& a
     if (ring.size() < 3) continue;  // a lone triangle stays
     const uint32_t u = ChooseTarget(*m, ring, boundary, &marks);
     if (u == UINT32_MAX) continue;
-    Removal r{v, u, boundary, ring};
+    out.Add(v, boundary, ring);
     locked[v] = 1;
     for (uint32_t x : ring) locked[x] = 1;
     m->Collapse(v, u);
-    out.push_back(std::move(r));
   }
   return out;
 }
@@ -254,7 +314,7 @@ Status BuildVertexHierarchy(uint32_t n, const std::vector<Triangle>& triangles, 
                             VertexHierarchy* out, const char* element, bool between_triangles) {
   CollapseMesh m(n, triangles);
   std::vector<uint8_t> alive(n, 1);
-  std::vector<std::vector<Removal>> rounds;
+  std::vector<Round> rounds;
   std::vector<std::vector<Triangle>> meshes;  // mesh before each round, then the base mesh
   uint32_t left = n;
   const bool choose = levels == kChooseVertexLevels;
@@ -263,20 +323,20 @@ Status BuildVertexHierarchy(uint32_t n, const std::vector<Triangle>& triangles, 
     if (choose && left <= max_base) break;
     // The mesh before each round is level L - round's; the finest always.
     std::vector<Triangle> before = rounds.empty() || between_triangles ? m.AliveFaces() : std::vector<Triangle>();
-    std::vector<Removal> r = RemovalRound(&m, alive);
+    Round r = RemovalRound(&m, alive);
     if (r.empty() || (choose && r.size() * 100 < left)) {
       if (!choose) return Status(StatusCode::kParseError, std::string(element) + ": the connectivity allows only " +
                                                              std::to_string(rounds.size()) + " levels");
       // Undo is not needed: a round this small is still valid; keep it only if it removed anything.
       if (!r.empty()) {
-        for (const Removal& x : r) alive[x.v] = 0;
+        for (uint32_t x : r.v) alive[x] = 0;
         left -= uint32_t(r.size());
         meshes.push_back(std::move(before));
         rounds.push_back(std::move(r));
       }
       break;
     }
-    for (const Removal& x : r) alive[x.v] = 0;
+    for (uint32_t x : r.v) alive[x] = 0;
     left -= uint32_t(r.size());
     meshes.push_back(std::move(before));
     rounds.push_back(std::move(r));
@@ -296,7 +356,7 @@ Status BuildVertexHierarchy(uint32_t n, const std::vector<Triangle>& triangles, 
     if (alive[v]) index_of[v] = uint32_t(vh.vertex_of.size()), vh.vertex_of.push_back(v);
   h.level_vertices.push_back(uint32_t(vh.vertex_of.size()));
   for (uint32_t j = 1; j <= L; ++j) {
-    for (const Removal& r : rounds[L - j]) index_of[r.v] = uint32_t(vh.vertex_of.size()), vh.vertex_of.push_back(r.v);
+    for (uint32_t x : rounds[L - j].v) index_of[x] = uint32_t(vh.vertex_of.size()), vh.vertex_of.push_back(x);
     h.level_vertices.push_back(uint32_t(vh.vertex_of.size()));
   }
   // Level j's mesh is the one before round L - j + 1 (index L - j); the base is the last.
@@ -312,33 +372,37 @@ Status BuildVertexHierarchy(uint32_t n, const std::vector<Triangle>& triangles, 
   vh.stencils.begin.assign(1, 0);
   vh.stencils.fan_begin.assign(1, 0);
   size_t ring_total = 0, fan_total = 0;
-  for (const std::vector<Removal>& round : rounds)
-    for (const Removal& r : round) ring_total += r.StencilSize(), fan_total += r.fan.size();
+  for (const Round& round : rounds) {
+    fan_total += round.fan.size();
+    for (size_t i = 0; i < round.size(); ++i) ring_total += round.StencilSize(i);
+  }
   ReserveHuge(&vh.stencils.index, ring_total);
   ReserveHuge(&vh.stencils.weight, ring_total);
   ReserveHuge(&vh.stencils.fan, fan_total);
   vh.stencils.begin.reserve(n + 1);
   vh.stencils.fan_begin.reserve(n + 1);
-  for (uint32_t j = 1; j <= L; ++j)
-    for (const Removal& r : rounds[L - j]) {
-      const uint32_t v = index_of[r.v];
+  for (uint32_t j = 1; j <= L; ++j) {
+    const Round& r = rounds[L - j];
+    for (size_t i = 0; i < r.size(); ++i) {
+      const uint32_t v = index_of[r.v[i]];
       // Zerotree parent: the finest vertex of the fan (measured against the
       // collapse target, horse at 2 / 4 bpvf KG 0.279 / 0.101 % against 0.286 / 0.104 %).
       if (j >= 2) {
         uint32_t finest = 0;
-        for (uint32_t x : r.fan) finest = std::max(finest, index_of[x]);
+        for (const uint32_t* x = r.FanBegin(i); x != r.FanEnd(i); ++x) finest = std::max(finest, index_of[*x]);
         h.tree_parent[v] = finest;
       }
-      const float w = 1.f / float(r.StencilSize());
-      for (size_t k = 0; k < r.StencilSize(); ++k) {
-        const uint32_t x = r.Stencil(k);
+      const float w = 1.f / float(r.StencilSize(i));
+      for (size_t k = 0; k < r.StencilSize(i); ++k) {
+        const uint32_t x = r.Stencil(i, k);
         vh.stencils.index.push_back(index_of[x]);
         vh.stencils.weight.push_back(w);
       }
       vh.stencils.begin.push_back(uint32_t(vh.stencils.index.size()));
-      for (uint32_t x : r.fan) vh.stencils.fan.push_back(index_of[x]);
+      for (const uint32_t* x = r.FanBegin(i); x != r.FanEnd(i); ++x) vh.stencils.fan.push_back(index_of[*x]);
       vh.stencils.fan_begin.push_back(uint32_t(vh.stencils.fan.size()));
     }
+  }
   vh.stencils.fan_first = h.level_vertices[std::min(kVertexGlobalFrameLevels, L)] - base;
   // Update step: the wavelet of each removed vertex gets a zero integral, with
   // the least-norm update of its stencil's vertices (integrals start at 1 on
