@@ -51,6 +51,31 @@ TEST_F(Cli, EncodeAndDecodeReportAsDocumented) {
   EXPECT_EQ(Meshwave("decode " + mwv + " --frames 5:2").exit_code, 2);
 }
 
+// A decode with no output streams its frames (one GOP in memory) and a .pc2
+// output is written as they come; a .glb output holds the whole animation.
+// The three report the same frames, hashes and triangles.
+TEST_F(Cli, DecodeWithoutOutputReportsWhatAWrittenDecodeDoes) {
+  const std::string in = dir_.path("torus.pc2"), mwv = dir_.path("torus.mwv");
+  ASSERT_EQ(Meshwave("encode " + in + " -o " + mwv + " --rate 6 --gop 4 --levels 2").exit_code, 0);
+  for (const std::string options : {" --original-connectivity", " --lod 1", " --frames 2:7 --temporal-level 1"}) {
+    CliRun none = Meshwave("decode " + mwv + options + " --json");
+    CliRun pc2 = Meshwave("decode " + mwv + options + " -o " + dir_.path("d.pc2") + " --json");
+    CliRun glb = Meshwave("decode " + mwv + options + " -o " + dir_.path("d.glb") + " --json");
+    ASSERT_EQ(none.exit_code, 0) << options;
+    ASSERT_EQ(pc2.exit_code, 0) << options;
+    ASSERT_EQ(glb.exit_code, 0) << options;
+    const nlohmann::json a = nlohmann::json::parse(none.out), b = nlohmann::json::parse(pc2.out),
+                         c = nlohmann::json::parse(glb.out);
+    EXPECT_GT(a["frames"].get<int>(), 0) << options;
+    for (const char* key : {"frames", "vertices", "triangles", "positions_fnv1a64", "triangles_fnv1a64", "complete"}) {
+      EXPECT_EQ(a[key], b[key]) << key << options;
+      EXPECT_EQ(a[key], c[key]) << key << options;
+    }
+    EXPECT_EQ(a["written_frame_by_frame"], false);
+    EXPECT_EQ(b["written_frame_by_frame"], true);
+  }
+}
+
 TEST_F(Cli, ExitCodes) {
   EXPECT_EQ(Meshwave("--help").exit_code, 0);
   for (const char* sub : {"info", "convert", "eval", "generate"}) EXPECT_EQ(Meshwave(std::string(sub) + " --help").exit_code, 0);

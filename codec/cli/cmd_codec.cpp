@@ -144,7 +144,25 @@ int RunDecode(DecodeArgs& a) {
   Animation shape;
   size_t frames = 0;
   uint64_t pos_hash = kFnvOffset;
-  if (pc2) {
+  double hash_seconds = 0;  // of the frames hashed as they come: the report's time, not the decode's
+  if (out_path.empty()) {
+    // Nothing to write: the frames are hashed as they come and dropped, one
+    // GOP in memory (the 500,000 x 30 torus: 413 MB against 581 MB whole).
+    const FrameCallback hash = [&](uint32_t, const float* p) {
+      if (a.json) {
+        const auto t0 = std::chrono::steady_clock::now();
+        pos_hash = fnv(pos_hash, p, size_t(info.output_vertices) * 3 * sizeof(float));
+        hash_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      }
+      ++frames;
+      return true;
+    };
+    Result<Animation> r = Decoder(a.options).DecodeFrames(bytes.data(), bytes.size(), hash, &info);
+    if (!r.ok()) return ReportError(Status(r.status().code(), a.input + ": " + r.status().message()));
+    shape = std::move(*r);
+    shape.vertex_count = info.output_vertices;
+    info.seconds = std::max(0.0, info.seconds - hash_seconds);
+  } else if (pc2) {
     Pc2Writer writer;
     Status werr = Status::Ok();
     std::vector<float> frame0;
