@@ -99,10 +99,11 @@ struct PassSpan {
 // Scratch state of the decoder, reused from block to block (sized on first
 // use; only the entries a block touches are reset after it).
 struct ZerotreeWorkspace {
-  std::vector<uint32_t> mag;
-  std::vector<uint8_t> negative, significant, refined;
+  std::vector<uint8_t> significant;
   std::vector<uint8_t> significant_children;  // capped at 2
   std::vector<uint32_t> lip, lis, lsp;
+  std::vector<uint32_t> mag;      // of lsp[i]
+  std::vector<uint8_t> negative;  // of lsp[i]
 };
 
 // Decodes the first passes.size() planes of the block of `band` whose top

@@ -26,16 +26,10 @@ Status DecodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& level
     return Status(StatusCode::kParseError, "zerotree block: more passes than planes");
   ZerotreeModels m;
   if (ws->significant.size() != n) {
-    ws->mag.assign(n, 0);
-    ws->negative.assign(n, 0);
     ws->significant.assign(n, 0);
-    ws->refined.assign(n, 0);
     ws->significant_children.assign(n, 0);
   }
-  uint32_t* mag = ws->mag.data();
-  uint8_t* negative = ws->negative.data();
   uint8_t* significant = ws->significant.data();
-  uint8_t* refined = ws->refined.data();
   // Significant children per vertex, so that a coefficient's significant
   // siblings (all children of its parent but itself, which is not yet
   // significant when asked) are one load, not a scan of the parent's children.
@@ -43,8 +37,15 @@ Status DecodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& level
   const uint32_t* tree_parent = h.tree_parent.data();
   std::vector<uint32_t>& lip = ws->lip;
   std::vector<uint32_t>& lis = ws->lis;
+  // The significant coefficients in the order they became so, with their
+  // magnitudes and signs beside them: the refinement pass walks them in order.
   std::vector<uint32_t>& lsp = ws->lsp;
+  std::vector<uint32_t>& mag = ws->mag;
+  std::vector<uint8_t>& negative = ws->negative;
   lsp.clear();
+  mag.clear();
+  negative.clear();
+  size_t refined_count = 0;  // the first ones, refined at least once
   InitialZerotreeLists(h, levels, band, &lip, &lis);
   int plane = top_plane;
   for (const PassSpan& span : passes) {
@@ -53,8 +54,8 @@ Status DecodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& level
     const size_t old_lsp = lsp.size();
     auto become_significant = [&](uint32_t v, int cl) {
       significant[v] = 1;
-      mag[v] = bit;
-      negative[v] = uint8_t(rc.Decode(m.sign[cl]));
+      mag.push_back(bit);
+      negative.push_back(uint8_t(rc.Decode(m.sign[cl])));
       lsp.push_back(v);
       const uint32_t p = tree_parent[v];
       if (p != UINT32_MAX) significant_children[p] = uint8_t(std::min(significant_children[p] + 1, 2));
@@ -94,22 +95,22 @@ Status DecodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& level
       }
     }
     lis.resize(keep);  // opened sets leave; sets queued in this pass were tested in it
-    for (size_t i = 0; i < old_lsp; ++i) {
-      const uint32_t v = lsp[i];
-      if (rc.Decode(m.refinement[refined[v]])) mag[v] |= bit;
-      refined[v] = 1;
-    }
+    for (size_t i = 0; i < refined_count; ++i)
+      if (rc.Decode(m.refinement[1])) mag[i] |= bit;
+    for (size_t i = refined_count; i < old_lsp; ++i)  // significant since the plane before
+      if (rc.Decode(m.refinement[0])) mag[i] |= bit;
+    refined_count = old_lsp;
     --plane;
   }
   const float step = float(1u << (plane + 1));  // the last decoded plane's weight
   out_vertices->reserve(lsp.size());
   out_values->reserve(lsp.size());
-  for (uint32_t v : lsp) {
-    const float value = float(mag[v]) + offset * step;
+  for (size_t i = 0; i < lsp.size(); ++i) {
+    const uint32_t v = lsp[i];
+    const float value = float(mag[i]) + offset * step;
     out_vertices->push_back(v);
-    out_values->push_back(negative[v] ? -value : value);
+    out_values->push_back(negative[i] ? -value : value);
     significant[v] = 0;
-    refined[v] = 0;
     if (tree_parent[v] != UINT32_MAX) significant_children[tree_parent[v]] = 0;
   }
   return Status::Ok();
