@@ -96,7 +96,22 @@ std::unique_ptr<draco::Mesh> DracoFrame(const mw::Animation& a, size_t f, bool i
 // way to send the connectivity once). Positions are mapped back to the input's
 // order through the decoded order of an index-carrying encode (Draco's order
 // depends only on the connectivity; checked on every frame).
-bool RunDraco(const mw::Animation& a, int bits, Point* p, mw::Animation* decoded) {
+// Seconds to decode every frame of `frames` with Draco, one after another.
+double DracoDecodeSeconds(const std::vector<draco::EncoderBuffer>& frames) {
+  double seconds = 0;
+  for (const draco::EncoderBuffer& f : frames) {
+    const double t = Now();
+    draco::DecoderBuffer db;
+    db.Init(f.data(), f.size());
+    auto m = draco::Decoder().DecodeMeshFromBuffer(&db);
+    seconds += Now() - t;
+    if (!m.ok()) return NAN;
+  }
+  return seconds;
+}
+
+bool RunDraco(const mw::Animation& a, int bits, Point* p, mw::Animation* decoded,
+              std::vector<draco::EncoderBuffer>* kept = nullptr) {
   draco::Encoder enc;
   enc.SetEncodingMethod(draco::MESH_EDGEBREAKER_ENCODING);
   enc.SetSpeedOptions(5, 5);
@@ -151,6 +166,7 @@ bool RunDraco(const mw::Animation& a, int bits, Point* p, mw::Animation* decoded
   }
   p->bpvf = double(bytes) * 8 / (double(a.vertex_count) * double(a.frame_count()));
   p->decode_vfps = double(a.vertex_count) * double(a.frame_count()) / p->decode_s;
+  if (kept) *kept = std::move(frames);
   return true;
 }
 
@@ -271,7 +287,12 @@ int main(int argc, char** argv) {
     std::vector<double> lod_vfps;  // meshwave default at 2 bpvf, semiregular output, one thread
     double orig_vfps = 0;          // on the original connectivity
     double iv_encode_s = 0, iv_vfps = 0;  // mode (iv) at 2 bpvf, on the input's connectivity
+    double iv_draco_vfps = 0;             // Draco at 12 bits, timed in turn with it
   };
+  // Decode speed drifts on this machine from minute to minute (a core runs
+  // slower for a while), so mode (iv)'s row times its decode and Draco's in
+  // turn, kSpeedRounds times each, and keeps each one's best.
+  constexpr int kSpeedRounds = 5;
   std::vector<SpeedRow> speed;
   for (const std::string& seq : sequences) {
     mw::Result<mw::Animation> input = mw::ReadAnimation(data + "/" + seq + ".pc2");
@@ -281,10 +302,11 @@ int main(int argc, char** argv) {
     }
     SpeedRow sr;
     sr.sequence = seq;
+    std::vector<draco::EncoderBuffer> draco12;  // the 12-bit frames, for the speed rounds
     for (int bits : draco_bits) {
       Point p{seq, "draco", double(bits)};
       mw::Animation dec;
-      if (!RunDraco(*input, bits, &p, &dec)) {
+      if (!RunDraco(*input, bits, &p, &dec, bits == 12 ? &draco12 : nullptr)) {
         std::fprintf(stderr, "%s: Draco failed at %d bits\n", seq.c_str(), bits);
         return 1;
       }
@@ -352,7 +374,20 @@ int main(int argc, char** argv) {
         const Errors e = Measure(*input, *dec, frame_step);
         p.kg = e.kg, p.rms = e.rms, p.hausdorff = e.hausdorff, p.sted = e.sted;
         emit(p);
-        if (m.name == "mode-iv" && rates[i] == 2) sr.iv_encode_s = encode_s, sr.iv_vfps = p.decode_vfps;
+        if (m.name == "mode-iv" && rates[i] == 2) {
+          sr.iv_encode_s = encode_s;
+          double best_iv = INFINITY, best_draco = INFINITY;
+          for (int round = 0; round < kSpeedRounds; ++round) {
+            best_draco = std::min(best_draco, DracoDecodeSeconds(draco12));
+            const double tr = Now();
+            (void)mw::Decoder(o).DecodeFrames((*streams)[i].data(), (*streams)[i].size(),
+                                              [&](uint32_t, const float*) { return true; });
+            best_iv = std::min(best_iv, Now() - tr);
+          }
+          const double vf = double(vertex_frames);
+          sr.iv_vfps = vf / best_iv;
+          sr.iv_draco_vfps = double(input->vertex_count) * double(input->frame_count()) / best_draco;
+        }
         if (m.name == "meshwave-3d" && rates[i] == 2) {
           sr.encode_s = encode_s;
           sr.remesh_s = reports[i].seconds_remesh;
@@ -433,12 +468,14 @@ int main(int argc, char** argv) {
     md << row;
   }
   md << "\n## Mode (iv) on the input's connectivity (2 bpvf, one thread)\n\n"
+        "Decode: mode (iv) and Draco (12 bits, every frame) timed in turn, "
+     << kSpeedRounds << " times each, best of each.\n\n"
         "| sequence | encode s | Draco encode s | ratio | decode Mvf/s | Draco decode Mvf/s | ratio |\n|---|---|---|---|---|---|---|\n";
   for (const SpeedRow& s : speed) {
     char row[256];
     std::snprintf(row, sizeof(row), "| %s | %.2f | %.2f | %.1fx | %.2f | %.2f | %.2fx |\n", s.sequence.c_str(), s.iv_encode_s,
-                  s.draco_encode_s, s.iv_encode_s / s.draco_encode_s, s.iv_vfps / 1e6, s.draco_decode_vfps / 1e6,
-                  s.iv_vfps / s.draco_decode_vfps);
+                  s.draco_encode_s, s.iv_encode_s / s.draco_encode_s, s.iv_vfps / 1e6, s.iv_draco_vfps / 1e6,
+                  s.iv_vfps / s.iv_draco_vfps);
     md << row;
   }
   // gnuplot data: one block per method.
