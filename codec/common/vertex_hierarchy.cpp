@@ -234,19 +234,50 @@ struct NeighbourMarks {
   bool Marked(uint32_t x) const { return mark[x] == stamp; }
 };
 
-// The collapse target of v, or UINT32_MAX.
-uint32_t ChooseTarget(const CollapseMesh& m, const std::vector<uint32_t>& ring, bool boundary, NeighbourMarks* marks) {
+// Each vertex's valence (its distinct neighbours, as NeighbourMarks::Mark
+// counts them) while its faces stay as they are: a collapse of v changes the
+// neighbours of v's ring alone, whose entries it clears.
+struct ValenceCache {
+  static constexpr uint32_t kUnknown = UINT32_MAX;
+  std::vector<uint32_t> valence;
+  uint32_t Get(const CollapseMesh& m, uint32_t u, NeighbourMarks* marks) {
+    if (valence[u] == kUnknown) valence[u] = uint32_t(marks->Mark(m, u));
+    return valence[u];
+  }
+  void Forget(uint32_t v, const std::vector<uint32_t>& ring) {
+    valence[v] = kUnknown;
+    for (uint32_t x : ring) valence[x] = kUnknown;
+  }
+};
+
+// The collapse target of v, or UINT32_MAX: the valid neighbour of least
+// valence, the first in ring order among equals. The candidates are tested in
+// that order, so the first that passes is the answer and the rest are not
+// tested (their valences come from the cache).
+uint32_t ChooseTarget(const CollapseMesh& m, const std::vector<uint32_t>& ring, bool boundary, NeighbourMarks* marks,
+                      ValenceCache* valences) {
   const size_t k = ring.size();
-  uint32_t best = UINT32_MAX;
-  size_t best_valence = SIZE_MAX;
+  struct Candidate {
+    uint32_t valence, i;
+  };
+  Candidate order[kMaxRemovalFaces + 1];
+  size_t count = 0;
   for (size_t i = 0; i < k; ++i) {
     if (boundary && i != 0 && i != k - 1) continue;
     const uint32_t u = ring[i];
     if (m.faces_of.size(u) > kMaxTargetFaces) continue;
+    const Candidate c{valences->Get(m, u, marks), uint32_t(i)};
+    size_t at = count++;  // insertion by (valence, ring index)
+    for (; at > 0 && order[at - 1].valence > c.valence; --at) order[at] = order[at - 1];
+    order[at] = c;
+  }
+  for (size_t o = 0; o < count; ++o) {
+    const size_t i = order[o].i;
+    const uint32_t u = ring[i];
     // Fan neighbours of u in v's ring: they must be the only vertices common to both rings.
     const uint32_t prev = i > 0 ? ring[i - 1] : (boundary ? UINT32_MAX : ring[k - 1]);
     const uint32_t next = i + 1 < k ? ring[i + 1] : (boundary ? UINT32_MAX : ring[0]);
-    const size_t valence = marks->Mark(m, u);
+    marks->Mark(m, u);
     size_t common = 0;
     bool ok = true;
     for (uint32_t x : ring) {
@@ -264,17 +295,13 @@ uint32_t ChooseTarget(const CollapseMesh& m, const std::vector<uint32_t>& ring, 
       const bool both_common = (a == prev || a == next) && (b == prev || b == next);
       if (both_common && a != u && b != u && m.HasFace(u, a, b)) ok = false;
     }
-    if (!ok) continue;
-    if (valence < best_valence) {
-      best_valence = valence;
-      best = u;
-    }
+    if (ok) return u;
   }
-  return best;
+  return UINT32_MAX;
 }
 
 // One round: the independent set removed, in removal order.
-Round RemovalRound(CollapseMesh* m, const std::vector<uint8_t>& alive) {
+Round RemovalRound(CollapseMesh* m, const std::vector<uint8_t>& alive, ValenceCache* valences) {
   const uint32_t n = m->vertex_count();
   // Vertices by (valence measure, index), those above kMaxRemovalFaces left
   // out: a counting sort on the measure, each bucket in index order.
@@ -298,12 +325,13 @@ Round RemovalRound(CollapseMesh* m, const std::vector<uint8_t>& alive) {
     bool boundary = false;
     if (!m->Fan(v, &ring, &boundary)) continue;
     if (ring.size() < 3) continue;  // a lone triangle stays
-    const uint32_t u = ChooseTarget(*m, ring, boundary, &marks);
+    const uint32_t u = ChooseTarget(*m, ring, boundary, &marks, valences);
     if (u == UINT32_MAX) continue;
     out.Add(v, boundary, ring);
     locked[v] = 1;
     for (uint32_t x : ring) locked[x] = 1;
     m->Collapse(v, u);
+    valences->Forget(v, ring);
   }
   return out;
 }
@@ -313,6 +341,8 @@ Round RemovalRound(CollapseMesh* m, const std::vector<uint8_t>& alive) {
 Status BuildVertexHierarchy(uint32_t n, const std::vector<Triangle>& triangles, uint32_t levels, uint32_t max_base,
                             VertexHierarchy* out, const char* element, bool between_triangles) {
   CollapseMesh m(n, triangles);
+  ValenceCache valences;
+  valences.valence.assign(n, ValenceCache::kUnknown);
   std::vector<uint8_t> alive(n, 1);
   std::vector<Round> rounds;
   std::vector<std::vector<Triangle>> meshes;  // mesh before each round, then the base mesh
@@ -323,7 +353,7 @@ Status BuildVertexHierarchy(uint32_t n, const std::vector<Triangle>& triangles, 
     if (choose && left <= max_base) break;
     // The mesh before each round is level L - round's; the finest always.
     std::vector<Triangle> before = rounds.empty() || between_triangles ? m.AliveFaces() : std::vector<Triangle>();
-    Round r = RemovalRound(&m, alive);
+    Round r = RemovalRound(&m, alive, &valences);
     if (r.empty() || (choose && r.size() * 100 < left)) {
       if (!choose) return Status(StatusCode::kParseError, std::string(element) + ": the connectivity allows only " +
                                                              std::to_string(rounds.size()) + " levels");
