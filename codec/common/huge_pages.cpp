@@ -25,6 +25,17 @@ void AdviseHugePages(void* p, size_t bytes) {
 #endif
 }
 
+void PrefaultPages(void* p, size_t bytes) {
+#if defined(__linux__) && defined(MADV_POPULATE_WRITE)
+  const uintptr_t begin = (reinterpret_cast<uintptr_t>(p) + 4095) & ~uintptr_t(4095);
+  const uintptr_t end = (reinterpret_cast<uintptr_t>(p) + bytes) & ~uintptr_t(4095);
+  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_POPULATE_WRITE);
+#else
+  (void)p;
+  (void)bytes;
+#endif
+}
+
 void HugeBufferFree::operator()(float* p) const {
 #if defined(__linux__)
   if (mapped) {

@@ -18,6 +18,12 @@ namespace meshwave {
 // before the range is first written; later calls only help khugepaged.
 void AdviseHugePages(void* p, size_t bytes);
 
+// Faults in the whole 4 KiB pages inside [p, p + bytes) writable, in one call
+// (Linux's MADV_POPULATE_WRITE, 5.14 on; contents unchanged), for a range that
+// is about to be written whole: on this VM a fault taken one page at a time
+// costs 8 us. A hint like the above: errors are ignored.
+void PrefaultPages(void* p, size_t bytes);
+
 struct HugeBufferFree {
   size_t mapped = 0;  // bytes of its own mapping; 0: from malloc
   void operator()(float* p) const;

@@ -8,13 +8,14 @@
 namespace meshwave {
 namespace {
 
-// Room for n elements, on huge pages where the block holds whole ones: a
-// large block is a fresh mapping, whose first touch otherwise takes a page
-// fault per 4 KiB (common/huge_pages.h).
+// Room for n elements, on huge pages where the block holds whole ones, and
+// its pages faulted in by one call: a large block is a fresh mapping, whose
+// first touch otherwise takes a page fault per 4 KiB (common/huge_pages.h).
 template <typename T>
 void ReserveHuge(std::vector<T>* v, size_t n) {
   v->reserve(n);
   AdviseHugePages(v->data(), n * sizeof(T));
+  PrefaultPages(v->data(), n * sizeof(T));
 }
 
 // Each vertex's faces, in one pool: vertex v's list is pool[begin[v] ..
