@@ -151,6 +151,25 @@ INSTANTIATE_TEST_SUITE_P(Modes, Hostile, ::testing::Values(EncodeMode::kTemporal
 
 // The unweld table (a seam-split glTF): flips inside ORIG, behind a repaired
 // CRC, give an error or some animation, never a crash.
+// The container's CRC-32C: the standard check value, and the hardware path
+// (where the CPU has one) against the byte-at-a-time one at every length and
+// alignment up to 64 bytes, and continued over a split.
+TEST(Crc32c, CheckValueAndEveryPathAgree) {
+  const char* check = "123456789";
+  EXPECT_EQ(Crc32c(reinterpret_cast<const uint8_t*>(check), 9), 0xE3069283u);
+  EXPECT_EQ(Crc32cPortable(reinterpret_cast<const uint8_t*>(check), 9), 0xE3069283u);
+  std::mt19937 rng(11);
+  std::vector<uint8_t> bytes(200);
+  for (uint8_t& b : bytes) b = uint8_t(rng());
+  for (size_t offset = 0; offset < 8; ++offset)
+    for (size_t n = 0; n <= 64; ++n) {
+      const uint32_t want = Crc32cPortable(bytes.data() + offset, n);
+      ASSERT_EQ(Crc32c(bytes.data() + offset, n), want) << offset << " " << n;
+      for (size_t cut : {size_t(0), n / 3, n})
+        ASSERT_EQ(Crc32c(bytes.data() + offset + cut, n - cut, Crc32c(bytes.data() + offset, cut)), want) << cut;
+    }
+}
+
 TEST(HostileStream, BitFlipsInTheUnweldTable) {
   if (!test::HaveData()) GTEST_SKIP() << "shared data absent";
   Result<Animation> input = ReadAnimation(test::DataPath("gltf/CesiumMan.gltf"));

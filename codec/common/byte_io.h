@@ -94,7 +94,11 @@ class ByteReader {
   size_t pos_ = 0;
 };
 
-// CRC-32C (Castagnoli, reflected polynomial 0x82F63B78), as used by iSCSI and ext4.
+// CRC-32C (Castagnoli, reflected polynomial 0x82F63B78), as used by iSCSI and ext4:
+// with SSE4.2's instruction where the CPU has it, else a byte at a time.
+// `crc` continues an earlier call's result over the bytes that follow.
 uint32_t Crc32c(const uint8_t* data, size_t n, uint32_t crc = 0);
+// The same, a byte at a time on any CPU (the tests hold the two together).
+uint32_t Crc32cPortable(const uint8_t* data, size_t n, uint32_t crc = 0);
 
 }  // namespace meshwave
