@@ -147,7 +147,7 @@ int RunDecode(DecodeArgs& a) {
   double hash_seconds = 0;  // of the frames hashed as they come: the report's time, not the decode's
   if (out_path.empty()) {
     // Nothing to write: the frames are hashed as they come and dropped, one
-    // GOP in memory (the 500,000 x 30 torus: 413 MB against 581 MB whole).
+    // GOP in memory (the 500,000 x 30 torus: 407 MB against 581 MB whole).
     const FrameCallback hash = [&](uint32_t, const float* p) {
       if (a.json) {
         const auto t0 = std::chrono::steady_clock::now();

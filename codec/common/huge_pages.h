@@ -20,8 +20,9 @@ void AdviseHugePages(void* p, size_t bytes);
 
 // Faults in the whole 4 KiB pages inside [p, p + bytes) writable, in one call
 // (Linux's MADV_POPULATE_WRITE, 5.14 on; contents unchanged), for a range that
-// is about to be written whole: on this VM a fault taken one page at a time
-// costs 8 us. A hint like the above: errors are ignored.
+// is about to be written (pages left unwritten still count in the resident
+// size): on this VM a fault taken one page at a time costs 8 us. A hint like
+// the above: errors are ignored.
 void PrefaultPages(void* p, size_t bytes);
 
 struct HugeBufferFree {
