@@ -9,11 +9,6 @@
 #include "huge_pages.h"
 #include "parallel.h"
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#elif defined(__wasm_simd128__)
-#include <wasm_simd128.h>
-#endif
 
 namespace meshwave {
 namespace {
@@ -26,6 +21,7 @@ typedef float VF __attribute__((vector_size(B * sizeof(float))));
 typedef int32_t VI __attribute__((vector_size(B * sizeof(int32_t))));
 typedef float VH __attribute__((vector_size(4 * sizeof(float))));
 typedef double VD4 __attribute__((vector_size(4 * sizeof(double))));
+typedef int32_t VI4 __attribute__((vector_size(4 * sizeof(int32_t))));
 
 // The lanes of vertex v: component d of lane l at p[(3 v + d) * B + l].
 inline VF Load(const float* p) {
@@ -35,46 +31,32 @@ inline VF Load(const float* p) {
 }
 inline void Store(float* p, VF v) { std::memcpy(p, &v, sizeof(v)); }
 inline VF Splat(float x) { return VF{} + x; }
-// Square roots in place, four floats or two doubles at a time: one
-// instruction where the target has SIMD (the same correctly rounded values).
-#if defined(__SSE2__)
-inline void Sqrt4(float* x) { _mm_storeu_ps(x, _mm_sqrt_ps(_mm_loadu_ps(x))); }
-inline void Sqrt2(double* x) { _mm_storeu_pd(x, _mm_sqrt_pd(_mm_loadu_pd(x))); }
-#elif defined(__wasm_simd128__)
-inline void Sqrt4(float* x) { wasm_v128_store(x, wasm_f32x4_sqrt(wasm_v128_load(x))); }
-inline void Sqrt2(double* x) { wasm_v128_store(x, wasm_f64x2_sqrt(wasm_v128_load(x))); }
-#else
-inline void Sqrt4(float* x) {
-  for (int l = 0; l < 4; ++l) x[l] = std::sqrt(x[l]);
-}
-inline void Sqrt2(double* x) {
-  for (int l = 0; l < 2; ++l) x[l] = std::sqrt(x[l]);
-}
-#endif
-static_assert(B % 4 == 0, "lanes in whole 128-bit vectors");
+// Square roots element by element: with -fno-math-errno the compiler makes
+// each one SIMD instruction (vsqrtps / vsqrtpd on 256 bits in the AVX2 clone,
+// two 128-bit ones elsewhere), the same correctly rounded values, and the
+// vector stays in registers (a store of halves read back whole would stall
+// store-to-load forwarding).
 inline VF Sqrt(VF x) {
-  float a[B];
-  std::memcpy(a, &x, sizeof(a));
-  for (uint32_t l = 0; l < B; l += 4) Sqrt4(a + l);
-  std::memcpy(&x, a, sizeof(a));
-  return x;
+  VF r;
+  for (uint32_t l = 0; l < B; ++l) r[l] = std::sqrt(x[l]);
+  return r;
 }
 inline VD4 Sqrt(VD4 x) {
-  double a[4];
-  std::memcpy(a, &x, sizeof(a));
-  Sqrt2(a), Sqrt2(a + 2);
-  std::memcpy(&x, a, sizeof(a));
-  return x;
+  VD4 r;
+  for (int l = 0; l < 4; ++l) r[l] = std::sqrt(x[l]);
+  return r;
 }
-// Four lanes from memory, widened to double; four doubles narrowed to memory.
+static_assert(B == 8, "the lanes as two halves of four");
+inline VH Lo(VF v) { return __builtin_shufflevector(v, v, 0, 1, 2, 3); }
+inline VH Hi(VF v) { return __builtin_shufflevector(v, v, 4, 5, 6, 7); }
+inline VF Join(VH lo, VH hi) { return __builtin_shufflevector(lo, hi, 0, 1, 2, 3, 4, 5, 6, 7); }
+inline VI Join(VI4 lo, VI4 hi) { return __builtin_shufflevector(lo, hi, 0, 1, 2, 3, 4, 5, 6, 7); }
+inline VD4 Wide(VH v) { return __builtin_convertvector(v, VD4); }
+// Four lanes from memory, widened to double.
 inline VD4 Widen(const float* p) {
   VH v;
   std::memcpy(&v, p, sizeof(v));
-  return __builtin_convertvector(v, VD4);
-}
-inline void Narrow(VD4 v, float* p) {
-  const VH h = __builtin_convertvector(v, VH);
-  std::memcpy(p, &h, sizeof(h));
+  return Wide(v);
 }
 struct V3 {
   VF x, y, z;
@@ -98,90 +80,138 @@ inline void StoreVertex(float* p, uint32_t v, const V3& a) {
 #define MESHWAVE_LANE_CLONES
 #endif
 
-// wavelet_detail::FanFrame of new vertex i in every lane: f = (n, t, b).
-// `offsets` and `turns` are scratch (the fan's offsets from its centroid, the
-// cos and sin of its turns).
-__attribute__((always_inline)) inline void FanFrames(const Stencils& s, uint32_t i, const float* p, V3 f[3],
-                                                     std::vector<float>* offsets, std::vector<double>* turns) {
-  const uint32_t b = s.fan_begin[i], e = s.fan_begin[i + 1], count = e - b;
-  offsets->resize(size_t(count) * 3 * B);  // as the lanes of vertices 0 .. count - 1
-  float* o = offsets->data();
-  V3 c{};
-  for (uint32_t k = b; k < e; ++k) {
-    const V3 x = LoadVertex(p, s.fan[k]);
-    c.x += x.x, c.y += x.y, c.z += x.z;
-  }
-  const float inv = 1.f / float(count);
-  c.x *= inv, c.y *= inv, c.z *= inv;
+// The tangent of four lanes (those at o, o + 3 B, ...: the in-plane offsets
+// du, dw of each fan vertex) turned back by each vertex's place and summed in
+// double, then normalised onto the plane (t, u): out[d] = component d; the
+// result is -1 in a lane whose sum is not zero.
+__attribute__((always_inline)) inline VI4 TurnedHalf(const float* o, const double* turns, uint32_t count,
+                                                     VH tx, VH ty, VH tz, VH ux, VH uy, VH uz, VH out[3]) {
+  VD4 zx{}, zy{};
   for (uint32_t k = 0; k < count; ++k) {
-    const V3 x = LoadVertex(p, s.fan[b + k]);
-    StoreVertex(o, k, {x.x - c.x, x.y - c.y, x.z - c.z});
+    const double cs = turns[2 * k], sn = turns[2 * k + 1];
+    const VD4 du = Widen(o + size_t(k) * 3 * B), dw = Widen(o + (size_t(k) * 3 + 1) * B);
+    zx += du * cs + dw * sn;
+    zy += dw * cs - du * sn;
   }
-  // Normal of the fan polygon.
-  V3 n{};
-  for (uint32_t k = 0; k < count; ++k) {
-    const V3 a = LoadVertex(o, k);
-    const V3 q = LoadVertex(o, k + 1 < count ? k + 1 : 0);
-    n.x += a.y * q.z - a.z * q.y;
-    n.y += a.z * q.x - a.x * q.z;
-    n.z += a.x * q.y - a.y * q.x;
+  const VD4 zl = Sqrt(zx * zx + zy * zy);
+  out[0] = __builtin_convertvector((zx * Wide(tx) + zy * Wide(ux)) / zl, VH);
+  out[1] = __builtin_convertvector((zx * Wide(ty) + zy * Wide(uy)) / zl, VH);
+  out[2] = __builtin_convertvector((zx * Wide(tz) + zy * Wide(uz)) / zl, VH);
+  return __builtin_convertvector(zl > 0, VI4);
+}
+
+// Vertices whose frames are computed together (FanFramesChunk).
+constexpr uint32_t kChunk = 16;
+
+// wavelet_detail::FanFrame of new vertices i0 .. i0 + m - 1 (m <= kChunk) in
+// every lane: f[j] = (n, t, b) of vertex i0 + j. `offsets` and `turns` are
+// scratch (the fans' offsets from their centroids, the cos and sin of their
+// turns). In steps over the whole chunk, each a loop over independent
+// vertices: one vertex's frame is a chain of square roots and divisions, each
+// waiting on the one before, and a step's loop lets the next vertices' work
+// overlap them. The fans hold coarser vertices only, so the frames read no
+// position that the chunk's vertices change.
+__attribute__((always_inline)) inline void FanFramesChunk(const Stencils& s, uint32_t i0, uint32_t m, const float* p,
+                                                          V3 (*f)[3], std::vector<float>* offsets,
+                                                          std::vector<double>* turns) {
+  const uint32_t fb = s.fan_begin[i0];
+  const size_t total = s.fan_begin[i0 + m] - fb;
+  offsets->resize(total * 3 * B);  // fan vertex k of vertex i at lane vertex fan_begin[i] + k - fb
+  turns->resize(total * 2);
+  float* const o_all = offsets->data();
+  double* const turn = turns->data();
+  // The turns first: a call in a loop of vector code would spill every register.
+  for (uint32_t j = 0; j < m; ++j) {
+    const uint32_t b = s.fan_begin[i0 + j], count = s.fan_begin[i0 + j + 1] - b;
+    for (uint32_t k = 0; k < count; ++k)
+      wavelet_detail::FanTurn(k, count, &turn[2 * (b - fb + k)], &turn[2 * (b - fb + k) + 1]);
+  }
+  // The offsets from the fan's centroid and the normal of the fan polygon.
+  V3 n[kChunk], t[kChunk], u[kChunk];
+  VI ok[kChunk];
+  for (uint32_t j = 0; j < m; ++j) {
+    const uint32_t b = s.fan_begin[i0 + j], e = s.fan_begin[i0 + j + 1], count = e - b;
+    float* o = o_all + size_t(b - fb) * 3 * B;
+    V3 c{};
+    for (uint32_t k = b; k < e; ++k) {
+      const V3 x = LoadVertex(p, s.fan[k]);
+      c.x += x.x, c.y += x.y, c.z += x.z;
+    }
+    const float inv = 1.f / float(count);
+    c.x *= inv, c.y *= inv, c.z *= inv;
+    for (uint32_t k = 0; k < count; ++k) {
+      const V3 x = LoadVertex(p, s.fan[b + k]);
+      StoreVertex(o, k, {x.x - c.x, x.y - c.y, x.z - c.z});
+    }
+    V3 q{};
+    for (uint32_t k = 0; k < count; ++k) {
+      const V3 a = LoadVertex(o, k);
+      const V3 r = LoadVertex(o, k + 1 < count ? k + 1 : 0);
+      q.x += a.y * r.z - a.z * r.y;
+      q.y += a.z * r.x - a.x * r.z;
+      q.z += a.x * r.y - a.y * r.x;
+    }
+    n[j] = q;
   }
   // OrthonormalFrame towards r_0; `ok` clears the lanes of its special cases.
-  const V3 edge = LoadVertex(o, 0);
-  const VF nl = Sqrt(n.x * n.x + n.y * n.y + n.z * n.z);
-  const VF el = Sqrt(edge.x * edge.x + edge.y * edge.y + edge.z * edge.z);
-  n.x /= nl, n.y /= nl, n.z /= nl;
-  const VF en = edge.x * n.x + edge.y * n.y + edge.z * n.z;
-  V3 t{edge.x - en * n.x, edge.y - en * n.y, edge.z - en * n.z};
-  const VF tl = Sqrt(t.x * t.x + t.y * t.y + t.z * t.z);
-  t.x /= tl, t.y /= tl, t.z /= tl;
   const VF max = Splat(FLT_MAX);
-  VI ok = (nl > 1e-30f) & (el > 1e-30f) & (nl <= max) & (el <= max) & (tl > Splat(1e-6f) * el);
-  V3 u{n.y * t.z - n.z * t.y, n.z * t.x - n.x * t.z, n.x * t.y - n.y * t.x};
-  // The tangent from every fan vertex, turned back by its place in the fan.
-  // In two loops (fewer live registers): the in-plane offsets in float, then
-  // their turned sum in double. The turns come first: a call in the loop would
-  // spill every vector register.
-  turns->resize(size_t(count) * 2);
-  for (uint32_t k = 0; k < count; ++k) wavelet_detail::FanTurn(k, count, &(*turns)[2 * k], &(*turns)[2 * k + 1]);
-  for (uint32_t k = 0; k < count; ++k) {
-    V3 y = LoadVertex(o, k);
-    const VF du = y.x * t.x + y.y * t.y + y.z * t.z;
-    const VF dw = y.x * u.x + y.y * u.y + y.z * u.z;
-    y.x = du, y.y = dw;
-    StoreVertex(o, k, y);
+  for (uint32_t j = 0; j < m; ++j) {
+    const V3 edge = LoadVertex(o_all + size_t(s.fan_begin[i0 + j] - fb) * 3 * B, 0);
+    V3& nj = n[j];
+    const VF nl = Sqrt(nj.x * nj.x + nj.y * nj.y + nj.z * nj.z);
+    const VF el = Sqrt(edge.x * edge.x + edge.y * edge.y + edge.z * edge.z);
+    nj.x /= nl, nj.y /= nl, nj.z /= nl;
+    const VF en = edge.x * nj.x + edge.y * nj.y + edge.z * nj.z;
+    V3 tj{edge.x - en * nj.x, edge.y - en * nj.y, edge.z - en * nj.z};
+    const VF tl = Sqrt(tj.x * tj.x + tj.y * tj.y + tj.z * tj.z);
+    tj.x /= tl, tj.y /= tl, tj.z /= tl;
+    ok[j] = (nl > 1e-30f) & (el > 1e-30f) & (nl <= max) & (el <= max) & (tl > Splat(1e-6f) * el);
+    t[j] = tj;
+    u[j] = {nj.y * tj.z - nj.z * tj.y, nj.z * tj.x - nj.x * tj.z, nj.x * tj.y - nj.y * tj.x};
   }
-  // Their turned sum in double, four lanes at a time (a vector of four doubles
-  // is one AVX register).
-  float tu[6][B], turned[3][B];
-  Store(tu[0], t.x), Store(tu[1], t.y), Store(tu[2], t.z), Store(tu[3], u.x), Store(tu[4], u.y), Store(tu[5], u.z);
-  int32_t turned_ok[B];
-  for (uint32_t h = 0; h < B; h += 4) {
-    VD4 zx{}, zy{};
+  // The tangent from every fan vertex, turned back by its place in the fan:
+  // the in-plane offsets in float, then their turned sum in double, four lanes
+  // at a time (a vector of four doubles is one AVX register), each half of the
+  // lanes kept in registers.
+  for (uint32_t j = 0; j < m; ++j) {
+    const uint32_t b = s.fan_begin[i0 + j], count = s.fan_begin[i0 + j + 1] - b;
+    float* o = o_all + size_t(b - fb) * 3 * B;
+    const V3 tj = t[j], uj = u[j];
     for (uint32_t k = 0; k < count; ++k) {
-      const double cs = (*turns)[2 * k], sn = (*turns)[2 * k + 1];
-      const VD4 du = Widen(o + size_t(k) * 3 * B + h), dw = Widen(o + (size_t(k) * 3 + 1) * B + h);
-      zx += du * cs + dw * sn;
-      zy += dw * cs - du * sn;
+      V3 y = LoadVertex(o, k);
+      const VF du = y.x * tj.x + y.y * tj.y + y.z * tj.z;
+      const VF dw = y.x * uj.x + y.y * uj.y + y.z * uj.z;
+      y.x = du, y.y = dw;
+      StoreVertex(o, k, y);
     }
-    const VD4 zl = Sqrt(zx * zx + zy * zy);
-    for (uint32_t d = 0; d < 3; ++d) Narrow((zx * Widen(tu[d] + h) + zy * Widen(tu[3 + d] + h)) / zl, turned[d] + h);
-    const auto positive = zl > 0;
-    for (uint32_t j = 0; j < 4; ++j) turned_ok[h + j] = int32_t(positive[j]);
+    VH turned_lo[3], turned_hi[3];
+    const VI4 ok_lo = TurnedHalf(o, turn + 2 * (b - fb), count, Lo(tj.x), Lo(tj.y), Lo(tj.z), Lo(uj.x), Lo(uj.y),
+                                 Lo(uj.z), turned_lo);
+    const VI4 ok_hi = TurnedHalf(o + 4, turn + 2 * (b - fb), count, Hi(tj.x), Hi(tj.y), Hi(tj.z), Hi(uj.x), Hi(uj.y),
+                                 Hi(uj.z), turned_hi);
+    ok[j] &= Join(ok_lo, ok_hi);
+    t[j] = {Join(turned_lo[0], turned_hi[0]), Join(turned_lo[1], turned_hi[1]), Join(turned_lo[2], turned_hi[2])};
   }
-  VI ok_turn;
-  std::memcpy(&ok_turn, turned_ok, sizeof(ok_turn));
-  ok &= ok_turn;
-  t = {Load(turned[0]), Load(turned[1]), Load(turned[2])};
-  f[0] = n, f[1] = t;
-  f[2] = {n.y * t.z - n.z * t.y, n.z * t.x - n.x * t.z, n.x * t.y - n.y * t.x};
-  // A special case in any step: that lane's frame from the one-row code.
-  for (uint32_t l = 0; l < B; ++l) {
-    if (ok[l]) continue;
-    float one[9];
-    wavelet_detail::FanFrame(s, i, p + l, one, B);
-    for (int k = 0; k < 3; ++k) f[k].x[l] = one[3 * k], f[k].y[l] = one[3 * k + 1], f[k].z[l] = one[3 * k + 2];
+  for (uint32_t j = 0; j < m; ++j) {
+    const V3 nj = n[j], tj = t[j];
+    f[j][0] = nj, f[j][1] = tj;
+    f[j][2] = {nj.y * tj.z - nj.z * tj.y, nj.z * tj.x - nj.x * tj.z, nj.x * tj.y - nj.y * tj.x};
+    // A special case in any step: that lane's frame from the one-row code.
+    for (uint32_t l = 0; l < B; ++l) {
+      if (ok[j][l]) continue;
+      float one[9];
+      wavelet_detail::FanFrame(s, i0 + j, p + l, one, B);
+      for (int k = 0; k < 3; ++k)
+        f[j][k].x[l] = one[3 * k], f[j][k].y[l] = one[3 * k + 1], f[j][k].z[l] = one[3 * k + 2];
+    }
   }
+}
+
+// Vertex v's detail from the frame f to x, y, z.
+__attribute__((always_inline)) inline void ToXyz(float* p, uint32_t v, const V3 f[3]) {
+  const V3 c = LoadVertex(p, v);
+  StoreVertex(p, v, {c.x * f[0].x + c.y * f[1].x + c.z * f[2].x, c.x * f[0].y + c.y * f[1].y + c.z * f[2].y,
+                     c.x * f[0].z + c.y * f[1].z + c.z * f[2].z});
 }
 
 MESHWAVE_LANE_CLONES void SynthesizeLanes(const SpatialTransform& t, float* p, uint32_t top,
@@ -192,17 +222,16 @@ MESHWAVE_LANE_CLONES void SynthesizeLanes(const SpatialTransform& t, float* p, u
   for (uint32_t level = 1; level <= top; ++level) {
     const uint32_t first = h.level_vertices[level - 1], last = h.level_vertices[level];
     if (t.local_frames) {
-      for (uint32_t v = first; v < last; ++v) {
-        V3 f[3];
-        if (v - base >= s.fan_first) {
-          FanFrames(s, v - base, p, f, offsets, turns);
-        } else {
-          const VF one = Splat(1.f), zero{};
-          f[0] = {one, zero, zero}, f[1] = {zero, one, zero}, f[2] = {zero, zero, one};
-        }
-        const V3 c = LoadVertex(p, v);
-        StoreVertex(p, v, {c.x * f[0].x + c.y * f[1].x + c.z * f[2].x, c.x * f[0].y + c.y * f[1].y + c.z * f[2].y,
-                           c.x * f[0].z + c.y * f[1].z + c.z * f[2].z});
+      // Details in x, y, z below the first vertex with a fan frame.
+      const uint32_t fan_start = uint32_t(std::clamp<uint64_t>(uint64_t(base) + s.fan_first, first, last));
+      const VF one = Splat(1.f), zero{};
+      const V3 identity[3] = {{one, zero, zero}, {zero, one, zero}, {zero, zero, one}};
+      for (uint32_t v = first; v < fan_start; ++v) ToXyz(p, v, identity);
+      for (uint32_t v0 = fan_start; v0 < last; v0 += kChunk) {
+        const uint32_t m = std::min(kChunk, last - v0);
+        V3 f[kChunk][3];
+        FanFramesChunk(s, v0 - base, m, p, f, offsets, turns);
+        for (uint32_t j = 0; j < m; ++j) ToXyz(p, v0 + j, f[j]);
       }
     }
     for (uint32_t v = first; v < last; ++v) {
