@@ -105,12 +105,13 @@ constexpr uint32_t kChunk = 16;
 
 // wavelet_detail::FanFrame of new vertices i0 .. i0 + m - 1 (m <= kChunk) in
 // every lane: f[j] = (n, t, b) of vertex i0 + j. `offsets` and `turns` are
-// scratch (the fans' offsets from their centroids, the cos and sin of their
-// turns). In steps over the whole chunk, each a loop over independent
-// vertices: one vertex's frame is a chain of square roots and divisions, each
-// waiting on the one before, and a step's loop lets the next vertices' work
-// overlap them. The fans hold coarser vertices only, so the frames read no
-// position that the chunk's vertices change.
+// scratch (the fans' offsets from their centroids; the cos and sin of the
+// turns of fans too large for FanTurns' table). In steps over the whole chunk,
+// each a loop over independent vertices: one vertex's frame is a chain of
+// square roots and divisions, each waiting on the one before, and a step's
+// loop lets the next vertices' work overlap them. The fans hold coarser
+// vertices only, so the frames read no position that the chunk's vertices
+// change.
 __attribute__((always_inline)) inline void FanFramesChunk(const Stencils& s, uint32_t i0, uint32_t m, const float* p,
                                                           V3 (*f)[3], std::vector<float>* offsets,
                                                           std::vector<double>* turns) {
@@ -119,12 +120,16 @@ __attribute__((always_inline)) inline void FanFramesChunk(const Stencils& s, uin
   offsets->resize(total * 3 * B);  // fan vertex k of vertex i at lane vertex fan_begin[i] + k - fb
   turns->resize(total * 2);
   float* const o_all = offsets->data();
-  double* const turn = turns->data();
-  // The turns first: a call in a loop of vector code would spill every register.
+  // The turns first, from their table (a call in a loop of vector code would
+  // spill every register); a fan past the table's sizes gets them in scratch.
+  const double* turn_of[kChunk];
   for (uint32_t j = 0; j < m; ++j) {
     const uint32_t b = s.fan_begin[i0 + j], count = s.fan_begin[i0 + j + 1] - b;
-    for (uint32_t k = 0; k < count; ++k)
-      wavelet_detail::FanTurn(k, count, &turn[2 * (b - fb + k)], &turn[2 * (b - fb + k) + 1]);
+    turn_of[j] = wavelet_detail::FanTurns(count);
+    if (turn_of[j]) continue;
+    double* turn = turns->data() + 2 * size_t(b - fb);
+    for (uint32_t k = 0; k < count; ++k) wavelet_detail::FanTurn(k, count, &turn[2 * k], &turn[2 * k + 1]);
+    turn_of[j] = turn;
   }
   // The offsets from the fan's centroid and the normal of the fan polygon.
   V3 n[kChunk], t[kChunk], u[kChunk];
@@ -185,10 +190,10 @@ __attribute__((always_inline)) inline void FanFramesChunk(const Stencils& s, uin
       StoreVertex(o, k, y);
     }
     VH turned_lo[3], turned_hi[3];
-    const VI4 ok_lo = TurnedHalf(o, turn + 2 * (b - fb), count, Lo(tj.x), Lo(tj.y), Lo(tj.z), Lo(uj.x), Lo(uj.y),
-                                 Lo(uj.z), turned_lo);
-    const VI4 ok_hi = TurnedHalf(o + 4, turn + 2 * (b - fb), count, Hi(tj.x), Hi(tj.y), Hi(tj.z), Hi(uj.x), Hi(uj.y),
-                                 Hi(uj.z), turned_hi);
+    const VI4 ok_lo =
+        TurnedHalf(o, turn_of[j], count, Lo(tj.x), Lo(tj.y), Lo(tj.z), Lo(uj.x), Lo(uj.y), Lo(uj.z), turned_lo);
+    const VI4 ok_hi =
+        TurnedHalf(o + 4, turn_of[j], count, Hi(tj.x), Hi(tj.y), Hi(tj.z), Hi(uj.x), Hi(uj.y), Hi(uj.z), turned_hi);
     ok[j] &= Join(ok_lo, ok_hi);
     t[j] = {Join(turned_lo[0], turned_hi[0]), Join(turned_lo[1], turned_hi[1]), Join(turned_lo[2], turned_hi[2])};
   }

@@ -120,22 +120,26 @@ namespace {
 // has (the same values std::cos and std::sin give, computed once).
 constexpr uint32_t kFanTable = 64;
 struct FanTurnTable {
-  double c[kFanTable][kFanTable], s[kFanTable][kFanTable];
+  double turn[kFanTable][2 * kFanTable];  // of n: cos, sin of each k, interleaved
   FanTurnTable() {
     for (uint32_t n = 1; n < kFanTable; ++n)
       for (uint32_t k = 0; k < n; ++k) {
         const double a = 6.283185307179586 * double(k) / double(n);
-        c[n][k] = std::cos(a), s[n][k] = std::sin(a);
+        turn[n][2 * k] = std::cos(a), turn[n][2 * k + 1] = std::sin(a);
       }
   }
 };
 
 }  // namespace
 
-void FanTurn(uint32_t k, uint32_t n, double* c, double* s) {
+const double* FanTurns(uint32_t n) {
   static const FanTurnTable table;
-  if (n < kFanTable) {
-    *c = table.c[n][k], *s = table.s[n][k];
+  return n > 0 && n < kFanTable ? table.turn[n] : nullptr;
+}
+
+void FanTurn(uint32_t k, uint32_t n, double* c, double* s) {
+  if (const double* t = FanTurns(n)) {
+    *c = t[2 * k], *s = t[2 * k + 1];
     return;
   }
   const double a = 6.283185307179586 * double(k) / double(n);

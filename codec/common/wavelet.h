@@ -84,6 +84,9 @@ void LocalFrame(const float* normals, const float* positions, uint32_t a, uint32
 void FanFrame(const Stencils& s, uint32_t i, const float* positions, float frame[9], size_t stride = 1);
 // cos and sin of 2 pi k / n.
 void FanTurn(uint32_t k, uint32_t n, double* c, double* s);
+// Every turn of a fan of n vertices from the table FanTurn reads: cos and sin
+// of 2 pi k / n at [2 k] and [2 k + 1], k < n; null for an n past the table.
+const double* FanTurns(uint32_t n);
 // The local frame of new vertex v = V_0 + i of a vertex hierarchy (stencils
 // with fans and an update step): from its fan, x, y, z below fan_first.
 inline void DetailFrame(const Stencils& s, const float* positions, uint32_t i, float frame[9]) {
