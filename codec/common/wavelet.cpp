@@ -46,9 +46,18 @@ TemporalBands MakeTemporalBands(uint32_t frames, uint32_t levels) {
   return b;
 }
 
+// An AVX2 version of the temporal lifting where the CPU has it (no FMA: the
+// same roundings), chosen at load time, as in batch_synthesis.cpp.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_THREAD__)
+#define MESHWAVE_ROW_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define MESHWAVE_ROW_CLONES
+#endif
+
 namespace wavelet_detail {
 
-void LiftRows(float* rows, uint32_t n, size_t stride, size_t width, const LiftingStep& step, float sign) {
+MESHWAVE_ROW_CLONES void LiftRows(float* rows, uint32_t n, size_t stride, size_t width, const LiftingStep& step,
+                                  float sign) {
   if (n < 2) return;
   auto reflect = [n](int64_t i) -> uint32_t {
     if (i < 0) return uint32_t(-i);
@@ -193,8 +202,8 @@ void InverseTemporal(float* rows, uint32_t n, size_t width, TemporalFilter filte
   InverseTemporalColumns(rows, n, width, 0, width, filter, levels, stop_level);
 }
 
-void InverseTemporalColumns(float* rows, uint32_t n, size_t width, size_t c_begin, size_t c_end, TemporalFilter filter,
-                            uint32_t levels, uint32_t stop_level) {
+MESHWAVE_ROW_CLONES void InverseTemporalColumns(float* rows, uint32_t n, size_t width, size_t c_begin, size_t c_end,
+                                                TemporalFilter filter, uint32_t levels, uint32_t stop_level) {
   const TemporalBands bands = MakeTemporalBands(n, levels);
   const LiftingScheme& s = TemporalScheme(filter);
   thread_local std::vector<float> tmp;
