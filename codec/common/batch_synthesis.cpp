@@ -262,6 +262,52 @@ MESHWAVE_LANE_CLONES void SynthesizeLanes(const SpatialTransform& t, float* p, u
   }
 }
 
+// The lanes of 8 rows and back, 8 columns at a time through an 8 x 8
+// transpose in registers: r[c][l] = r[l][c] on return.
+inline void Transpose8(VF r[8]) {
+  VF t[8], u[8];
+  for (int k = 0; k < 8; k += 2) {
+    t[k] = __builtin_shufflevector(r[k], r[k + 1], 0, 8, 1, 9, 4, 12, 5, 13);
+    t[k + 1] = __builtin_shufflevector(r[k], r[k + 1], 2, 10, 3, 11, 6, 14, 7, 15);
+  }
+  for (int k = 0; k < 8; k += 4) {
+    u[k] = __builtin_shufflevector(t[k], t[k + 2], 0, 1, 8, 9, 4, 5, 12, 13);
+    u[k + 1] = __builtin_shufflevector(t[k], t[k + 2], 2, 3, 10, 11, 6, 7, 14, 15);
+    u[k + 2] = __builtin_shufflevector(t[k + 1], t[k + 3], 0, 1, 8, 9, 4, 5, 12, 13);
+    u[k + 3] = __builtin_shufflevector(t[k + 1], t[k + 3], 2, 3, 10, 11, 6, 7, 14, 15);
+  }
+  for (int k = 0; k < 4; ++k) {
+    r[k] = __builtin_shufflevector(u[k], u[k + 4], 0, 1, 2, 3, 8, 9, 10, 11);
+    r[k + 4] = __builtin_shufflevector(u[k], u[k + 4], 4, 5, 6, 7, 12, 13, 14, 15);
+  }
+}
+
+// Column c of row l to q[c * B + l], for c < cols.
+MESHWAVE_LANE_CLONES void ToLanes(float* const src[B], size_t cols, float* q) {
+  size_t c = 0;
+  for (; c + B <= cols; c += B) {
+    VF r[B];
+    for (uint32_t l = 0; l < B; ++l) r[l] = Load(src[l] + c);
+    Transpose8(r);
+    for (uint32_t k = 0; k < B; ++k) Store(q + (c + k) * B, r[k]);
+  }
+  for (; c < cols; ++c)
+    for (uint32_t l = 0; l < B; ++l) q[c * B + l] = src[l][c];
+}
+
+// The inverse of ToLanes for rows l < used.
+MESHWAVE_LANE_CLONES void FromLanes(const float* q, size_t cols, uint32_t used, float* const dst[B]) {
+  size_t c = 0;
+  for (; c + B <= cols; c += B) {
+    VF r[B];
+    for (uint32_t k = 0; k < B; ++k) r[k] = Load(q + (c + k) * B);
+    Transpose8(r);
+    for (uint32_t l = 0; l < used; ++l) Store(dst[l] + c, r[l]);
+  }
+  for (; c < cols; ++c)
+    for (uint32_t l = 0; l < used; ++l) dst[l][c] = q[c * B + l];
+}
+
 }  // namespace
 
 void InverseSpatialRows(const SpatialTransform& t, float* rows, size_t width, const uint32_t* row_ids, size_t count,
@@ -291,11 +337,9 @@ void InverseSpatialRows(const SpatialTransform& t, float* rows, size_t width, co
     const size_t used = std::min<size_t>(B, count - r0);
     for (uint32_t l = 0; l < B; ++l) src[l] = rows + size_t(row_ids[r0 + std::min<size_t>(l, used - 1)]) * width;
     float* q = lanes.data();
-    for (size_t c = 0; c < cols; ++c)
-      for (uint32_t l = 0; l < B; ++l) q[c * B + l] = src[l][c];
+    ToLanes(src, cols, q);
     SynthesizeLanes(t, q, top, &offsets, &turns);
-    for (size_t c = 0; c < cols; ++c)
-      for (uint32_t l = 0; l < used; ++l) src[l][c] = q[c * B + l];
+    FromLanes(q, cols, uint32_t(used), src);
   });
 }
 
