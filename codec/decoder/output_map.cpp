@@ -26,11 +26,22 @@ void OutputMap::Write(const float* src, uint32_t frame_in_stream, float* frame_o
   if (unweld_) prep.resize(size_t(prepared_count_) * 3);
   float* o = unweld_ ? prep.data() : frame_out;
   const auto& center = head_.center;
+  // The center in locals: the frame's stores could alias it, and the compiler
+  // would load it again for every vertex.
+  const float cx = center[0], cy = center[1], cz = center[2];
   if (!original_) {
-    for (size_t x = 0; x < size_t(h_.level_vertices[lod_]) * 3; ++x) o[x] = src[x] + center[x % 3];
+    for (size_t v = 0; v < size_t(h_.level_vertices[lod_]); ++v) {
+      const float* s = src + v * 3;
+      float* d = o + v * 3;
+      d[0] = s[0] + cx, d[1] = s[1] + cy, d[2] = s[2] + cz;
+    }
   } else if (!out_index_.empty()) {
-    for (uint32_t v = 0; v < out_index_.size(); ++v)
-      for (int d = 0; d < 3; ++d) o[size_t(out_index_[v]) * 3 + size_t(d)] = src[size_t(v) * 3 + size_t(d)] + center[size_t(d)];
+    const uint32_t* index = out_index_.data();
+    for (size_t v = 0; v < out_index_.size(); ++v) {
+      const float* s = src + v * 3;
+      float* d = o + size_t(index[v]) * 3;
+      d[0] = s[0] + cx, d[1] = s[1] + cy, d[2] = s[2] + cz;
+    }
   } else {
     const std::vector<Triangle>& faces = h_.level_triangles[lod_];
     size_t raw_i = 0;
