@@ -50,18 +50,6 @@ inline int ContextLevel(const Hierarchy& h, uint8_t level) {
   return l < kContextLevels ? int(l) : kContextLevels - 1;
 }
 
-// Significant siblings of v (the other children of its tree parent), capped at 2.
-inline int SignificantSiblings(const Hierarchy& h, const uint8_t* significant, uint32_t v) {
-  const uint32_t p = h.tree_parent[v];
-  if (p == UINT32_MAX) return 0;
-  int n = 0;
-  for (uint32_t c = h.child_begin[p]; c < h.child_begin[p + 1]; ++c) {
-    const uint32_t s = h.child_list[c];
-    n += s != v && significant[s];
-  }
-  return n < 2 ? n : 2;
-}
-
 // Levels lo..hi of the hierarchy, both included.
 struct LevelBand {
   uint32_t lo = 0, hi = UINT32_MAX;

@@ -1,5 +1,6 @@
 #include "zerotree_encoder.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace meshwave {
@@ -33,6 +34,10 @@ CodedBlock EncodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& l
   ZerotreeModels m;
   RangeEncoder rc;
   std::vector<uint8_t> significant(n, 0), refined(n, 0);
+  // Significant children per vertex (capped at 2), as the decoder keeps them:
+  // a coefficient's significant siblings are its parent's count, the
+  // coefficient itself not yet significant when asked.
+  std::vector<uint8_t> significant_children(n, 0);
   std::vector<uint32_t> lip, lis, lsp;
   InitialZerotreeLists(h, levels, band, &lip, &lis);
   auto error2 = [&](uint32_t v, double recon) {
@@ -44,12 +49,10 @@ CodedBlock EncodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& l
     const double step = double(bit);
     double drop = 0;
     const size_t old_lsp = lsp.size();
-    auto parent_state = [&](uint32_t v) {
-      const uint32_t p = h.tree_parent[v];
-      return p == UINT32_MAX ? 2 : significant[p];
-    };
     auto become_significant = [&](uint32_t v, int cl) {
       significant[v] = 1;
+      const uint32_t p = h.tree_parent[v];
+      if (p != UINT32_MAX) significant_children[p] = uint8_t(std::min(significant_children[p] + 1, 2));
       rc.Encode(m.sign[cl], negative[v]);
       lsp.push_back(v);
       const double recon = double(mag[v] & ~(bit - 1)) + offset * step;
@@ -60,7 +63,10 @@ CodedBlock EncodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& l
       const uint32_t v = lip[i];
       const int cl = ContextLevel(h, levels[v]);
       const int s = (mag[v] & ~(bit - 1)) != 0;
-      rc.Encode(m.significance[cl][parent_state(v)][SignificantSiblings(h, significant.data(), v)], s);
+      const uint32_t p = h.tree_parent[v];
+      BitModel& model =
+          p == UINT32_MAX ? m.significance[cl][2][0] : m.significance[cl][significant[p]][significant_children[p]];
+      rc.Encode(model, s);
       if (s)
         become_significant(v, cl);
       else
