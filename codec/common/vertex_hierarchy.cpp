@@ -236,8 +236,11 @@ struct NeighbourMarks {
 };
 
 // Each vertex's valence (its distinct neighbours, as NeighbourMarks::Mark
-// counts them) while its faces stay as they are: a collapse of v changes the
-// neighbours of v's ring alone, whose entries it clears.
+// counts them) while its faces stay as they are. A collapse of v into u
+// changes the neighbours of u and of u's two fan neighbours in v's ring alone,
+// whose entries it clears: every other ring vertex x trades v for u (its faces
+// with v are renamed, and u was no neighbour of x before, since the link test
+// leaves u and v no common neighbour but those two), so its count stays.
 struct ValenceCache {
   static constexpr uint32_t kUnknown = UINT32_MAX;
   std::vector<uint32_t> valence;
@@ -245,17 +248,25 @@ struct ValenceCache {
     if (valence[u] == kUnknown) valence[u] = uint32_t(marks->Mark(m, u));
     return valence[u];
   }
-  void Forget(uint32_t v, const std::vector<uint32_t>& ring) {
-    valence[v] = kUnknown;
-    for (uint32_t x : ring) valence[x] = kUnknown;
+  void Forget(uint32_t v, uint32_t u, uint32_t prev, uint32_t next) {
+    valence[v] = valence[u] = kUnknown;
+    if (prev != UINT32_MAX) valence[prev] = kUnknown;
+    if (next != UINT32_MAX) valence[next] = kUnknown;
   }
 };
 
-// The collapse target of v, or UINT32_MAX: the valid neighbour of least
-// valence, the first in ring order among equals. The candidates are tested in
-// that order, so the first that passes is the answer and the rest are not
-// tested (their valences come from the cache).
-uint32_t ChooseTarget(const CollapseMesh& m, const std::vector<uint32_t>& ring, bool boundary, NeighbourMarks* marks,
+// The neighbours of ring[i] in v's fan (UINT32_MAX past a boundary fan's ends).
+void FanNeighbours(const std::vector<uint32_t>& ring, size_t i, bool boundary, uint32_t* prev, uint32_t* next) {
+  const size_t k = ring.size();
+  *prev = i > 0 ? ring[i - 1] : (boundary ? UINT32_MAX : ring[k - 1]);
+  *next = i + 1 < k ? ring[i + 1] : (boundary ? UINT32_MAX : ring[0]);
+}
+
+// The ring index of v's collapse target, or SIZE_MAX: the valid neighbour of
+// least valence, the first in ring order among equals. The candidates are
+// tested in that order, so the first that passes is the answer and the rest
+// are not tested (their valences come from the cache).
+size_t ChooseTarget(const CollapseMesh& m, const std::vector<uint32_t>& ring, bool boundary, NeighbourMarks* marks,
                       ValenceCache* valences) {
   const size_t k = ring.size();
   struct Candidate {
@@ -276,8 +287,8 @@ uint32_t ChooseTarget(const CollapseMesh& m, const std::vector<uint32_t>& ring, 
     const size_t i = order[o].i;
     const uint32_t u = ring[i];
     // Fan neighbours of u in v's ring: they must be the only vertices common to both rings.
-    const uint32_t prev = i > 0 ? ring[i - 1] : (boundary ? UINT32_MAX : ring[k - 1]);
-    const uint32_t next = i + 1 < k ? ring[i + 1] : (boundary ? UINT32_MAX : ring[0]);
+    uint32_t prev, next;
+    FanNeighbours(ring, i, boundary, &prev, &next);
     marks->Mark(m, u);
     size_t common = 0;
     bool ok = true;
@@ -296,9 +307,9 @@ uint32_t ChooseTarget(const CollapseMesh& m, const std::vector<uint32_t>& ring, 
       const bool both_common = (a == prev || a == next) && (b == prev || b == next);
       if (both_common && a != u && b != u && m.HasFace(u, a, b)) ok = false;
     }
-    if (ok) return u;
+    if (ok) return i;
   }
-  return UINT32_MAX;
+  return SIZE_MAX;
 }
 
 // One round: the independent set removed, in removal order.
@@ -326,13 +337,16 @@ Round RemovalRound(CollapseMesh* m, const std::vector<uint8_t>& alive, ValenceCa
     bool boundary = false;
     if (!m->Fan(v, &ring, &boundary)) continue;
     if (ring.size() < 3) continue;  // a lone triangle stays
-    const uint32_t u = ChooseTarget(*m, ring, boundary, &marks, valences);
-    if (u == UINT32_MAX) continue;
+    const size_t i = ChooseTarget(*m, ring, boundary, &marks, valences);
+    if (i == SIZE_MAX) continue;
+    const uint32_t u = ring[i];
     out.Add(v, boundary, ring);
     locked[v] = 1;
     for (uint32_t x : ring) locked[x] = 1;
     m->Collapse(v, u);
-    valences->Forget(v, ring);
+    uint32_t prev, next;
+    FanNeighbours(ring, i, boundary, &prev, &next);
+    valences->Forget(v, u, prev, next);
   }
   return out;
 }
