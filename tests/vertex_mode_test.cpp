@@ -113,6 +113,70 @@ TEST(VertexHierarchy, MultipleComponentsBoundariesAndDegenerateInputStayValid) {
   EXPECT_TRUE(BuildVertexHierarchy(6, junk, kChooseVertexLevels, 1, &t).ok());
 }
 
+// The hierarchy is part of the format (format-spec 3.2): the decoder must
+// derive, from any triangle list, exactly what the encoder derived. A hash of
+// everything it derives on 3000 damaged grids (holes, duplicate, flipped,
+// stray, degenerate and out-of-range faces, some lists shuffled) pins that
+// down, so that a faster derivation that changes one choice on odd input is
+// caught here rather than as streams that decode wrong. A change to the hash
+// is a change to the format.
+TEST(VertexHierarchy, DamagedGridsDeriveThePinnedHierarchies) {
+  auto mix = [](uint64_t h, uint64_t x) { return (h ^ x) * 0x100000001b3ull; };
+  uint64_t all = 0xcbf29ce484222325ull;
+  size_t built = 0, levels = 0;
+  for (uint32_t seed = 0; seed < 3000; ++seed) {
+    std::mt19937 rng(seed);  // its outputs are fixed by the standard; nothing else random is used
+    const uint32_t w = 3 + rng() % 28, h = 3 + rng() % 28, n = w * h;
+    std::vector<Triangle> t;
+    for (uint32_t y = 0; y + 1 < h; ++y)
+      for (uint32_t x = 0; x + 1 < w; ++x) {
+        const uint32_t a = y * w + x, b = a + 1, c = a + w, d = c + 1;
+        if (rng() % 2)
+          t.push_back({a, b, d}), t.push_back({a, d, c});
+        else
+          t.push_back({a, b, c}), t.push_back({b, d, c});
+      }
+    const size_t damage = seed % 8 == 0 ? 0 : 1 + rng() % 12;
+    for (size_t k = 0; k < damage && !t.empty(); ++k) {
+      const uint32_t kind = rng() % 6;
+      const size_t f = rng() % t.size();
+      if (kind == 0) t.erase(t.begin() + std::ptrdiff_t(f));
+      if (kind == 1) t.push_back(t[f]);
+      if (kind == 2) std::swap(t[f][0], t[f][1]);
+      if (kind == 3) t.push_back({uint32_t(rng() % n), uint32_t(rng() % n), uint32_t(rng() % n)});
+      if (kind == 4) t.push_back({t[f][0], t[f][0], t[f][1]});
+      if (kind == 5) t.push_back({t[f][0], t[f][1], n + uint32_t(rng() % 3)});
+    }
+    if (seed % 3 == 0)
+      for (size_t i = t.size(); i > 1; --i) std::swap(t[i - 1], t[rng() % i]);  // Fisher-Yates
+    VertexHierarchy vh;
+    const Status st = BuildVertexHierarchy(n, t, kChooseVertexLevels, 1 + rng() % 40, &vh);
+    uint64_t one = mix(0xcbf29ce484222325ull, st.ok());
+    if (st.ok()) {
+      ++built, levels += vh.h.levels;
+      for (uint32_t x : vh.h.level_vertices) one = mix(one, x);
+      for (uint32_t x : vh.vertex_of) one = mix(one, x);
+      for (uint32_t x : vh.h.tree_parent) one = mix(one, x);
+      for (const std::vector<Triangle>& level : vh.h.level_triangles)
+        for (const Triangle& tr : level)
+          for (uint32_t c : tr) one = mix(one, c);
+      for (uint32_t x : vh.stencils.index) one = mix(one, x);
+      for (uint32_t x : vh.stencils.fan) one = mix(one, x);
+      for (float x : vh.stencils.update) {
+        uint32_t bits;
+        std::memcpy(&bits, &x, 4);
+        one = mix(one, bits);
+      }
+    }
+    all = mix(all, one);
+  }
+  EXPECT_EQ(built, 3000u);
+  EXPECT_GT(levels, 3000u);  // the grids do get simplified
+  char hex[17];
+  std::snprintf(hex, sizeof(hex), "%016llx", static_cast<unsigned long long>(all));
+  EXPECT_STREQ(hex, "f088ef6ade4b01ff");  // the same from the hierarchy code of commit 71dbdb1 on
+}
+
 // Zero levels is zero rounds, not "choose": the decoder must not build levels
 // the encoder did not code (a mesh with fewer vertices than the base size).
 TEST(VertexHierarchy, ZeroLevelsMeansNoRound) {
