@@ -329,6 +329,7 @@ void InverseSpatialRows(const SpatialTransform& t, float* rows, size_t width, co
       std::vector<float>().swap(lanes);
       lanes.reserve(cols * B);
       AdviseHugePages(lanes.data(), cols * B * sizeof(float));
+      PrefaultPages(lanes.data(), cols * B * sizeof(float));  // below 2 MiB, 4 KiB pages: their faults in one call
     }
     lanes.resize(cols * B);
     const size_t r0 = batch * B;

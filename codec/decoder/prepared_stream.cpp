@@ -125,7 +125,9 @@ Status PrepareStream(const uint8_t* data, const std::vector<ChunkRef>& chunks, c
   p->output = std::make_unique<OutputMap>(head, h, lod, opt.original_connectivity, orig, std::move(out_index), unweld,
                                           prepared_count);
   p->spatial = head.mode == CodecMode::kSpatioTemporal || vertex_mode;
-  p->low_t = vertex_mode ? SpatialTransform{&h, vh.stencils, !head.global_frame_low_band}
+  // Mode 4's stencils move into the transform (nothing else reads them): a copy
+  // would be fresh memory, a page fault per 4 KiB on a process's first decode.
+  p->low_t = vertex_mode ? SpatialTransform{&h, std::move(base.vh.stencils), !head.global_frame_low_band}
                          : MakeSpatialTransform(h, head.spatial_filter, !head.global_frame_low_band);
   // Mode 3's high bands only (mode 4's hierarchy has no parent edges to build stencils from).
   p->high_spatial = head.mode == CodecMode::kSpatioTemporal && head.spatial_high_bands;
