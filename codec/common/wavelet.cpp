@@ -218,17 +218,37 @@ MESHWAVE_ROW_CLONES void InverseTemporalColumns(float* rows, uint32_t n, size_t 
       // Interleave: rows [0, lows) are even, [lows, len) odd.
       tmp.resize(size_t(len) * w);
       for (uint32_t i = 0; i < len; ++i) std::memcpy(tmp.data() + size_t(i) * w, block + size_t(i) * width, w * sizeof(float));
-      for (uint32_t i = 0; i < len; ++i) {
-        const uint32_t src = (i % 2 == 0) ? i / 2 : lows + i / 2;
-        const float scale = 1.f / ((i % 2 == 0) ? s.even_scale : s.odd_scale);
-        float* dst = block + size_t(i) * width;
-        const float* from = tmp.data() + size_t(src) * w;
-        if (scale != 1.f)
-          for (size_t c = 0; c < w; ++c) dst[c] = from[c] * scale;
-        else
-          std::memcpy(dst, from, w * sizeof(float));
+      // The interleave and the lifting steps (last step first) in one sweep
+      // down the rows: at time T row T is interleaved and the j-th step
+      // undone (j from 0) lifts row T - 1 - j, which reads its neighbours as
+      // the steps before left them and before the steps after change them.
+      // The same operations on the same values as one pass per step
+      // (LiftRows), with a few rows live instead of the whole block.
+      const uint32_t steps = uint32_t(s.steps.size());
+      for (uint32_t time = 0; time < len + steps; ++time) {
+        if (time < len) {
+          const uint32_t i = time, src = (i % 2 == 0) ? i / 2 : lows + i / 2;
+          const float scale = 1.f / ((i % 2 == 0) ? s.even_scale : s.odd_scale);
+          float* dst = block + size_t(i) * width;
+          const float* from = tmp.data() + size_t(src) * w;
+          if (scale != 1.f)
+            for (size_t c = 0; c < w; ++c) dst[c] = from[c] * scale;
+          else
+            std::memcpy(dst, from, w * sizeof(float));
+        }
+        if (len < 2) continue;
+        for (uint32_t j = 0; j < steps && j < time; ++j) {
+          const uint32_t i = time - 1 - j;
+          const LiftingStep& st = s.steps[steps - 1 - j];
+          if (i >= len || (i % 2 == 0) != st.update) continue;
+          const uint32_t l = i == 0 ? 1 : i - 1, r = i + 1 < len ? i + 1 : 2 * len - 2 - (i + 1);
+          float* x = block + size_t(i) * width;
+          const float* xl = block + size_t(l) * width;
+          const float* xr = block + size_t(r) * width;
+          const float wl = -1.f * st.left, wr = -1.f * st.right;
+          for (size_t c = 0; c < w; ++c) x[c] += wl * xl[c] + wr * xr[c];
+        }
       }
-      for (size_t st = s.steps.size(); st-- > 0;) wavelet_detail::LiftRows(block, len, width, w, s.steps[st], -1.f);
     }
   }
 }
