@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <random>
 #include <set>
 
@@ -86,6 +87,40 @@ TEST_P(TemporalLifting, PerfectReconstruction) {
     for (size_t i = 0; i < x.size(); ++i) err = std::max(err, std::fabs(x[i] - y[i]));
     EXPECT_LT(err, 2e-5f) << "n " << n;
   }
+}
+
+// The inverse runs the interleave and every lifting step in one sweep down the
+// rows; the bits must be those of the definition, one pass per step
+// (wavelet_detail::LiftRows), which is what the encoder and the format assume.
+TEST(TemporalLifting, TheInverseSweepGivesTheBitsOfOnePassPerStep) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u(-100.f, 100.f);
+  for (TemporalFilter filter : {TemporalFilter::kHaar, TemporalFilter::kLeGall53, TemporalFilter::kCdf97})
+    for (uint32_t n = 1; n <= 40; ++n)
+      for (uint32_t levels = 0; levels <= 6; ++levels)
+        for (uint32_t stop = 0; stop <= levels; ++stop) {
+          const size_t width = 1 + rng() % 1300;
+          std::vector<float> x(n * width);
+          for (float& v : x) v = u(rng);
+          std::vector<float> ref = x;
+          InverseTemporal(x.data(), n, width, filter, levels, stop);
+          const TemporalBands bands = MakeTemporalBands(n, levels);
+          const LiftingScheme& s = TemporalScheme(filter);
+          std::vector<uint32_t> lengths{n};
+          for (uint32_t k = 0; k < bands.levels; ++k) lengths.push_back((lengths.back() + 1) / 2);
+          for (uint32_t k = bands.levels; k-- > stop;) {
+            const uint32_t len = lengths[k], lows = lengths[k + 1];
+            const std::vector<float> band(ref.begin(), ref.begin() + std::ptrdiff_t(len * width));
+            for (uint32_t i = 0; i < len; ++i) {
+              const float scale = 1.f / ((i % 2 == 0) ? s.even_scale : s.odd_scale);
+              const float* from = band.data() + size_t((i % 2 == 0) ? i / 2 : lows + i / 2) * width;
+              for (size_t c = 0; c < width; ++c) ref[i * width + c] = scale != 1.f ? from[c] * scale : from[c];
+            }
+            for (size_t st = s.steps.size(); st-- > 0;) wavelet_detail::LiftRows(ref.data(), len, width, width, s.steps[st], -1.f);
+          }
+          ASSERT_EQ(std::memcmp(x.data(), ref.data(), x.size() * sizeof(float)), 0)
+              << "filter " << int(filter) << " frames " << n << " levels " << levels << " stop " << stop;
+        }
 }
 
 TEST_P(TemporalLifting, ConstantSignalHasNoHighBand) {
