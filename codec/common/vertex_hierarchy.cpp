@@ -46,14 +46,16 @@ class FaceLists {
     }
     pool_[size_t(begin_[v]) + size_[v]++] = f;
   }
-  // Removes f's first entry from v's list (a degenerate face is listed twice
-  // at a vertex it names twice), keeping the others' order.
+  // Removes one entry of f from v's list (a degenerate face is listed twice
+  // at a vertex it names twice), the list's last entry moved into its place:
+  // nothing the rounds derive depends on a list's order (a fan starts at its
+  // least vertex or its chain's start, counts and tests are of sets).
   void Erase(uint32_t v, uint32_t f) {
     uint32_t* l = pool_.data() + begin_[v];
     uint32_t* end = l + size_[v];
     uint32_t* at = std::find(l, end, f);
     if (at == end) return;
-    std::copy(at + 1, end, at);
+    *at = end[-1];
     --size_[v];
   }
   void Clear(uint32_t v) { size_[v] = 0; }
