@@ -126,7 +126,7 @@ TEST(VertexHierarchy, DamagedGridsDeriveThePinnedHierarchies) {
   size_t built = 0, levels = 0;
   for (uint32_t seed = 0; seed < 3000; ++seed) {
     std::mt19937 rng(seed);  // its outputs are fixed by the standard; nothing else random is used
-    const uint32_t w = 3 + rng() % 28, h = 3 + rng() % 28, n = w * h;
+    const uint32_t w = 3 + uint32_t(rng() % 28), h = 3 + uint32_t(rng() % 28), n = w * h;
     std::vector<Triangle> t;
     for (uint32_t y = 0; y + 1 < h; ++y)
       for (uint32_t x = 0; x + 1 < w; ++x) {
@@ -138,7 +138,7 @@ TEST(VertexHierarchy, DamagedGridsDeriveThePinnedHierarchies) {
       }
     const size_t damage = seed % 8 == 0 ? 0 : 1 + rng() % 12;
     for (size_t k = 0; k < damage && !t.empty(); ++k) {
-      const uint32_t kind = rng() % 6;
+      const uint32_t kind = uint32_t(rng() % 6);
       const size_t f = rng() % t.size();
       if (kind == 0) t.erase(t.begin() + std::ptrdiff_t(f));
       if (kind == 1) t.push_back(t[f]);
@@ -150,7 +150,7 @@ TEST(VertexHierarchy, DamagedGridsDeriveThePinnedHierarchies) {
     if (seed % 3 == 0)
       for (size_t i = t.size(); i > 1; --i) std::swap(t[i - 1], t[rng() % i]);  // Fisher-Yates
     VertexHierarchy vh;
-    const Status st = BuildVertexHierarchy(n, t, kChooseVertexLevels, 1 + rng() % 40, &vh);
+    const Status st = BuildVertexHierarchy(n, t, kChooseVertexLevels, 1 + uint32_t(rng() % 40), &vh);
     uint64_t one = mix(0xcbf29ce484222325ull, st.ok());
     if (st.ok()) {
       ++built, levels += vh.h.levels;
