@@ -9,7 +9,6 @@
 #include "huge_pages.h"
 #include "parallel.h"
 
-
 namespace meshwave {
 namespace {
 
