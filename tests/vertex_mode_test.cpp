@@ -270,6 +270,71 @@ INSTANTIATE_TEST_SUITE_P(Frames, VertexLifting, ::testing::Bool(),
 // The decoder synthesizes several rows at once (SIMD lanes); every row must
 // get the bits the one-row synthesis gives it, including the lanes whose fan
 // frames take a special case (a collapsed fan, a fan along its own normal).
+// The fan frame's tangent, P(C) - n x S (format-spec 6), is the sum of the
+// fan's in-plane offsets turned back by their places: the same direction as
+// that sum taken the long way, in binary64, in the plane of the frame towards
+// r_0; where the normal vanishes, the frame towards r_0 (the identity here).
+TEST(VertexLifting, FanTangentIsTheTurnedSumOfTheInPlaneOffsets) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(-1.f, 1.f);
+  for (uint32_t k = 3; k <= 70; ++k) {  // past FanTurns' table too
+    for (int trial = 0; trial < 20; ++trial) {
+      Stencils s;
+      s.fan_begin = {0, k};
+      std::vector<float> p(size_t(k) * 3);
+      const float noise = trial < 10 ? 0.2f : 1.f;  // near-regular fans, then wild ones
+      for (uint32_t i = 0; i < k; ++i) {
+        s.fan.push_back(i);
+        const double a = 6.283185307179586 * i / k;
+        p[i * 3] = float(std::cos(a)) + noise * u(rng), p[i * 3 + 1] = float(std::sin(a)) + noise * u(rng);
+        p[i * 3 + 2] = noise * u(rng);
+      }
+      float f[9];
+      wavelet_detail::FanFrame(s, 0, p.data(), f);
+      double c[3] = {0, 0, 0}, n[3] = {0, 0, 0};
+      for (uint32_t i = 0; i < k; ++i)
+        for (int d = 0; d < 3; ++d) c[d] += p[i * 3 + d] / double(k);
+      auto off = [&](uint32_t i, int d) { return double(p[(i % k) * 3 + d]) - c[d]; };
+      for (uint32_t i = 0; i < k; ++i) {
+        n[0] += off(i, 1) * off(i + 1, 2) - off(i, 2) * off(i + 1, 1);
+        n[1] += off(i, 2) * off(i + 1, 0) - off(i, 0) * off(i + 1, 2);
+        n[2] += off(i, 0) * off(i + 1, 1) - off(i, 1) * off(i + 1, 0);
+      }
+      const double nl = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+      for (double& x : n) x /= nl;
+      // (t0, u0): the frame towards r_0.
+      double t0[3], e_n = 0;
+      for (int d = 0; d < 3; ++d) e_n += off(0, d) * n[d];
+      for (int d = 0; d < 3; ++d) t0[d] = off(0, d) - e_n * n[d];
+      const double tl0 = std::sqrt(t0[0] * t0[0] + t0[1] * t0[1] + t0[2] * t0[2]);
+      for (double& x : t0) x /= tl0;
+      const double u0[3] = {n[1] * t0[2] - n[2] * t0[1], n[2] * t0[0] - n[0] * t0[2], n[0] * t0[1] - n[1] * t0[0]};
+      double zx = 0, zy = 0;
+      for (uint32_t i = 0; i < k; ++i) {
+        const double x = off(i, 0) * t0[0] + off(i, 1) * t0[1] + off(i, 2) * t0[2];
+        const double y = off(i, 0) * u0[0] + off(i, 1) * u0[1] + off(i, 2) * u0[2];
+        const double a = 6.283185307179586 * i / k;
+        zx += x * std::cos(a) + y * std::sin(a), zy += y * std::cos(a) - x * std::sin(a);
+      }
+      const double zl = std::hypot(zx, zy);
+      ASSERT_GT(zl, 1e-3) << k << " " << trial;
+      for (int d = 0; d < 3; ++d) {
+        EXPECT_NEAR(f[d], n[d], 1e-4) << "normal, fan of " << k << ", trial " << trial;
+        EXPECT_NEAR(f[3 + d], (zx * t0[d] + zy * u0[d]) / zl, 1e-4) << "tangent, fan of " << k << ", trial " << trial;
+        EXPECT_NEAR(f[6 + d], n[(d + 1) % 3] * f[3 + (d + 2) % 3] - n[(d + 2) % 3] * f[3 + (d + 1) % 3], 1e-4);
+      }
+    }
+  }
+  // A fan on a line has no normal: the frame towards r_0 (OrthonormalFrame), the identity.
+  Stencils s;
+  s.fan_begin = {0, 4};
+  s.fan = {0, 1, 2, 3};
+  const std::vector<float> line = {0, 0, 0, 1, 0, 0, 2, 0, 0, 3, 0, 0};
+  float f[9];
+  wavelet_detail::FanFrame(s, 0, line.data(), f);
+  for (int i = 0; i < 9; ++i) EXPECT_EQ(f[i], i % 4 == 0 ? 1.f : 0.f) << i;
+}
+
 TEST(VertexLifting, RowsAtOnceGiveTheOneRowBits) {
   const Animation a = HorseOrTorus();
   VertexHierarchy vh;

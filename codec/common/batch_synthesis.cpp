@@ -18,9 +18,6 @@ constexpr uint32_t B = kSynthesisLanes;
 // operations, lowered to whatever SIMD the target has, or to scalar code).
 typedef float VF __attribute__((vector_size(B * sizeof(float))));
 typedef int32_t VI __attribute__((vector_size(B * sizeof(int32_t))));
-typedef float VH __attribute__((vector_size(4 * sizeof(float))));
-typedef double VD4 __attribute__((vector_size(4 * sizeof(double))));
-typedef int32_t VI4 __attribute__((vector_size(4 * sizeof(int32_t))));
 
 // The lanes of vertex v: component d of lane l at p[(3 v + d) * B + l].
 inline VF Load(const float* p) {
@@ -31,7 +28,7 @@ inline VF Load(const float* p) {
 inline void Store(float* p, VF v) { std::memcpy(p, &v, sizeof(v)); }
 inline VF Splat(float x) { return VF{} + x; }
 // Square roots element by element: with -fno-math-errno the compiler makes
-// each one SIMD instruction (vsqrtps / vsqrtpd on 256 bits in the AVX2 clone,
+// each one SIMD instruction (vsqrtps on 256 bits in the AVX2 clone,
 // two 128-bit ones elsewhere), the same correctly rounded values, and the
 // vector stays in registers (a store of halves read back whole would stall
 // store-to-load forwarding).
@@ -39,23 +36,6 @@ inline VF Sqrt(VF x) {
   VF r;
   for (uint32_t l = 0; l < B; ++l) r[l] = std::sqrt(x[l]);
   return r;
-}
-inline VD4 Sqrt(VD4 x) {
-  VD4 r;
-  for (int l = 0; l < 4; ++l) r[l] = std::sqrt(x[l]);
-  return r;
-}
-static_assert(B == 8, "the lanes as two halves of four");
-inline VH Lo(VF v) { return __builtin_shufflevector(v, v, 0, 1, 2, 3); }
-inline VH Hi(VF v) { return __builtin_shufflevector(v, v, 4, 5, 6, 7); }
-inline VF Join(VH lo, VH hi) { return __builtin_shufflevector(lo, hi, 0, 1, 2, 3, 4, 5, 6, 7); }
-inline VI Join(VI4 lo, VI4 hi) { return __builtin_shufflevector(lo, hi, 0, 1, 2, 3, 4, 5, 6, 7); }
-inline VD4 Wide(VH v) { return __builtin_convertvector(v, VD4); }
-// Four lanes from memory, widened to double.
-inline VD4 Widen(const float* p) {
-  VH v;
-  std::memcpy(&v, p, sizeof(v));
-  return Wide(v);
 }
 struct V3 {
   VF x, y, z;
@@ -79,63 +59,37 @@ inline void StoreVertex(float* p, uint32_t v, const V3& a) {
 #define MESHWAVE_LANE_CLONES
 #endif
 
-// The tangent of four lanes (those at o, o + 3 B, ...: the in-plane offsets
-// du, dw of each fan vertex) turned back by each vertex's place and summed in
-// double, then normalised onto the plane (t, u): out[d] = component d; the
-// result is -1 in a lane whose sum is not zero.
-__attribute__((always_inline)) inline VI4 TurnedHalf(const float* o, const double* turns, uint32_t count,
-                                                     VH tx, VH ty, VH tz, VH ux, VH uy, VH uz, VH out[3]) {
-  VD4 zx{}, zy{};
-  for (uint32_t k = 0; k < count; ++k) {
-    const double cs = turns[2 * k], sn = turns[2 * k + 1];
-    const VD4 du = Widen(o + size_t(k) * 3 * B), dw = Widen(o + (size_t(k) * 3 + 1) * B);
-    zx += du * cs + dw * sn;
-    zy += dw * cs - du * sn;
-  }
-  const VD4 zl = Sqrt(zx * zx + zy * zy);
-  out[0] = __builtin_convertvector((zx * Wide(tx) + zy * Wide(ux)) / zl, VH);
-  out[1] = __builtin_convertvector((zx * Wide(ty) + zy * Wide(uy)) / zl, VH);
-  out[2] = __builtin_convertvector((zx * Wide(tz) + zy * Wide(uz)) / zl, VH);
-  return __builtin_convertvector(zl > 0, VI4);
-}
-
 // Vertices whose frames are computed together (FanFramesChunk).
 constexpr uint32_t kChunk = 16;
 
 // wavelet_detail::FanFrame of new vertices i0 .. i0 + m - 1 (m <= kChunk) in
-// every lane: f[j] = (n, t, b) of vertex i0 + j. `offsets` and `turns` are
-// scratch (the fans' offsets from their centroids; the cos and sin of the
-// turns of fans too large for FanTurns' table). In steps over the whole chunk,
-// each a loop over independent vertices: one vertex's frame is a chain of
-// square roots and divisions, each waiting on the one before, and a step's
-// loop lets the next vertices' work overlap them. The fans hold coarser
-// vertices only, so the frames read no position that the chunk's vertices
-// change.
+// every lane: f[j] = (n, t, b) of vertex i0 + j. `turns` is scratch (the cos
+// and sin of the turns of fans too large for FanTurns' table). In steps over
+// the whole chunk, each a loop over independent vertices: one vertex's frame
+// is a chain of square roots and divisions, each waiting on the one before,
+// and a step's loop lets the next vertices' work overlap them. The fans hold
+// coarser vertices only, so the frames read no position that the chunk's
+// vertices change.
 __attribute__((always_inline)) inline void FanFramesChunk(const Stencils& s, uint32_t i0, uint32_t m, const float* p,
-                                                          V3 (*f)[3], std::vector<float>* offsets,
-                                                          std::vector<double>* turns) {
+                                                          V3 (*f)[3], std::vector<float>* turns) {
   const uint32_t fb = s.fan_begin[i0];
-  const size_t total = s.fan_begin[i0 + m] - fb;
-  offsets->resize(total * 3 * B);  // fan vertex k of vertex i at lane vertex fan_begin[i] + k - fb
-  turns->resize(total * 2);
-  float* const o_all = offsets->data();
+  turns->resize(size_t(s.fan_begin[i0 + m] - fb) * 2);
   // The turns first, from their table (a call in a loop of vector code would
   // spill every register); a fan past the table's sizes gets them in scratch.
-  const double* turn_of[kChunk];
+  const float* turn_of[kChunk];
   for (uint32_t j = 0; j < m; ++j) {
     const uint32_t b = s.fan_begin[i0 + j], count = s.fan_begin[i0 + j + 1] - b;
     turn_of[j] = wavelet_detail::FanTurns(count);
     if (turn_of[j]) continue;
-    double* turn = turns->data() + 2 * size_t(b - fb);
+    float* turn = turns->data() + 2 * size_t(b - fb);
     for (uint32_t k = 0; k < count; ++k) wavelet_detail::FanTurn(k, count, &turn[2 * k], &turn[2 * k + 1]);
     turn_of[j] = turn;
   }
-  // The offsets from the fan's centroid and the normal of the fan polygon.
-  V3 n[kChunk], t[kChunk], u[kChunk];
-  VI ok[kChunk];
+  // The normal of the fan polygon around its centroid, and the offsets
+  // weighted by the cos (C) and sin (S) of their places.
+  V3 n[kChunk], cs_sum[kChunk], sn_sum[kChunk];
   for (uint32_t j = 0; j < m; ++j) {
     const uint32_t b = s.fan_begin[i0 + j], e = s.fan_begin[i0 + j + 1], count = e - b;
-    float* o = o_all + size_t(b - fb) * 3 * B;
     V3 c{};
     for (uint32_t k = b; k < e; ++k) {
       const V3 x = LoadVertex(p, s.fan[k]);
@@ -143,66 +97,47 @@ __attribute__((always_inline)) inline void FanFramesChunk(const Stencils& s, uin
     }
     const float inv = 1.f / float(count);
     c.x *= inv, c.y *= inv, c.z *= inv;
+    const V3 r0 = LoadVertex(p, s.fan[b]);
+    const V3 a0{r0.x - c.x, r0.y - c.y, r0.z - c.z};
+    V3 q{}, cs{}, sn{};
+    V3 a = a0;
+    const float* turn = turn_of[j];
     for (uint32_t k = 0; k < count; ++k) {
-      const V3 x = LoadVertex(p, s.fan[b + k]);
-      StoreVertex(o, k, {x.x - c.x, x.y - c.y, x.z - c.z});
-    }
-    V3 q{};
-    for (uint32_t k = 0; k < count; ++k) {
-      const V3 a = LoadVertex(o, k);
-      const V3 r = LoadVertex(o, k + 1 < count ? k + 1 : 0);
+      V3 r = a0;
+      if (k + 1 < count) {
+        const V3 x = LoadVertex(p, s.fan[b + k + 1]);
+        r = {x.x - c.x, x.y - c.y, x.z - c.z};
+      }
       q.x += a.y * r.z - a.z * r.y;
       q.y += a.z * r.x - a.x * r.z;
       q.z += a.x * r.y - a.y * r.x;
+      const float ck = turn[2 * k], sk = turn[2 * k + 1];
+      cs.x += ck * a.x, cs.y += ck * a.y, cs.z += ck * a.z;
+      sn.x += sk * a.x, sn.y += sk * a.y, sn.z += sk * a.z;
+      a = r;
     }
-    n[j] = q;
+    n[j] = q, cs_sum[j] = cs, sn_sum[j] = sn;
   }
-  // OrthonormalFrame towards r_0; `ok` clears the lanes of its special cases.
+  // The unit normal, then the tangent T = P(C) - n x S; `ok` clears the lanes
+  // whose normal or tangent vanishes (or is not finite): the one-row code
+  // gives those the frame towards r_0.
   const VF max = Splat(FLT_MAX);
   for (uint32_t j = 0; j < m; ++j) {
-    const V3 edge = LoadVertex(o_all + size_t(s.fan_begin[i0 + j] - fb) * 3 * B, 0);
-    V3& nj = n[j];
+    V3 nj = n[j];
+    const V3 cj = cs_sum[j], sj = sn_sum[j];
     const VF nl = Sqrt(nj.x * nj.x + nj.y * nj.y + nj.z * nj.z);
-    const VF el = Sqrt(edge.x * edge.x + edge.y * edge.y + edge.z * edge.z);
     nj.x /= nl, nj.y /= nl, nj.z /= nl;
-    const VF en = edge.x * nj.x + edge.y * nj.y + edge.z * nj.z;
-    V3 tj{edge.x - en * nj.x, edge.y - en * nj.y, edge.z - en * nj.z};
+    const VF cn = cj.x * nj.x + cj.y * nj.y + cj.z * nj.z;
+    V3 tj{(cj.x - cn * nj.x) - (nj.y * sj.z - nj.z * sj.y), (cj.y - cn * nj.y) - (nj.z * sj.x - nj.x * sj.z),
+          (cj.z - cn * nj.z) - (nj.x * sj.y - nj.y * sj.x)};
     const VF tl = Sqrt(tj.x * tj.x + tj.y * tj.y + tj.z * tj.z);
     tj.x /= tl, tj.y /= tl, tj.z /= tl;
-    ok[j] = (nl > 1e-30f) & (el > 1e-30f) & (nl <= max) & (el <= max) & (tl > Splat(1e-6f) * el);
-    t[j] = tj;
-    u[j] = {nj.y * tj.z - nj.z * tj.y, nj.z * tj.x - nj.x * tj.z, nj.x * tj.y - nj.y * tj.x};
-  }
-  // The tangent from every fan vertex, turned back by its place in the fan:
-  // the in-plane offsets in float, then their turned sum in double, four lanes
-  // at a time (a vector of four doubles is one AVX register), each half of the
-  // lanes kept in registers.
-  for (uint32_t j = 0; j < m; ++j) {
-    const uint32_t b = s.fan_begin[i0 + j], count = s.fan_begin[i0 + j + 1] - b;
-    float* o = o_all + size_t(b - fb) * 3 * B;
-    const V3 tj = t[j], uj = u[j];
-    for (uint32_t k = 0; k < count; ++k) {
-      V3 y = LoadVertex(o, k);
-      const VF du = y.x * tj.x + y.y * tj.y + y.z * tj.z;
-      const VF dw = y.x * uj.x + y.y * uj.y + y.z * uj.z;
-      y.x = du, y.y = dw;
-      StoreVertex(o, k, y);
-    }
-    VH turned_lo[3], turned_hi[3];
-    const VI4 ok_lo =
-        TurnedHalf(o, turn_of[j], count, Lo(tj.x), Lo(tj.y), Lo(tj.z), Lo(uj.x), Lo(uj.y), Lo(uj.z), turned_lo);
-    const VI4 ok_hi =
-        TurnedHalf(o + 4, turn_of[j], count, Hi(tj.x), Hi(tj.y), Hi(tj.z), Hi(uj.x), Hi(uj.y), Hi(uj.z), turned_hi);
-    ok[j] &= Join(ok_lo, ok_hi);
-    t[j] = {Join(turned_lo[0], turned_hi[0]), Join(turned_lo[1], turned_hi[1]), Join(turned_lo[2], turned_hi[2])};
-  }
-  for (uint32_t j = 0; j < m; ++j) {
-    const V3 nj = n[j], tj = t[j];
+    const VI ok = (nl > 1e-30f) & (nl <= max) & (tl > 0) & (tl <= max);
     f[j][0] = nj, f[j][1] = tj;
     f[j][2] = {nj.y * tj.z - nj.z * tj.y, nj.z * tj.x - nj.x * tj.z, nj.x * tj.y - nj.y * tj.x};
-    // A special case in any step: that lane's frame from the one-row code.
+    // A special case: that lane's frame from the one-row code.
     for (uint32_t l = 0; l < B; ++l) {
-      if (ok[j][l]) continue;
+      if (ok[l]) continue;
       float one[9];
       wavelet_detail::FanFrame(s, i0 + j, p + l, one, B);
       for (int k = 0; k < 3; ++k)
@@ -219,7 +154,7 @@ __attribute__((always_inline)) inline void ToXyz(float* p, uint32_t v, const V3 
 }
 
 MESHWAVE_LANE_CLONES void SynthesizeLanes(const SpatialTransform& t, float* p, uint32_t top,
-                                          std::vector<float>* offsets, std::vector<double>* turns) {
+                                          std::vector<float>* turns) {
   const Hierarchy& h = *t.hierarchy;
   const Stencils& s = t.stencils;
   const uint32_t base = h.base_count();
@@ -234,7 +169,7 @@ MESHWAVE_LANE_CLONES void SynthesizeLanes(const SpatialTransform& t, float* p, u
       for (uint32_t v0 = fan_start; v0 < last; v0 += kChunk) {
         const uint32_t m = std::min(kChunk, last - v0);
         V3 f[kChunk][3];
-        FanFramesChunk(s, v0 - base, m, p, f, offsets, turns);
+        FanFramesChunk(s, v0 - base, m, p, f, turns);
         for (uint32_t j = 0; j < m; ++j) ToXyz(p, v0 + j, f[j]);
       }
     }
@@ -322,8 +257,7 @@ void InverseSpatialRows(const SpatialTransform& t, float* rows, size_t width, co
   // Batches of B rows, each on one worker with its own lanes.
   ParallelFor((count + B - 1) / B, threads, [&](size_t batch) {
     thread_local std::vector<float> lanes;
-    thread_local std::vector<float> offsets;
-    thread_local std::vector<double> turns;
+    thread_local std::vector<float> turns;
     if (lanes.capacity() < cols * B) {  // on huge pages before the first touch (48 MB at 500,000 vertices)
       std::vector<float>().swap(lanes);
       lanes.reserve(cols * B);
@@ -338,7 +272,7 @@ void InverseSpatialRows(const SpatialTransform& t, float* rows, size_t width, co
     for (uint32_t l = 0; l < B; ++l) src[l] = rows + size_t(row_ids[r0 + std::min<size_t>(l, used - 1)]) * width;
     float* q = lanes.data();
     ToLanes(src, cols, q);
-    SynthesizeLanes(t, q, top, &offsets, &turns);
+    SynthesizeLanes(t, q, top, &turns);
     FromLanes(q, cols, uint32_t(used), src);
   });
 }

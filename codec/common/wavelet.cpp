@@ -1,6 +1,7 @@
 #include "wavelet.h"
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <cstring>
 
@@ -126,33 +127,34 @@ void OrthonormalFrame(const float normal[3], const float e[3], float f[9]) {
 namespace {
 
 // cos and sin of 2 pi k / n, from a table for the fan sizes a vertex hierarchy
-// has (the same values std::cos and std::sin give, computed once).
+// has (the values std::cos and std::sin give in binary64, rounded to binary32,
+// computed once).
 constexpr uint32_t kFanTable = 64;
 struct FanTurnTable {
-  double turn[kFanTable][2 * kFanTable];  // of n: cos, sin of each k, interleaved
+  float turn[kFanTable][2 * kFanTable];  // of n: cos, sin of each k, interleaved
   FanTurnTable() {
     for (uint32_t n = 1; n < kFanTable; ++n)
       for (uint32_t k = 0; k < n; ++k) {
         const double a = 6.283185307179586 * double(k) / double(n);
-        turn[n][2 * k] = std::cos(a), turn[n][2 * k + 1] = std::sin(a);
+        turn[n][2 * k] = float(std::cos(a)), turn[n][2 * k + 1] = float(std::sin(a));
       }
   }
 };
 
 }  // namespace
 
-const double* FanTurns(uint32_t n) {
+const float* FanTurns(uint32_t n) {
   static const FanTurnTable table;
   return n > 0 && n < kFanTable ? table.turn[n] : nullptr;
 }
 
-void FanTurn(uint32_t k, uint32_t n, double* c, double* s) {
-  if (const double* t = FanTurns(n)) {
+void FanTurn(uint32_t k, uint32_t n, float* c, float* s) {
+  if (const float* t = FanTurns(n)) {
     *c = t[2 * k], *s = t[2 * k + 1];
     return;
   }
   const double a = 6.283185307179586 * double(k) / double(n);
-  *c = std::cos(a), *s = std::sin(a);
+  *c = float(std::cos(a)), *s = float(std::sin(a));
 }
 
 void FanFrame(const Stencils& s, uint32_t i, const float* p, float frame[9], size_t stride) {
@@ -163,37 +165,42 @@ void FanFrame(const Stencils& s, uint32_t i, const float* p, float frame[9], siz
     for (int d = 0; d < 3; ++d) c[d] += at(k, d);
   const float inv = 1.f / float(k_count);
   for (float& x : c) x *= inv;
-  float n[3] = {0, 0, 0};
+  // The normal of the fan polygon, and the fan's offsets weighted by the cos
+  // and sin of their places (2 pi k / K): C = sum cos * (r_k - c), S = sum
+  // sin * (r_k - c).
+  float n[3] = {0, 0, 0}, cs_sum[3] = {0, 0, 0}, sn_sum[3] = {0, 0, 0};
   for (uint32_t k = b; k < e; ++k) {
     const uint32_t l = k + 1 < e ? k + 1 : b;
     const float a[3] = {at(k, 0) - c[0], at(k, 1) - c[1], at(k, 2) - c[2]};
     const float q[3] = {at(l, 0) - c[0], at(l, 1) - c[1], at(l, 2) - c[2]};
     n[0] += a[1] * q[2] - a[2] * q[1], n[1] += a[2] * q[0] - a[0] * q[2], n[2] += a[0] * q[1] - a[1] * q[0];
+    float cs, sn;
+    FanTurn(k - b, k_count, &cs, &sn);
+    for (int d = 0; d < 3; ++d) cs_sum[d] += cs * a[d], sn_sum[d] += sn * a[d];
   }
+  // Tangent from every fan vertex: r_k's offset in the plane of n turned back
+  // by its place, summed, T = P(C) - n x S (P: the part orthogonal to n).
+  // Measured against the direction to r_0 alone (horse at 2 / 4 bpvf, KG %):
+  // 0.267 / 0.089 against 0.280 / 0.095 (unit directions instead of offsets:
+  // 0.272 / 0.091).
+  const float nl = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+  if (nl > 1e-30f && nl <= FLT_MAX) {
+    const float nn[3] = {n[0] / nl, n[1] / nl, n[2] / nl};
+    const float cn = cs_sum[0] * nn[0] + cs_sum[1] * nn[1] + cs_sum[2] * nn[2];
+    float t[3] = {(cs_sum[0] - cn * nn[0]) - (nn[1] * sn_sum[2] - nn[2] * sn_sum[1]),
+                  (cs_sum[1] - cn * nn[1]) - (nn[2] * sn_sum[0] - nn[0] * sn_sum[2]),
+                  (cs_sum[2] - cn * nn[2]) - (nn[0] * sn_sum[1] - nn[1] * sn_sum[0])};
+    const float tl = std::sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
+    if (tl > 0 && tl <= FLT_MAX) {
+      for (float& x : t) x /= tl;
+      for (int d = 0; d < 3; ++d) frame[d] = nn[d], frame[3 + d] = t[d];
+      frame[6] = nn[1] * t[2] - nn[2] * t[1], frame[7] = nn[2] * t[0] - nn[0] * t[2], frame[8] = nn[0] * t[1] - nn[1] * t[0];
+      return;
+    }
+  }
+  // No normal, or the turned offsets cancel: the frame towards r_0.
   const float edge[3] = {at(b, 0) - c[0], at(b, 1) - c[1], at(b, 2) - c[2]};
   OrthonormalFrame(n, edge, frame);
-  // Tangent from every fan vertex: r_k's in-plane offset turned back by its
-  // place in the fan (2 pi k / K), summed. Measured against the direction to
-  // r_0 alone (horse at 2 / 4 bpvf, KG %): 0.267 / 0.089 against 0.280 / 0.095
-  // (unit directions instead of offsets: 0.272 / 0.091).
-  double zx = 0, zy = 0;
-  for (uint32_t k = 0; k < k_count; ++k) {
-    const float d[3] = {at(b + k, 0) - c[0], at(b + k, 1) - c[1], at(b + k, 2) - c[2]};
-    const double u = d[0] * frame[3] + d[1] * frame[4] + d[2] * frame[5];
-    const double w = d[0] * frame[6] + d[1] * frame[7] + d[2] * frame[8];
-    double cs, sn;
-    FanTurn(k, k_count, &cs, &sn);
-    zx += u * cs + w * sn;
-    zy += w * cs - u * sn;
-  }
-  const double zl = std::sqrt(zx * zx + zy * zy);
-  if (!(zl > 0)) return;
-  // (t0, u0) are orthonormal and orthogonal to n: so is their turned tangent.
-  const float t[3] = {float((zx * frame[3] + zy * frame[6]) / zl), float((zx * frame[4] + zy * frame[7]) / zl),
-                      float((zx * frame[5] + zy * frame[8]) / zl)};
-  const float* nn = frame;
-  frame[6] = nn[1] * t[2] - nn[2] * t[1], frame[7] = nn[2] * t[0] - nn[0] * t[2], frame[8] = nn[0] * t[1] - nn[1] * t[0];
-  frame[3] = t[0], frame[4] = t[1], frame[5] = t[2];
 }
 
 }  // namespace wavelet_detail

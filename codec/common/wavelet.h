@@ -77,16 +77,17 @@ void OrthonormalFrame(const float normal[3], const float edge[3], float frame[9]
 // The frame of the vertex splitting (a, b): normal N_a + N_b, edge a -> b.
 void LocalFrame(const float* normals, const float* positions, uint32_t a, uint32_t b, float frame[9]);
 // The frame of new vertex i from its fan r_0 .. r_{K-1} (closed polygon): normal
-// = sum of (r_j - c) x (r_{j+1} - c) around the centroid c; tangent: in the
-// plane of the frame (n, t0, b0) built towards r_0, the sum over k of r_k's
-// in-plane offset (x_k, y_k) turned by -2 pi k / K, normalized; bitangent n x t.
-// Component d of vertex v is positions[(3 v + d) * stride].
+// = sum of (r_j - c) x (r_{j+1} - c) around the centroid c; tangent: the sum
+// over k of r_k - c in the normal's plane turned by -2 pi k / K, normalized;
+// bitangent n x t (format-spec 6). Where the normal or that sum vanishes, the
+// orthonormal frame towards r_0 (OrthonormalFrame). Component d of vertex v is
+// positions[(3 v + d) * stride].
 void FanFrame(const Stencils& s, uint32_t i, const float* positions, float frame[9], size_t stride = 1);
-// cos and sin of 2 pi k / n.
-void FanTurn(uint32_t k, uint32_t n, double* c, double* s);
+// cos and sin of 2 pi k / n (binary64, rounded to binary32).
+void FanTurn(uint32_t k, uint32_t n, float* c, float* s);
 // Every turn of a fan of n vertices from the table FanTurn reads: cos and sin
 // of 2 pi k / n at [2 k] and [2 k + 1], k < n; null for an n past the table.
-const double* FanTurns(uint32_t n);
+const float* FanTurns(uint32_t n);
 // The local frame of new vertex v = V_0 + i of a vertex hierarchy (stencils
 // with fans and an update step): from its fan, x, y, z below fan_first.
 inline void DetailFrame(const Stencils& s, const float* positions, uint32_t i, float frame[9]) {
