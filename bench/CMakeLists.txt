@@ -39,3 +39,7 @@ target_link_libraries(meshwave_unweld_estimate PRIVATE meshwave_io meshwave_comm
 # What a multi-symbol coder would cost and save against the zerotree (an estimate).
 add_executable(meshwave_coefficient_coder_estimate coefficient_coder_estimate.cpp)
 target_link_libraries(meshwave_coefficient_coder_estimate PRIVATE meshwave_decoder meshwave_common meshwave_build_flags)
+
+# The cost of a first touch of fresh memory (bench/decode_threads.sh prints it beside its first decodes).
+add_executable(meshwave_page_fault_cost page_fault_cost.cpp)
+target_link_libraries(meshwave_page_fault_cost PRIVATE meshwave_build_flags)

@@ -33,7 +33,8 @@ first() {  # FILE -> M vertex-frames/s of a fresh process's only decode, one thr
   echo "Produced by \`bash bench/decode_threads.sh\` on $(nproc) cores ($(lscpu | sed -n 's/^Model name: *//p' | head -1)), $(date -u +%Y-%m-%d)."
   echo "Mode iv at 2 bpvf, decoded onto the input connectivity; M vertex-frames/s, best of 20 runs (the settings in turn)."
   echo "One-shot: \`Decoder::DecodeFrames\`; streamed: \`StreamDecoder\`, the file pushed at once;"
-  echo "first decode: the only decode of a fresh process (its buffers' pages touched for the first time), best of 5 processes."
+  echo "first decode: the only decode of a fresh process (its buffers' pages touched for the first time), best of 5 processes;"
+  echo "a first touch of a 4 KiB page costs $(build-bench/bench/meshwave_page_fault_cost | sed 's/.*: \([0-9.]*\).*/\1/') us on this machine (\`meshwave_page_fault_cost\`)."
   echo
   echo "| sequence | GOPs | one-shot, 1 thread | 2 threads | speed-up | streamed, 1 thread | 2 threads | speed-up | first decode, 1 thread |"
   echo "|---|---|---|---|---|---|---|---|---|"
