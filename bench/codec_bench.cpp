@@ -31,7 +31,8 @@ namespace {
 // The unit octasphere with noise of 1e-3, as the lifting benchmarks' signal.
 test::SphereHierarchy MakeOctasphere(uint32_t levels) { return test::Octasphere(levels, 1e-3f); }
 
-void BM_RangeDecode(benchmark::State& state) {
+// Decodes 1 M adaptive bits with Decode, or with DecodeFlat (no branch on the bit).
+void RangeDecodeBits(benchmark::State& state, bool flat) {
   std::mt19937 rng(1);
   std::bernoulli_distribution bit(double(state.range(0)) / 100);  // probability of a 1, in %
   std::vector<int> bits(1 << 20);
@@ -44,14 +45,20 @@ void BM_RangeDecode(benchmark::State& state) {
     RangeDecoder dec(bytes.data(), bytes.size());
     BitModel dm;
     int sum = 0;
-    for (size_t i = 0; i < bits.size(); ++i) sum += dec.Decode(dm);
+    if (flat)
+      for (size_t i = 0; i < bits.size(); ++i) sum += dec.DecodeFlat(dm);
+    else
+      for (size_t i = 0; i < bits.size(); ++i) sum += dec.Decode(dm);
     benchmark::DoNotOptimize(sum);
   }
   state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(bits.size()));
   state.SetBytesProcessed(int64_t(state.iterations()) * int64_t(bytes.size()));
 }
+void BM_RangeDecode(benchmark::State& state) { RangeDecodeBits(state, false); }
+void BM_RangeDecodeFlat(benchmark::State& state) { RangeDecodeBits(state, true); }
 // 10 %: mostly predictable decisions; 30 and 50 %: what refinement and sign bits look like.
 BENCHMARK(BM_RangeDecode)->Arg(10)->Arg(30)->Arg(50)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RangeDecodeFlat)->Arg(10)->Arg(30)->Arg(50)->Unit(benchmark::kMillisecond);
 
 void BM_ZerotreeDecode(benchmark::State& state) {
   const test::SphereHierarchy s = MakeOctasphere(6);

@@ -70,6 +70,41 @@ TEST(RangeCoder, EmptySegmentIsEmpty) {
   EXPECT_TRUE(enc.Finish().empty());
 }
 
+// DecodeFlat (no branch on the bit) is Decode with other instructions: the
+// same bits and the same model updates, decision after decision, on any bytes:
+// coded streams, runs that drive a model to its bounds, random bytes and
+// streams cut short (read as if followed by zeros).
+TEST(RangeCoder, FlatDecodeGivesTheBitsAndModelsOfDecode) {
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 60; ++trial) {
+    std::vector<uint8_t> bytes;
+    const size_t bits = 1 + rng() % 4000;
+    if (trial % 3 == 2) {
+      bytes.resize(rng() % 600);
+      for (uint8_t& b : bytes) b = uint8_t(rng());
+    } else {
+      const double p1 = trial % 3 == 0 ? 0.5 : (trial % 2 ? 0.002 : 0.998);
+      std::bernoulli_distribution bit(p1);
+      RangeEncoder enc;
+      BitModel models[3];
+      for (size_t i = 0; i < bits; ++i) enc.Encode(models[i % 3], bit(rng));
+      bytes = enc.Finish();
+      bytes.resize(bytes.size() - bytes.size() * size_t(trial % 4) / 8);  // some cut short
+    }
+    RangeDecoder a(bytes.data(), bytes.size()), b(bytes.data(), bytes.size());
+    BitModel ma[3], mb[3];
+    for (size_t i = 0; i < bits; ++i) {
+      if (i % 17 == 16) {
+        ASSERT_EQ(a.DecodeDirect(), b.DecodeDirect());
+        continue;
+      }
+      const int x = a.Decode(ma[i % 3]), y = b.DecodeFlat(mb[i % 3]);
+      ASSERT_EQ(x, y) << "trial " << trial << " bit " << i;
+      ASSERT_EQ(ma[i % 3].p, mb[i % 3].p) << "trial " << trial << " bit " << i;
+    }
+  }
+}
+
 class TemporalLifting : public ::testing::TestWithParam<std::tuple<TemporalFilter, uint32_t>> {};
 
 TEST_P(TemporalLifting, PerfectReconstruction) {

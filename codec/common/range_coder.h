@@ -85,6 +85,22 @@ class RangeDecoder {
     Normalize();
     return bit;
   }
+  // Decode's bits and model updates without a branch on the bit, for decisions
+  // near 1/2 (signs, refinement) whose branches the CPU cannot predict: 3.4
+  // against 5.4 ns a bit at p = 1/2, but 3.4 against 2.2 at p = 0.1, where the
+  // branch is mostly right (`meshwave_codec_bench --benchmark_filter=RangeDecode`).
+  int DecodeFlat(BitModel& m) {
+    const uint32_t bound = (range_ >> kProbBits) * m.p;
+    const uint32_t bit = code_ >= bound;
+    const uint32_t mask = 0u - bit;
+    code_ -= bound & mask;
+    range_ = bound + ((range_ - bound - bound) & mask);
+    const uint32_t p = m.p;
+    const uint32_t p0 = p + ((kProbOne - p) >> kAdaptShift), p1 = p - (p >> kAdaptShift);
+    m.p = uint16_t((p1 & mask) | (p0 & ~mask));
+    Normalize();
+    return int(bit);
+  }
   int DecodeDirect() {
     range_ >>= 1;
     int bit = 0;

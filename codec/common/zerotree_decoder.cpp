@@ -55,7 +55,7 @@ Status DecodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& level
     auto become_significant = [&](uint32_t v, int cl) {
       significant[v] = 1;
       mag.push_back(bit);
-      negative.push_back(uint8_t(rc.Decode(m.sign[cl])));
+      negative.push_back(uint8_t(rc.DecodeFlat(m.sign[cl])));
       lsp.push_back(v);
       const uint32_t p = tree_parent[v];
       if (p != UINT32_MAX) significant_children[p] = uint8_t(std::min(significant_children[p] + 1, 2));
@@ -95,10 +95,10 @@ Status DecodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& level
       }
     }
     lis.resize(keep);  // opened sets leave; sets queued in this pass were tested in it
-    for (size_t i = 0; i < refined_count; ++i)
-      if (rc.Decode(m.refinement[1])) mag[i] |= bit;
+    // Refinement and sign bits are near 1/2: decoded without a branch on them.
+    for (size_t i = 0; i < refined_count; ++i) mag[i] |= bit & (0u - uint32_t(rc.DecodeFlat(m.refinement[1])));
     for (size_t i = refined_count; i < old_lsp; ++i)  // significant since the plane before
-      if (rc.Decode(m.refinement[0])) mag[i] |= bit;
+      mag[i] |= bit & (0u - uint32_t(rc.DecodeFlat(m.refinement[0])));
     refined_count = old_lsp;
     --plane;
   }
