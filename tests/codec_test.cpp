@@ -325,6 +325,48 @@ TEST(Zerotree, AllZeroBlockHasNoPasses) {
   EXPECT_TRUE(block.passes.empty());
 }
 
+// The decoder keeps its lists in arrays of n entries, which a tree (each vertex
+// under one parent) cannot outgrow. Under a malformed tree, in which every root
+// lists every finer vertex as its child, the lists would: the block is refused,
+// nothing is written past them.
+TEST(Zerotree, ATreeThatListsAChildTwiceIsRefused) {
+  const SphereHierarchy s = Octasphere(3);
+  const Hierarchy& h = s.h;
+  std::mt19937 rng(5);
+  std::normal_distribution<float> g(0.f, 40.f);
+  std::vector<float> c(h.vertex_count());
+  for (float& x : c) x = g(rng);
+  const std::vector<uint8_t> levels = VertexLevels(h);
+  const CodedBlock block = EncodeZerotreeBlock(h, levels, LevelBand{}, c.data(), 0.5f);
+  ASSERT_GE(block.top_plane, 0);
+  std::vector<PassSpan> spans;
+  for (const auto& pass : block.passes) spans.push_back({pass.data(), pass.size()});
+  ZerotreeWorkspace ws;
+  std::vector<uint32_t> vertices;
+  std::vector<float> values;
+  ASSERT_TRUE(DecodeZerotreeBlock(h, levels, LevelBand{}, block.top_plane, spans, 0.5f, &ws, &vertices, &values).ok());
+  ASSERT_FALSE(vertices.empty());
+  const std::vector<uint32_t> good_vertices = vertices;
+  const std::vector<float> good_values = values;
+  Hierarchy bad = h;
+  const uint32_t roots = ZerotreeRoots(h), n = h.vertex_count();
+  bad.child_list.clear();
+  for (uint32_t v = 0; v < n; ++v) {
+    bad.child_begin[v] = uint32_t(bad.child_list.size());
+    if (v < roots)
+      for (uint32_t child = roots; child < n; ++child) bad.child_list.push_back(child);
+  }
+  bad.child_begin[n] = uint32_t(bad.child_list.size());
+  const Status st = DecodeZerotreeBlock(bad, levels, LevelBand{}, block.top_plane, spans, 0.5f, &ws, &vertices, &values);
+  EXPECT_FALSE(st.ok());
+  EXPECT_NE(st.message().find("outgrew"), std::string::npos) << st.message();
+  EXPECT_TRUE(vertices.empty());
+  // The workspace is clean again: the good tree decodes as before.
+  ASSERT_TRUE(DecodeZerotreeBlock(h, levels, LevelBand{}, block.top_plane, spans, 0.5f, &ws, &vertices, &values).ok());
+  EXPECT_EQ(vertices, good_vertices);
+  EXPECT_EQ(values, good_values);
+}
+
 // ---- Encoder and decoder ----
 
 EncoderSettings FastSettings(EncodeMode mode) {

@@ -65,15 +65,29 @@ inline bool HasBandDescendants(const Hierarchy& h, const std::vector<uint8_t>& l
 // The lists a block starts from: the roots of the band's levels are visible
 // (LIP), and the roots with descendants in the band have an unopened set (LIS).
 // The roots are the base and level-1 vertices, the first level_vertices[1].
+// Writes them to lip and lis (room for ZerotreeRoots(h) each) and returns
+// their counts.
+inline uint32_t ZerotreeRoots(const Hierarchy& h) { return h.level_vertices[h.levels >= 1 ? 1 : 0]; }
+struct ZerotreeListCounts {
+  size_t lip = 0, lis = 0;
+};
+inline ZerotreeListCounts InitialZerotreeLists(const Hierarchy& h, const std::vector<uint8_t>& levels, LevelBand band,
+                                               uint32_t* lip, uint32_t* lis) {
+  ZerotreeListCounts c;
+  const uint32_t roots = ZerotreeRoots(h);
+  for (uint32_t v = 0; v < roots; ++v) {
+    if (band.Contains(levels[v])) lip[c.lip++] = v;
+    if (HasBandDescendants(h, levels, band, v)) lis[c.lis++] = v;
+  }
+  return c;
+}
 inline void InitialZerotreeLists(const Hierarchy& h, const std::vector<uint8_t>& levels, LevelBand band,
                                  std::vector<uint32_t>* lip, std::vector<uint32_t>* lis) {
-  lip->clear();
-  lis->clear();
-  const uint32_t roots = h.level_vertices[h.levels >= 1 ? 1 : 0];
-  for (uint32_t v = 0; v < roots; ++v) {
-    if (band.Contains(levels[v])) lip->push_back(v);
-    if (HasBandDescendants(h, levels, band, v)) lis->push_back(v);
-  }
+  lip->resize(ZerotreeRoots(h));
+  lis->resize(ZerotreeRoots(h));
+  const ZerotreeListCounts c = InitialZerotreeLists(h, levels, band, lip->data(), lis->data());
+  lip->resize(c.lip);
+  lis->resize(c.lis);
 }
 
 // Per-vertex level (capped for contexts) of a hierarchy.
@@ -84,8 +98,11 @@ struct PassSpan {
   size_t size;
 };
 
-// Scratch state of the decoder, reused from block to block (sized on first
-// use; only the entries a block touches are reset after it).
+// Scratch state of the decoder, reused from block to block (sized to the
+// hierarchy's vertex count on first use; only the entries a block touches are
+// reset after it). The lists are arrays with a count in the decoder's
+// registers, not vectors: each holds a vertex at most once, so n entries are
+// room enough.
 struct ZerotreeWorkspace {
   std::vector<uint8_t> significant;
   std::vector<uint8_t> significant_children;  // capped at 2

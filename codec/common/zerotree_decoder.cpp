@@ -28,6 +28,8 @@ Status DecodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& level
   if (ws->significant.size() != n) {
     ws->significant.assign(n, 0);
     ws->significant_children.assign(n, 0);
+    for (std::vector<uint32_t>* list : {&ws->lip, &ws->lis, &ws->lsp, &ws->mag}) list->resize(n);
+    ws->negative.resize(n);
   }
   uint8_t* significant = ws->significant.data();
   // Significant children per vertex, so that a coefficient's significant
@@ -35,33 +37,41 @@ Status DecodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& level
   // significant when asked) are one load, not a scan of the parent's children.
   uint8_t* significant_children = ws->significant_children.data();
   const uint32_t* tree_parent = h.tree_parent.data();
-  std::vector<uint32_t>& lip = ws->lip;
-  std::vector<uint32_t>& lis = ws->lis;
+  // The lists as arrays and counts held in locals: through vectors, every
+  // append would store and reload their ends, since the other stores may alias
+  // them. A vertex is in each list at most once (it enters the LIP when it
+  // turns visible, the LIS when its parent's set opens, the LSP once), so n
+  // entries are room enough; the checks below only guard that reasoning.
+  uint32_t* lip = ws->lip.data();
+  uint32_t* lis = ws->lis.data();
   // The significant coefficients in the order they became so, with their
   // magnitudes and signs beside them: the refinement pass walks them in order.
-  std::vector<uint32_t>& lsp = ws->lsp;
-  std::vector<uint32_t>& mag = ws->mag;
-  std::vector<uint8_t>& negative = ws->negative;
-  lsp.clear();
-  mag.clear();
-  negative.clear();
+  uint32_t* lsp = ws->lsp.data();
+  uint32_t* mag = ws->mag.data();
+  uint8_t* negative = ws->negative.data();
+  const ZerotreeListCounts initial = InitialZerotreeLists(h, levels, band, lip, lis);
+  size_t lip_count = initial.lip, lis_count = initial.lis, lsp_count = 0;
   size_t refined_count = 0;  // the first ones, refined at least once
-  InitialZerotreeLists(h, levels, band, &lip, &lis);
   int plane = top_plane;
+  bool overflow = false;
   for (const PassSpan& span : passes) {
     RangeDecoder rc(span.data, span.size);
     const uint32_t bit = 1u << plane;
-    const size_t old_lsp = lsp.size();
+    const size_t old_lsp = lsp_count;
     auto become_significant = [&](uint32_t v, int cl) {
+      if (lsp_count == n) {
+        overflow = true;
+        return;
+      }
       significant[v] = 1;
-      mag.push_back(bit);
-      negative.push_back(uint8_t(rc.DecodeFlat(m.sign[cl])));
-      lsp.push_back(v);
+      mag[lsp_count] = bit;
+      negative[lsp_count] = uint8_t(rc.DecodeFlat(m.sign[cl]));
+      lsp[lsp_count++] = v;
       const uint32_t p = tree_parent[v];
       if (p != UINT32_MAX) significant_children[p] = uint8_t(std::min(significant_children[p] + 1, 2));
     };
     size_t keep = 0;
-    for (size_t i = 0; i < lip.size(); ++i) {
+    for (size_t i = 0; i < lip_count; ++i) {
       const uint32_t v = lip[i];
       const int cl = ContextLevel(h, levels[v]);
       const uint32_t p = tree_parent[v];
@@ -72,9 +82,9 @@ Status DecodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& level
       else
         lip[keep++] = v;
     }
-    lip.resize(keep);
+    lip_count = keep;
     keep = 0;
-    for (size_t i = 0; i < lis.size(); ++i) {
+    for (size_t i = 0; i < lis_count; ++i) {
       const uint32_t v = lis[i];
       const int cl = ContextLevel(h, levels[v]);
       if (!rc.Decode(m.descendants[cl][significant[v]])) {
@@ -88,13 +98,21 @@ Status DecodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& level
           const int ccl = ContextLevel(h, levels[child]);
           if (rc.Decode(m.child_significance[ccl][significant[v]][found < 2 ? found : 2]))
             become_significant(child, ccl), ++found;
+          else if (lip_count < n)
+            lip[lip_count++] = child;
           else
-            lip.push_back(child);
+            overflow = true;
         }
-        if (HasBandDescendants(h, levels, band, child)) lis.push_back(child);
+        if (HasBandDescendants(h, levels, band, child)) {
+          if (lis_count < n)
+            lis[lis_count++] = child;
+          else
+            overflow = true;
+        }
       }
     }
-    lis.resize(keep);  // opened sets leave; sets queued in this pass were tested in it
+    lis_count = keep;  // opened sets leave; sets queued in this pass were tested in it
+    if (overflow) break;
     // Refinement and sign bits are near 1/2: decoded without a branch on them.
     for (size_t i = 0; i < refined_count; ++i) mag[i] |= bit & (0u - uint32_t(rc.DecodeFlat(m.refinement[1])));
     for (size_t i = refined_count; i < old_lsp; ++i)  // significant since the plane before
@@ -103,15 +121,22 @@ Status DecodeZerotreeBlock(const Hierarchy& h, const std::vector<uint8_t>& level
     --plane;
   }
   const float step = float(1u << (plane + 1));  // the last decoded plane's weight
-  out_vertices->reserve(lsp.size());
-  out_values->reserve(lsp.size());
-  for (size_t i = 0; i < lsp.size(); ++i) {
+  out_vertices->resize(lsp_count);
+  out_values->resize(lsp_count);
+  uint32_t* vertices = out_vertices->data();
+  float* values = out_values->data();
+  for (size_t i = 0; i < lsp_count; ++i) {
     const uint32_t v = lsp[i];
     const float value = float(mag[i]) + offset * step;
-    out_vertices->push_back(v);
-    out_values->push_back(negative[i] ? -value : value);
+    vertices[i] = v;
+    values[i] = negative[i] ? -value : value;
     significant[v] = 0;
     if (tree_parent[v] != UINT32_MAX) significant_children[tree_parent[v]] = 0;
+  }
+  if (overflow) {
+    out_vertices->clear();
+    out_values->clear();
+    return Status(StatusCode::kParseError, "zerotree block: a list outgrew the hierarchy's vertices");
   }
   return Status::Ok();
 }
