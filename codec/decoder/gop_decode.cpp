@@ -4,6 +4,7 @@
 #include <chrono>
 #include <memory>
 #include <mutex>
+#include <string>
 #include <utility>
 
 #include "../common/gop_temporal.h"
@@ -99,7 +100,13 @@ Status DecodeGop(const PreparedStream& prep, const uint8_t* data, const GopJob& 
                                         &ws, &sig, &val);
         if (!st.ok()) {
           std::lock_guard<std::mutex> lock(error_mutex);
-          if (row < error_row) first_error = st, error_row = row;
+          if (row < error_row) {
+            first_error = Status(st.code(), "GOP chunk at byte " + std::to_string(job.chunk->offset) + " (first frame " +
+                                                std::to_string(job.header.first_frame) + "), row " + std::to_string(row) +
+                                                ", component " + std::to_string(comp) + ", block " + std::to_string(b) +
+                                                ": " + st.message());
+            error_row = row;
+          }
           return;
         }
         for (size_t i = 0; i < sig.size(); ++i) dst[size_t(sig[i]) * 3 + size_t(comp)] = val[i] * scale[prep.levels[sig[i]]];
