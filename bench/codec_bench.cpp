@@ -60,6 +60,39 @@ void BM_RangeDecodeFlat(benchmark::State& state) { RangeDecodeBits(state, true);
 BENCHMARK(BM_RangeDecode)->Arg(10)->Arg(30)->Arg(50)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RangeDecodeFlat)->Arg(10)->Arg(30)->Arg(50)->Unit(benchmark::kMillisecond);
 
+// The estimate behind an interleaved coder (not in the format): the same 1 M
+// bits alternated over two range-coder streams, decoded in turn, so that the
+// two streams' chains of dependent steps can overlap. Arg 1: the probability
+// of a 1 in %; arg 2: 1 if both streams update one shared model (as a
+// zerotree's contexts would be shared), 0 if each has its own; arg 3: 1 for
+// DecodeFlat.
+void BM_RangeDecodeTwoStreams(benchmark::State& state) {
+  std::mt19937 rng(1);
+  std::bernoulli_distribution bit(double(state.range(0)) / 100);
+  const bool shared = state.range(1) != 0, flat = state.range(2) != 0;
+  std::vector<int> bits(1 << 20);
+  for (int& b : bits) b = bit(rng);
+  RangeEncoder enc[2];
+  BitModel m[2];
+  for (size_t i = 0; i < bits.size(); ++i) enc[i & 1].Encode(m[shared ? 0 : i & 1], bits[i]);
+  const std::vector<uint8_t> bytes[2] = {enc[0].Finish(), enc[1].Finish()};
+  for (auto _ : state) {
+    RangeDecoder a(bytes[0].data(), bytes[0].size()), b(bytes[1].data(), bytes[1].size());
+    BitModel ma, mb;
+    BitModel& mb_used = shared ? ma : mb;
+    int sum = 0;
+    if (flat)
+      for (size_t i = 0; i < bits.size(); i += 2) sum += a.DecodeFlat(ma) + b.DecodeFlat(mb_used);
+    else
+      for (size_t i = 0; i < bits.size(); i += 2) sum += a.Decode(ma) + b.Decode(mb_used);
+    benchmark::DoNotOptimize(sum);
+  }
+  state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(bits.size()));
+}
+BENCHMARK(BM_RangeDecodeTwoStreams)
+    ->ArgsProduct({{10, 30, 50}, {0, 1}, {0, 1}})
+    ->Unit(benchmark::kMillisecond);
+
 void BM_ZerotreeDecode(benchmark::State& state) {
   const test::SphereHierarchy s = MakeOctasphere(6);
   const std::vector<uint8_t> levels = VertexLevels(s.h);
