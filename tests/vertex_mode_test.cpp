@@ -267,6 +267,32 @@ TEST_P(VertexLifting, PerfectReconstruction) {
 INSTANTIATE_TEST_SUITE_P(Frames, VertexLifting, ::testing::Bool(),
                          [](const auto& param_info) { return param_info.param ? "LocalFrames" : "GlobalFrame"; });
 
+// Format-spec 6 defines a fan's turns as the binary64 cos and sin of 2 pi k / n
+// rounded to binary32. None of those values, for fans of up to 1024 vertices,
+// lies within two binary64 ulps of a binary32 rounding boundary, so a C library
+// whose cos and sin are off by up to two ulps gives the same turns, and decoders
+// built on other libms get the same bits; the table and the direct computation
+// past it are those values.
+TEST(VertexLifting, FanTurnsDoNotDependOnTheLastBitsOfLibm) {
+  int tested = 0;
+  for (uint32_t n = 1; n <= 1024; ++n)
+    for (uint32_t k = 0; k < n; ++k) {
+      const double a = 6.283185307179586 * double(k) / double(n);
+      float turn[2];
+      wavelet_detail::FanTurn(k, n, &turn[0], &turn[1]);
+      const double exact[2] = {std::cos(a), std::sin(a)};
+      for (int i = 0; i < 2; ++i) {
+        ASSERT_EQ(turn[i], float(exact[i])) << "n " << n << " k " << k;
+        double lo = exact[i], hi = exact[i];
+        for (int ulp = 0; ulp < 2; ++ulp) lo = std::nextafter(lo, -2.0), hi = std::nextafter(hi, 2.0);
+        ASSERT_EQ(float(lo), turn[i]) << "n " << n << " k " << k << (i ? " sin" : " cos");
+        ASSERT_EQ(float(hi), turn[i]) << "n " << n << " k " << k << (i ? " sin" : " cos");
+        ++tested;
+      }
+    }
+  EXPECT_EQ(tested, 1024 * 1025);
+}
+
 // The decoder synthesizes several rows at once (SIMD lanes); every row must
 // get the bits the one-row synthesis gives it, including the lanes whose fan
 // frames take a special case (a collapsed fan, a fan along its own normal).
