@@ -31,12 +31,18 @@ namespace {
 // The unit octasphere with noise of 1e-3, as the lifting benchmarks' signal.
 test::SphereHierarchy MakeOctasphere(uint32_t levels) { return test::Octasphere(levels, 1e-3f); }
 
-// Decodes 1 M adaptive bits with Decode, or with DecodeFlat (no branch on the bit).
-void RangeDecodeBits(benchmark::State& state, bool flat) {
+// 1 M random bits, a 1 with probability percent / 100.
+std::vector<int> RandomBits(int64_t percent) {
   std::mt19937 rng(1);
-  std::bernoulli_distribution bit(double(state.range(0)) / 100);  // probability of a 1, in %
+  std::bernoulli_distribution bit(double(percent) / 100);
   std::vector<int> bits(1 << 20);
   for (int& b : bits) b = bit(rng);
+  return bits;
+}
+
+// Decodes 1 M adaptive bits with Decode, or with DecodeFlat (no branch on the bit).
+void RangeDecodeBits(benchmark::State& state, bool flat) {
+  const std::vector<int> bits = RandomBits(state.range(0));  // arg: probability of a 1, in %
   RangeEncoder enc;
   BitModel m;
   for (int b : bits) enc.Encode(m, b);
@@ -67,11 +73,8 @@ BENCHMARK(BM_RangeDecodeFlat)->Arg(10)->Arg(30)->Arg(50)->Unit(benchmark::kMilli
 // zerotree's contexts would be shared), 0 if each has its own; arg 3: 1 for
 // DecodeFlat.
 void BM_RangeDecodeTwoStreams(benchmark::State& state) {
-  std::mt19937 rng(1);
-  std::bernoulli_distribution bit(double(state.range(0)) / 100);
+  const std::vector<int> bits = RandomBits(state.range(0));
   const bool shared = state.range(1) != 0, flat = state.range(2) != 0;
-  std::vector<int> bits(1 << 20);
-  for (int& b : bits) b = bit(rng);
   RangeEncoder enc[2];
   BitModel m[2];
   for (size_t i = 0; i < bits.size(); ++i) enc[i & 1].Encode(m[shared ? 0 : i & 1], bits[i]);

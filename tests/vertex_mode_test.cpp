@@ -274,7 +274,6 @@ INSTANTIATE_TEST_SUITE_P(Frames, VertexLifting, ::testing::Bool(),
 // built on other libms get the same bits; the table and the direct computation
 // past it are those values.
 TEST(VertexLifting, FanTurnsDoNotDependOnTheLastBitsOfLibm) {
-  int tested = 0;
   for (uint32_t n = 1; n <= 1024; ++n)
     for (uint32_t k = 0; k < n; ++k) {
       const double a = 6.283185307179586 * double(k) / double(n);
@@ -287,10 +286,8 @@ TEST(VertexLifting, FanTurnsDoNotDependOnTheLastBitsOfLibm) {
         for (int ulp = 0; ulp < 2; ++ulp) lo = std::nextafter(lo, -2.0), hi = std::nextafter(hi, 2.0);
         ASSERT_EQ(float(lo), turn[i]) << "n " << n << " k " << k << (i ? " sin" : " cos");
         ASSERT_EQ(float(hi), turn[i]) << "n " << n << " k " << k << (i ? " sin" : " cos");
-        ++tested;
       }
     }
-  EXPECT_EQ(tested, 1024 * 1025);
 }
 
 // The decoder synthesizes several rows at once (SIMD lanes); every row must

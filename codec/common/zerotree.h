@@ -98,11 +98,10 @@ struct PassSpan {
   size_t size;
 };
 
-// Scratch state of the decoder, reused from block to block (sized to the
-// hierarchy's vertex count on first use; only the entries a block touches are
-// reset after it). The lists are arrays with a count in the decoder's
-// registers, not vectors: each holds a vertex at most once, so n entries are
-// room enough.
+// Scratch state of the decoder, reused from block to block (every vector
+// sized to the hierarchy's vertex count n on first use; only the entries a
+// block touches are reset after it). The decoder uses the lists as arrays of n
+// entries with their counts in locals (zerotree_decoder.cpp).
 struct ZerotreeWorkspace {
   std::vector<uint8_t> significant;
   std::vector<uint8_t> significant_children;  // capped at 2
