@@ -59,6 +59,12 @@ target_compile_features(meshwave_build_flags INTERFACE cxx_std_17)
 target_compile_options(meshwave_build_flags INTERFACE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion>
   $<$<BOOL:${MESHWAVE_WERROR}>:-Werror>)
+# Every floating-point operation rounds on its own (format-spec section 9): no
+# a * b + c fused into one FMA. GCC fuses by default in GNU mode wherever the
+# target has FMA (aarch64, or x86-64 with -march=x86-64-v3 or native), and
+# Clang within an expression; either way every decoded position then differs
+# from the conformance vectors' in its last bits.
+target_compile_options(meshwave_build_flags INTERFACE $<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>)
 if(MESHWAVE_BUILD_FUZZ)
   # Coverage for libFuzzer in every meshwave target (the harnesses add the fuzzer runtime).
   target_compile_options(meshwave_build_flags INTERFACE -fsanitize=fuzzer-no-link)
