@@ -239,10 +239,12 @@ struct NeighbourMarks {
 
 // Each vertex's valence (its distinct neighbours, as NeighbourMarks::Mark
 // counts them) while its faces stay as they are. A collapse of v into u
-// changes the neighbours of u and of u's two fan neighbours in v's ring alone,
-// whose entries it clears: every other ring vertex x trades v for u (its faces
-// with v are renamed, and u was no neighbour of x before, since the link test
-// leaves u and v no common neighbour but those two), so its count stays.
+// changes the neighbours of u and of u's fan neighbours in v's ring alone, and
+// by counts known without a scan: the link test leaves u and v no common
+// neighbour but those (prev, next), so u trades v for the k - 1 other ring
+// vertices, of which it had prev and next already; prev and next lose v and
+// keep u (a face of v's fan joins each to u after the collapse, the fan having
+// at least 3 vertices); every other ring vertex trades v for u.
 struct ValenceCache {
   static constexpr uint32_t kUnknown = UINT32_MAX;
   std::vector<uint32_t> valence;
@@ -250,10 +252,13 @@ struct ValenceCache {
     if (valence[u] == kUnknown) valence[u] = uint32_t(marks->Mark(m, u));
     return valence[u];
   }
-  void Forget(uint32_t v, uint32_t u, uint32_t prev, uint32_t next) {
-    valence[v] = valence[u] = kUnknown;
-    if (prev != UINT32_MAX) valence[prev] = kUnknown;
-    if (next != UINT32_MAX) valence[next] = kUnknown;
+  // After the collapse of v (ring of k vertices) into u, which had a known valence.
+  void Collapsed(uint32_t v, uint32_t u, size_t k, uint32_t prev, uint32_t next) {
+    const uint32_t shared = (prev != UINT32_MAX) + (next != UINT32_MAX);
+    valence[u] = valence[u] - 1 + uint32_t(k - 1) - shared;
+    valence[v] = kUnknown;
+    for (const uint32_t x : {prev, next})
+      if (x != UINT32_MAX && valence[x] != kUnknown) --valence[x];
   }
 };
 
@@ -348,7 +353,7 @@ Round RemovalRound(CollapseMesh* m, const std::vector<uint8_t>& alive, ValenceCa
     m->Collapse(v, u);
     uint32_t prev, next;
     FanNeighbours(ring, i, boundary, &prev, &next);
-    valences->Forget(v, u, prev, next);
+    valences->Collapsed(v, u, ring.size(), prev, next);
   }
   return out;
 }
