@@ -29,11 +29,12 @@ Result<std::vector<uint8_t>> EncodeDraco(uint32_t vertex_count, const std::vecto
   encoder.SetEncodingMethod(draco::MESH_EDGEBREAKER_ENCODING);
   // Speed 0 predicts the index attribute best. Without indices the positions
   // are constant: speed 3 keeps the valence edgebreaker (so the same face
-  // order) but predicts them by plain parallelogram, not the constrained
-  // multi-parallelogram that has nothing to predict here: fewer bytes and a
-  // faster decode (bench/RESULTS.md).
+  // order), and they are not predicted at all (not the constrained
+  // multi-parallelogram of speed 0 or the plain one of speed 3, which have
+  // nothing to predict here): fewer bytes and a faster decode (bench/RESULTS.md).
   if (speed < 0) speed = with_index ? 0 : 3;
   encoder.SetSpeedOptions(speed, speed);
+  if (!with_index) encoder.SetAttributePredictionScheme(draco::GeometryAttribute::POSITION, draco::PREDICTION_NONE);
   // Indices up to vertex_count - 1 come back exactly when the step is below 1/2.
   int bits = 1;
   while (bits < 30 && double((1u << bits) - 1) < 2.0 * double(vertex_count)) ++bits;
