@@ -50,7 +50,7 @@ cmake --build "$dir" -j"$(nproc)" --target meshwave
 arm="$dir/meshwave-qemu"
 printf '#!/bin/sh\nexec qemu-aarch64 -L /usr/aarch64-linux-gnu "%s" "$@" --threads 1\n' "$dir/codec/meshwave" > "$arm"
 chmod +x "$arm"
-file -b "$dir/codec/meshwave" | grep -q "ARM aarch64" || { echo "conformance-aarch64.sh: $dir/codec/meshwave is not an Arm build" >&2; exit 1; }
+aarch64-linux-gnu-readelf -h "$dir/codec/meshwave" | grep -q "Machine: *AArch64" || { echo "conformance-aarch64.sh: $dir/codec/meshwave is not an Arm build" >&2; exit 1; }
 
 fail=0
 bash format-spec/conformance/check.sh "$arm" || fail=1
