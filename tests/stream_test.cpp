@@ -135,6 +135,48 @@ TEST(StreamDecoder, CorruptionIsAStickyError) {
   EXPECT_FALSE(dec.Finish().ok());
 }
 
+// Where the last GOP_ chunk of a stream starts (its type), walking the chunk headers.
+size_t LastGopChunk(const std::vector<uint8_t>& bytes) {
+  size_t at = 12, last = 0;
+  while (at + 8 <= bytes.size()) {
+    uint32_t length;
+    std::memcpy(&length, bytes.data() + at + 4, 4);
+    if (std::memcmp(bytes.data() + at, "GOP_", 4) == 0) last = at;
+    at += size_t(length) + 12;
+  }
+  return last;
+}
+
+// A stream with a TOC_ says how long every GOP_ chunk is: a GOP_ whose length
+// field was hit so that it runs past the end is corrupt, not cut, for the
+// one-shot and the streaming decoder alike; the same bytes cut inside that GOP
+// without the damage are a prefix.
+TEST(StreamDecoder, AGopLengthThatDisagreesWithTheTocIsCorruptNotCut) {
+  const std::vector<uint8_t> good = Stream(false);
+  ASSERT_NE(std::search(good.begin(), good.end(), std::begin("TOC_"), std::begin("TOC_") + 4), good.end());
+  const size_t gop = LastGopChunk(good);
+  ASSERT_GT(gop, 0u);
+  std::vector<uint8_t> bad = good;
+  bad[gop + 6] ^= 0x10;  // the length's third byte: 1 MiB longer than the stream
+  const auto keep = [](uint32_t, const float*) { return true; };
+
+  const Result<Animation> one_shot = Decoder().Decode(bad);
+  ASSERT_FALSE(one_shot.ok());
+  EXPECT_NE(one_shot.status().message().find("TOC_"), std::string::npos) << one_shot.status().ToString();
+  EXPECT_NE(one_shot.status().message().find("corrupt"), std::string::npos) << one_shot.status().ToString();
+  StreamDecoder dec;
+  const Status s = dec.Push(bad.data(), bad.size(), keep);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("GOP_.length at byte " + std::to_string(gop)), std::string::npos) << s.ToString();
+  EXPECT_NE(s.message().find("corrupt"), std::string::npos) << s.ToString();
+
+  const std::vector<uint8_t> cut(good.begin(), good.begin() + ptrdiff_t(gop + 40));
+  EXPECT_TRUE(Decoder().Decode(cut).ok());
+  StreamDecoder prefix;
+  EXPECT_TRUE(prefix.Push(cut.data(), cut.size(), keep).ok());
+  EXPECT_NE(prefix.Finish().message().find("needs more data"), std::string::npos);
+}
+
 TEST(StreamDecoder, ForgedChunkLengthHitsTheMemoryLimit) {
   std::vector<uint8_t> bytes = Stream(false);
   const uint32_t huge = 0xFFFFFFF0u;

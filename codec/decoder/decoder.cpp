@@ -242,6 +242,13 @@ Status StreamDecoder::Push(const uint8_t* data, size_t size, const FrameCallback
     if (uint64_t(length) + 12 > options_.limits.max_memory_bytes)
       return Fail(Status(StatusCode::kLimitExceeded, "chunk " + FourCCName(type) + " at byte " + std::to_string(consumed_) +
                                                          ": length above the memory limit"));
+    // With a TOC, a GOP's length must be the TOC's: checked before its bytes
+    // arrive, so that a corrupt length is an error, not a wait for more input.
+    if (type == kChunkGop && !toc_.empty() && (gops_ >= toc_.size() || toc_[gops_] != uint64_t(length) + 12))
+      return Fail(Status(StatusCode::kParseError,
+                         "chunk GOP_.length at byte " + std::to_string(consumed_) + ": " + std::to_string(uint64_t(length) + 12) +
+                             " bytes, but TOC_ gives GOP " + std::to_string(gops_) + " " +
+                             (gops_ < toc_.size() ? std::to_string(toc_[gops_]) : std::string("no entry")) + " (corrupt data)"));
     if (buffer_.size() < size_t(length) + 12) return Status::Ok();  // needs more input
     const uint32_t crc = Crc32c(buffer_.data() + 8, length, Crc32c(buffer_.data(), 4));
     uint32_t stored;
@@ -263,6 +270,11 @@ Status StreamDecoder::Push(const uint8_t* data, size_t size, const FrameCallback
       if (!first_chunks && type != kChunkOrig && type != kChunkAttr && type != kChunkPart)
         return Fail(Status(StatusCode::kParseError, "stream: a second " + FourCCName(type) + " at byte " + std::to_string(consumed_)));
       prefix_.insert(prefix_.end(), buffer_.begin(), buffer_.begin() + ptrdiff_t(total));
+    } else if (type == kChunkToc) {
+      if (gops_ > 0 || !toc_.empty())
+        return Fail(Status(StatusCode::kParseError, "chunk TOC_ at byte " + std::to_string(consumed_) + ": out of place or repeated"));
+      Status st = ReadStreamToc(buffer_.data() + 8, length);
+      if (!st.ok()) return Fail(st);
     } else if (type == kChunkGop) {
       // Decode this GOP alone: the first with the header chunks (whose decoded
       // state is kept), every later one with that state, a file header and END_.
@@ -316,6 +328,18 @@ Status StreamDecoder::Push(const uint8_t* data, size_t size, const FrameCallback
       return Status::Ok();
     }
   }
+}
+
+Status StreamDecoder::ReadStreamToc(const uint8_t* payload, uint32_t length) {
+  // HEAD is the first chunk of prefix_ (after the 12-byte file header): it gives the GOP count.
+  uint32_t head_length;
+  std::memcpy(&head_length, prefix_.data() + 16, 4);
+  ByteReader hr(prefix_.data() + 20, head_length, 20);
+  SequenceHeader head;
+  MESHWAVE_RETURN_IF_ERROR(ReadSequenceHeader(&hr, &head));
+  ByteReader tr(payload, length, consumed_ + 8);
+  const uint32_t expected = uint32_t((uint64_t(head.frame_count) + head.gop_size - 1) / head.gop_size);
+  return ReadToc(&tr, expected, &toc_);
 }
 
 Status StreamDecoder::Finish() const {

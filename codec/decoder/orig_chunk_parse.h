@@ -17,6 +17,7 @@ struct ChunkRef {
   size_t offset;  // of the payload in the file
   size_t size;    // payload bytes present (less than declared when cut by a prefix)
   bool complete;
+  uint32_t length = 0;  // payload bytes its header declares
 };
 
 struct OrigData {

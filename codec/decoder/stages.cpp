@@ -33,7 +33,7 @@ Status ReadContainer(const uint8_t* data, size_t avail, std::vector<ChunkRef>* c
     uint32_t type, length;
     if (!r.U32(&type) || !r.U32(&length)) break;  // cut inside a chunk header: stop (prefix)
     const bool complete = uint64_t(length) + 4 <= r.remaining();
-    ChunkRef c{type, r.offset(), complete ? length : std::min<size_t>(length, r.remaining()), complete};
+    ChunkRef c{type, r.offset(), complete ? length : std::min<size_t>(length, r.remaining()), complete, length};
     if (complete) {
       uint8_t t[4];
       for (int i = 0; i < 4; ++i) t[i] = uint8_t(type >> (8 * i));
@@ -160,12 +160,15 @@ Status ReadChunksBeforeGops(const std::vector<ChunkRef>& chunks, const uint8_t* 
       MESHWAVE_RETURN_IF_ERROR(ReadToc(&tr, expected, &toc));
       has_toc = true;
     } else if (c.type == kChunkGop) {
-      // With a TOC, every GOP must sit where it says.
+      // With a TOC, every GOP must sit where it says, a GOP cut by the end of
+      // the bytes too: its header's length is there, and one that disagrees
+      // with the TOC (which its CRC vouches for) is corrupt, not cut.
       if (has_toc) {
         const size_t k = gop_chunks.size();
-        if (k >= toc.size() || (c.complete && toc[k] != c.size + 12))
+        if (k >= toc.size() || toc[k] != uint64_t(c.length) + 12)
           return Status(StatusCode::kParseError, "TOC_ at GOP " + std::to_string(k) + ": size does not match the GOP_ chunk at byte " +
-                                                     std::to_string(c.offset - 8));
+                                                     std::to_string(c.offset - 8) + " (" + std::to_string(uint64_t(c.length) + 12) +
+                                                     " bytes by its length: corrupt data)");
       }
       gop_chunks.push_back(&c);
     } else if (c.type == kChunkSegment && c.complete) {

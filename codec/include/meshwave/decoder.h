@@ -142,6 +142,7 @@ class StreamDecoder {
 
  private:
   Status Fail(Status s);
+  Status ReadStreamToc(const uint8_t* payload, uint32_t length);
   DecodeOptions options_;
   std::vector<uint8_t> buffer_;  // bytes of the chunk being received
   std::vector<uint8_t> prefix_;  // file header, HEAD, BASE, ORIG
@@ -151,6 +152,7 @@ class StreamDecoder {
   Status error_;
   Animation shape_;
   std::shared_ptr<const PreparedStream> prepared_;  // the header chunks, decoded with the first GOP
+  std::vector<uint64_t> toc_;                       // TOC_'s GOP chunk sizes, when the stream has one
 };
 
 }  // namespace meshwave
