@@ -114,6 +114,9 @@ b = bytearray(src); b[cs[0][0] + 8] = 7; cases.append(("bad-mode", repair(b), "H
 b = bytearray(src); struct.pack_into("<I", b, cs[1][0] + 8, 0xFFFFFFF0); cases.append(("forged-base-count", repair(b), "BASE.vertex_count"))
 toc = [c for c in cs if c[1] == b"TOC_"][0]
 b = bytearray(src); b[toc[0] + 9] ^= 1; cases.append(("toc-mismatch", repair(b), "TOC_"))
+# The last GOP_'s length hit so that it runs past the end: TOC_ disagrees, so corrupt, not cut (4.5).
+b = bytearray(src); b[[c for c in cs if c[1] == b"GOP_"][-1][0] + 6] ^= 0x10
+cases.append(("gop-length-past-end", b, "does not match the GOP_ chunk"))
 cases.append(("head-only", src[:cs[1][0]], "BASE"))
 b = bytearray(src); b[cs[0][0] + 8 + 6] = 9; cases.append(("bad-level-split", repair(b), "HEAD.level_split"))
 # Edits of the first GOP's payload, with its length and TOC_ entry fixed.
