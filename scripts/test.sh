@@ -18,8 +18,7 @@ if grep -qw fma /proc/cpuinfo && grep -qw avx2 /proc/cpuinfo; then
   cmake -S . -B build-test-v3 -G Ninja -DCMAKE_BUILD_TYPE=Release -DMESHWAVE_BUILD_TESTS=OFF -DMESHWAVE_BUILD_BENCH=OFF \
     -DCMAKE_CXX_FLAGS=-march=x86-64-v3 >/dev/null
   cmake --build build-test-v3 -j"$(nproc)" --target meshwave
-  bash format-spec/conformance/check.sh build-test-v3/codec/meshwave >/dev/null || {
-    bash format-spec/conformance/check.sh build-test-v3/codec/meshwave | grep -v '^ok'; exit 1; }
+  v3=$(bash format-spec/conformance/check.sh build-test-v3/codec/meshwave) || { echo "$v3" | grep -v '^ok'; exit 1; }
   echo "conformance vectors: every one decodes to its hashes in the x86-64-v3 build too"
 else
   echo "conformance vectors, x86-64-v3 build: skipped, this CPU has no AVX2 and FMA"

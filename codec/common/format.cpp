@@ -115,6 +115,15 @@ Status ReadToc(ByteReader* r, uint32_t expected_gops, std::vector<uint64_t>* siz
   return Status::Ok();
 }
 
+Status CheckTocGopSize(const std::vector<uint64_t>& sizes, size_t gop, uint64_t declared_length, uint64_t chunk_offset) {
+  if (gop < sizes.size() && sizes[gop] == declared_length + 12) return Status::Ok();
+  return Status(StatusCode::kParseError,
+                "chunk GOP_.length at byte " + std::to_string(chunk_offset) + ": " + std::to_string(declared_length + 12) +
+                    " bytes, but TOC_ gives GOP " + std::to_string(gop) + " " +
+                    (gop < sizes.size() ? std::to_string(sizes[gop]) : std::string("no entry")) +
+                    ": TOC_ does not match the GOP_ chunk (corrupt data)");
+}
+
 namespace {
 
 // Adaptive models of the GOP pass table.

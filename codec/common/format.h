@@ -77,6 +77,7 @@ struct SequenceHeader {
   size_t weight_count() const { return size_t(2) * (temporal_levels + 1u) * (spatial_levels + 1u); }
   // Blocks per band row and component, and the levels of each.
   uint32_t level_groups() const { return uint32_t(spatial_levels) - level_split + 1; }
+  uint32_t gop_count() const { return uint32_t((uint64_t(frame_count) + gop_size - 1) / gop_size); }
   LevelBand GroupBand(uint32_t g) const {
     return g == 0 ? LevelBand{0, level_split} : LevelBand{level_split + g, level_split + g};
   }
@@ -122,6 +123,12 @@ uint64_t GopHeaderBound(uint32_t first_frame, uint32_t frame_count, const std::v
 // starts right after TOC_. Lets a reader fetch the GOPs of a frame range alone.
 void WriteToc(const std::vector<uint64_t>& gop_chunk_sizes, ByteWriter* w);
 Status ReadToc(ByteReader* r, uint32_t expected_gops, std::vector<uint64_t>* gop_chunk_sizes);
+// Whether GOP `gop`'s chunk, at `chunk_offset` with `declared_length` payload
+// bytes in its header, is the size TOC_ gives it; checked on the header alone,
+// so that a damaged length in a chunk cut by the end of the bytes is corrupt,
+// not a prefix (4.5).
+Status CheckTocGopSize(const std::vector<uint64_t>& gop_chunk_sizes, size_t gop, uint64_t declared_length,
+                       uint64_t chunk_offset);
 // `max_frames`: the GOP size from HEAD; block counts are checked against it,
 // with `level_groups` blocks per band row and component. The segments' sizes
 // are not checked against the chunk (a prefix may cut it): the caller does.

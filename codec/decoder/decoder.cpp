@@ -244,11 +244,10 @@ Status StreamDecoder::Push(const uint8_t* data, size_t size, const FrameCallback
                                                          ": length above the memory limit"));
     // With a TOC, a GOP's length must be the TOC's: checked before its bytes
     // arrive, so that a corrupt length is an error, not a wait for more input.
-    if (type == kChunkGop && !toc_.empty() && (gops_ >= toc_.size() || toc_[gops_] != uint64_t(length) + 12))
-      return Fail(Status(StatusCode::kParseError,
-                         "chunk GOP_.length at byte " + std::to_string(consumed_) + ": " + std::to_string(uint64_t(length) + 12) +
-                             " bytes, but TOC_ gives GOP " + std::to_string(gops_) + " " +
-                             (gops_ < toc_.size() ? std::to_string(toc_[gops_]) : std::string("no entry")) + " (corrupt data)"));
+    if (type == kChunkGop && !toc_.empty()) {
+      Status st = CheckTocGopSize(toc_, gops_, length, consumed_);
+      if (!st.ok()) return Fail(st);
+    }
     if (buffer_.size() < size_t(length) + 12) return Status::Ok();  // needs more input
     const uint32_t crc = Crc32c(buffer_.data() + 8, length, Crc32c(buffer_.data(), 4));
     uint32_t stored;
@@ -338,8 +337,7 @@ Status StreamDecoder::ReadStreamToc(const uint8_t* payload, uint32_t length) {
   SequenceHeader head;
   MESHWAVE_RETURN_IF_ERROR(ReadSequenceHeader(&hr, &head));
   ByteReader tr(payload, length, consumed_ + 8);
-  const uint32_t expected = uint32_t((uint64_t(head.frame_count) + head.gop_size - 1) / head.gop_size);
-  return ReadToc(&tr, expected, &toc_);
+  return ReadToc(&tr, head.gop_count(), &toc_);
 }
 
 Status StreamDecoder::Finish() const {

@@ -156,20 +156,13 @@ Status ReadChunksBeforeGops(const std::vector<ChunkRef>& chunks, const uint8_t* 
       out->has_parts = true;
     } else if (c.type == kChunkToc && c.complete && gop_chunks.empty() && !has_toc) {
       ByteReader tr(data + c.offset, c.size, c.offset);
-      const uint32_t expected = uint32_t((uint64_t(head.frame_count) + head.gop_size - 1) / head.gop_size);
-      MESHWAVE_RETURN_IF_ERROR(ReadToc(&tr, expected, &toc));
+      MESHWAVE_RETURN_IF_ERROR(ReadToc(&tr, head.gop_count(), &toc));
       has_toc = true;
     } else if (c.type == kChunkGop) {
       // With a TOC, every GOP must sit where it says, a GOP cut by the end of
       // the bytes too: its header's length is there, and one that disagrees
       // with the TOC (which its CRC vouches for) is corrupt, not cut.
-      if (has_toc) {
-        const size_t k = gop_chunks.size();
-        if (k >= toc.size() || toc[k] != uint64_t(c.length) + 12)
-          return Status(StatusCode::kParseError, "TOC_ at GOP " + std::to_string(k) + ": size does not match the GOP_ chunk at byte " +
-                                                     std::to_string(c.offset - 8) + " (" + std::to_string(uint64_t(c.length) + 12) +
-                                                     " bytes by its length: corrupt data)");
-      }
+      if (has_toc) MESHWAVE_RETURN_IF_ERROR(CheckTocGopSize(toc, gop_chunks.size(), c.length, c.offset - 8));
       gop_chunks.push_back(&c);
     } else if (c.type == kChunkSegment && c.complete) {
       ByteReader r(data + c.offset, c.size, c.offset);
