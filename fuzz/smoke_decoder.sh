@@ -27,6 +27,10 @@ for opt in 00 01 03 41; do { printf "\\x$opt"; cat "$work/attr.mwv"; } > "$work/
 "$mw" generate "$work/parts.glb" --frames 8 --major 12 --minor 6 --parts 3 > /dev/null
 "$mw" encode "$work/parts.glb" -o "$work/parts.mwv" --mode iv --rate 12 --gop 4 --vertex-base 24 > /dev/null
 for opt in 00 01 03 41; do { printf "\\x$opt"; cat "$work/parts.mwv"; } > "$work/parts-$opt.seed"; done
+# Isolated vertices (spec 3): the conformance vectors of the torus with loose vertices, modes 4 and 3.
+for v in mode4-isolated mode3-isolated; do
+  for opt in 00 01 03 41; do { printf "\\x$opt"; cat "$(dirname "$0")/../format-spec/conformance/valid"/$v.mwv; } > "$work"/$v-$opt.seed; done
+done
 "$2" 20000 "$work"/*.seed
 "$3" 20000 "$work"/*.seed
 for f in "$work"/*.seed; do { printf '\x03\x10\x40\xff\x00\x07\x80\x20'; tail -c +2 "$f"; } > "${f%.seed}.stream"; done

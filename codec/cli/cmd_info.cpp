@@ -60,9 +60,12 @@ void PrintText(const ordered_json& j) {
   for (const char* which : {"input_mesh", "prepared_mesh"}) {
     if (!j.contains(which)) continue;
     const ordered_json& t = j[which];
-    std::printf("%-12s %u vertices, %u triangles, %u edges, %u component(s), %u boundary loop(s), genus %s, "
+    // "vertices" counts those in a triangle; the isolated ones are said apart.
+    const unsigned isolated = t["isolated_vertices"].get<unsigned>();
+    const std::string isolated_text = isolated ? " (and " + std::to_string(isolated) + " isolated, in no triangle)" : "";
+    std::printf("%-12s %u vertices%s, %u triangles, %u edges, %u component(s), %u boundary loop(s), genus %s, "
                 "%u non-manifold edge(s), %u non-manifold vertex(es)\n",
-                which == std::string("input_mesh") ? "mesh" : "prepared", t["vertices"].get<unsigned>(),
+                which == std::string("input_mesh") ? "mesh" : "prepared", t["vertices"].get<unsigned>(), isolated_text.c_str(),
                 t["triangles"].get<unsigned>(), t["edges"].get<unsigned>(), t["components"].get<unsigned>(),
                 t["boundary_loops"].get<unsigned>(), t["genus"].is_null() ? std::string("n/a (non-manifold)").c_str() : std::to_string(t["genus"].get<long long>()).c_str(), t["non_manifold_edges"].get<unsigned>(),
                 t["non_manifold_vertices"].get<unsigned>());

@@ -14,13 +14,18 @@ namespace meshwave {
 
 struct DecodedConnectivity {
   uint32_t vertex_count = 0;
+  uint32_t draco_points = 0;  // the first draco_points vertices; the rest are isolated
   std::vector<Triangle> triangles;
   std::vector<uint32_t> original_index;  // when the stream carries indices
 };
 
-// `expect_vertices` / `expect_triangles`: the counts the container declares;
-// anything else is an error. `with_index`: read x of each position as an index
-// and check that they form a permutation.
+// `expect_vertices` / `expect_triangles`: the counts the container declares.
+// Draco drops the points no triangle uses, so the mesh may have fewer points
+// (at least one): canonical vertices from its point count up to
+// expect_vertices are the isolated ones, in no triangle. More points, or
+// another triangle count, is an error. `with_index`: read x of each position
+// as an index; the indices must be distinct and below expect_vertices, and the
+// isolated vertices get the indices no point carries, in increasing order.
 Result<DecodedConnectivity> DecodeConnectivity(const uint8_t* data, size_t size, uint32_t expect_vertices,
                                                uint32_t expect_triangles, bool with_index, const char* element);
 

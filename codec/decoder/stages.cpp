@@ -88,6 +88,10 @@ Status ParseBase(const ChunkRef& c, const uint8_t* data, const SequenceHeader& h
     Result<DecodedConnectivity> conn =
         DecodeConnectivity(draco, draco_size, vcount, tcount, (bflags & 1) && !order_stream, "BASE.draco");
     if (!conn.ok()) return conn.status();
+    // The remesher's base mesh has every vertex in a triangle: isolated vertices are the input's (3).
+    if (conn->draco_points < vcount && head.mode != CodecMode::kTemporal && !vertex_mode)
+      return Status(StatusCode::kParseError, "BASE.draco: " + std::to_string(vcount - conn->draco_points) +
+                                                 " isolated vertices (in no triangle): only modes 1 and 4 have them");
     if (order_stream)
       MESHWAVE_RETURN_IF_ERROR(DecodeVertexOrder(draco + draco_size, br.remaining() - draco_size, order_offset, conn->triangles,
                                                  vcount, "BASE.vertex_order", &conn->original_index));

@@ -31,6 +31,29 @@ PY
 cp "$work/torus.obj" "$work/loop.obj"
 "$mw" encode "$work/loop.pc2" -o "$here/valid/mode4-period.mwv" --mode iv --rate 3 --gop 12 --vertex-base 24 > /dev/null
 "$mw" encode "$work/loop.pc2" -o "$here/valid/mode1-period.mwv" --mode i --rate 3 --gop 8 --period 6 > /dev/null
+# Isolated vertices (3): the torus with a loose vertex first and two last, each
+# following a torus vertex at an offset; BASE's Draco mesh (mode 4) and ORIG's
+# (mode 3) have fewer points than the declared vertex count.
+/usr/bin/python3 - "$work/torus.pc2" "$work/torus.obj" "$work/loose.pc2" "$work/loose.obj" <<'PY'
+import struct, sys
+b = open(sys.argv[1], "rb").read()
+n, frames = struct.unpack_from("<i", b, 16)[0], struct.unpack_from("<i", b, 28)[0]
+head = bytearray(b[:32]); struct.pack_into("<i", head, 16, n + 3)
+out = bytearray(head)
+for f in range(frames):
+    frame = b[32 + f * n * 12:32 + (f + 1) * n * 12]
+    def loose(v, dx):
+        x, y, z = struct.unpack_from("<3f", frame, v * 12)
+        return struct.pack("<3f", x + dx, y, z - dx)
+    out += loose(0, 0.5) + frame + loose(n // 2, 0.7) + loose(n - 1, -0.6)
+open(sys.argv[3], "wb").write(bytes(out))
+lines = open(sys.argv[2]).read().splitlines()
+verts = [l for l in lines if l.startswith("v ")]
+faces = ["f " + " ".join(str(int(x) + 1) for x in l.split()[1:]) for l in lines if l.startswith("f ")]
+open(sys.argv[4], "w").write("\n".join([verts[0]] + verts + verts[-2:] + faces) + "\n")
+PY
+"$mw" encode "$work/loose.pc2" --mesh "$work/loose.obj" -o "$here/valid/mode4-isolated.mwv" --mode iv --rate 8 --gop 4 --vertex-base 24 > /dev/null
+"$mw" encode "$work/loose.pc2" --mesh "$work/loose.obj" -o "$here/valid/mode3-isolated.mwv" --mode iii --rate 12 --gop 4 --levels 1 > /dev/null
 # ATTR (4.7): the torus as glTF with TEXCOORD_0 and COLOR_0, 12 and 0 (float32) bits.
 "$mw" generate "$work/torus.glb" --frames 12 --major 24 --minor 8 --attributes > /dev/null
 "$mw" encode "$work/torus.glb" -o "$here/valid/mode4-attributes.mwv" --mode iv --rate 24 --gop 4 --vertex-base 24 --attribute-bits 12 > /dev/null
@@ -70,6 +93,9 @@ cp "$work/torus.obj" "$work/loop.obj"
   echo -e "mode1-period\tmode1-period\t--original-connectivity"
   echo -e "mode4-parts\tmode4-parts\t--original-connectivity"
   echo -e "mode4-parts-hierarchy\tmode4-parts\t-"
+  echo -e "mode4-isolated-original\tmode4-isolated\t--original-connectivity"
+  echo -e "mode4-isolated\tmode4-isolated\t-"
+  echo -e "mode3-isolated-original\tmode3-isolated\t--original-connectivity"
 } > "$work/cases.tsv"
 {
   echo -e "# name\tstream\toptions\tframes\tvertices\ttriangles\tpositions_fnv1a64\ttriangles_fnv1a64\tattributes_fnv1a64"
@@ -158,6 +184,11 @@ head += struct.pack("<f", 1.0) * (2 * (tl + 1) * (31 + 1) - 2 * (tl + 1) * (sl +
 b = bytearray(src4[:hpos]) + b"HEAD" + struct.pack("<I", len(head)) + head + b"\0\0\0\0" + src4[hpos + 12 + hlen:]
 cases.append(("mode4-too-many-levels", repair(b), "HEAD.spatial_levels"))
 b = bytearray(src4); b[cs4[1][0] + 16] = 0; cases.append(("mode4-base-without-indices", repair(b), "mode 4 needs vertex indices"))
+# BASE.vertex_count one below the Draco mesh's points (fewer points are isolated vertices, 3; more are not).
+b = bytearray(src4); struct.pack_into("<I", b, cs4[1][0] + 8, struct.unpack_from("<I", b, cs4[1][0] + 8)[0] - 1)
+cases.append(("base-count-below-draco", repair(b), "Draco's at most"))
+b = bytearray(src); struct.pack_into("<I", b, cs[1][0] + 8, struct.unpack_from("<I", b, cs[1][0] + 8)[0] + 1)
+cases.append(("mode3-base-isolated", repair(b), "only modes 1 and 4"))
 # BASE's vertex-order stream (3): bit 1 without bit 0, and bytes that are no permutation.
 b = bytearray(src4); b[cs4[1][0] + 16] = 2; cases.append(("base-order-without-indices", repair(b), "without vertex indices"))
 bpos, _, blen = cs4[1]
