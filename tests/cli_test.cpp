@@ -133,6 +133,28 @@ TEST_F(Cli, InfoDescribesAStreamAndItsPrefixes) {
   EXPECT_EQ(Meshwave("info " + mwv).exit_code, 0);
 }
 
+// What preparation changes in the input is said, on stderr and in --json:
+// here a quad fanned into triangles as read and a degenerate triangle.
+TEST_F(Cli, EncodeWarnsOfWhatThePreparationChanged) {
+  std::filesystem::create_directories(dir_.path("quads"));
+  for (int f = 0; f < 3; ++f)
+    test::WriteText(dir_.path("quads/f" + std::to_string(f) + ".obj"),
+                    "v 0 0 " + std::to_string(0.1 * f) + "\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 2 1 0\n"
+                    "f 1 2 3 4\nf 2 5 6\nf 2 6 3\nf 5 6 6\n");
+  CliRun e = Meshwave("encode " + dir_.path("quads") + " -o " + dir_.path("quads.mwv") + " --quality 80 --json");
+  ASSERT_EQ(e.exit_code, 0) << e.err;
+  const nlohmann::json w = nlohmann::json::parse(e.out)["warnings"];
+  ASSERT_EQ(w.size(), 2u) << w.dump();
+  EXPECT_NE(w[0].get<std::string>().find("1 degenerate triangle(s)"), std::string::npos) << w.dump();
+  EXPECT_NE(w[1].get<std::string>().find("1 polygon(s) of more than 3 corners fanned into triangles"), std::string::npos);
+  EXPECT_NE(e.err.find("meshwave: warning: " + dir_.path("quads") + ": 1 polygon(s)"), std::string::npos) << e.err;
+  // An input that needs no change has none.
+  e = Meshwave("encode " + dir_.path("torus.pc2") + " -o " + dir_.path("torus.mwv") + " --quality 60 --json");
+  ASSERT_EQ(e.exit_code, 0) << e.err;
+  EXPECT_TRUE(nlohmann::json::parse(e.out)["warnings"].empty());
+  EXPECT_EQ(e.err.find("warning"), std::string::npos) << e.err;
+}
+
 TEST_F(Cli, DecodeSaysWhatItClampsOrRefuses) {
   const std::string mwv = dir_.path("torus.mwv");
   ASSERT_EQ(Meshwave("encode " + dir_.path("torus.pc2") + " -o " + mwv + " --mode iv --rate 6 --gop 4").exit_code, 0);

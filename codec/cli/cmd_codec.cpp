@@ -92,6 +92,8 @@ int RunEncode(EncodeArgs& a) {
   j["bytes_spilled"] = rep.bytes_spilled;
   if (rep.remesh_sample_frames) j["remesh_sample_frames"] = rep.remesh_sample_frames;
   if (s.segment_first || s.segment_end) j["segment"] = {s.segment_first, s.segment_first + rep.frames};
+  j["warnings"] = rep.warnings;
+  for (const std::string& w : rep.warnings) std::fprintf(stderr, "meshwave: warning: %s: %s\n", a.input.c_str(), w.c_str());
   if (a.json) {
     std::printf("%s\n", j.dump(2).c_str());
   } else {

@@ -34,6 +34,7 @@ Animation EmptyLike(const Animation& source) {
   out.frame_rate = source.frame_rate;
   out.frame_rate_known = source.frame_rate_known;
   out.start_time = source.start_time;
+  out.polygons_triangulated = source.polygons_triangulated;
   out.parts = source.parts;
   out.materials = source.materials;
   out.attributes = source.attributes;

@@ -53,8 +53,10 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(FrameSource& input
   MESHWAVE_RETURN_IF_ERROR(CheckSettings(s, targets));
   PrepareOptions prepare_options;
   prepare_options.validate.min_frames = 1;
-  Result<std::unique_ptr<FrameSource>> prepared_or = PrepareSource(input, prepare_options);
+  PrepareReport prepare_report;
+  Result<std::unique_ptr<FrameSource>> prepared_or = PrepareSource(input, prepare_options, &prepare_report);
   if (!prepared_or.ok()) return prepared_or.status();
+  rep.warnings = prepare_report.validation.warnings;
   FrameSource& prepared = **prepared_or;
   const Animation& shape = prepared.shape();
   const size_t frames = prepared.frame_count();

@@ -19,6 +19,7 @@ Status ApplyMeshFile(const MeshFile& mesh, const std::string& path, Animation* a
   anim->materials.clear();
   anim->texture = TextureImage();
   anim->attributes = mesh.attributes;
+  anim->polygons_triangulated = mesh.polygons_triangulated;
   if (!mesh.uv.empty()) anim->attributes.push_back(VertexAttribute{"TEXCOORD_0", 2, mesh.uv});
   if (mesh.part_materials.empty()) return Status::Ok();
   // The libraries' entries, later libraries after earlier ones (the first of a name wins).

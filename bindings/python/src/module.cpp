@@ -145,6 +145,9 @@ py::dict ReportDict(const EncodeReport& r) {
   d["gops_in_flight"] = r.gops_in_flight;
   d["gops_coded_twice"] = r.gops_coded_twice;
   d["gops_spilled"] = r.gops_spilled;
+  py::list warnings;
+  for (const std::string& w : r.warnings) warnings.append(w);
+  d["warnings"] = warnings;
   return d;
 }
 

@@ -48,6 +48,7 @@ def test_encode_decode_kg_and_report(horse):
     assert isinstance(mwv, bytes)
     assert report["bytes"] == len(mwv)
     assert report["bpvf"] <= 2.0 and report["mode_used"] in ("i", "iv")
+    assert report["warnings"] == []  # horse-gallop needs no repair
     dec = meshwave.decode(mwv, original_connectivity=True)
     assert dec.positions.shape == horse.positions.shape
     e = meshwave.kg(horse, dec)

@@ -69,6 +69,9 @@ struct Animation {
   double frame_rate = 30.0;  // frames per second
   bool frame_rate_known = false;  // false when the input format does not store one
   double start_time = 0.0;   // seconds, time of frame 0
+  // Faces of more than 3 corners in the mesh file, each fanned into triangles
+  // as read: the codec keeps triangles, so these polygons come back split.
+  uint32_t polygons_triangulated = 0;
 
   // Provenance. input_to_vertex maps each vertex of the input (as read) to its
   // vertex here; empty means identity. It is filled when vertices are welded or

@@ -147,6 +147,9 @@ struct EncodeReport {
   uint64_t bytes_spilled = 0;
   uint32_t remesh_sample_frames = 0;  // modes (ii), (iii): frames the remesh was built from
   RemeshReport remesh;
+  // What validation found in the input and preparation repaired or changed
+  // (degenerate triangles, non-manifold elements split, polygons fanned).
+  std::vector<std::string> warnings;
 };
 
 class FrameSource;
