@@ -165,6 +165,13 @@ TEST_F(Cli, DecodeSaysWhatItClampsOrRefuses) {
   r = Meshwave("decode " + mwv + " -o " + dir_.path("lod.pc2") + " --lod 0");
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_EQ(r.err.find("note"), std::string::npos) << r.err;
+  r = Meshwave("decode " + mwv + " -o " + dir_.path("tail.pc2") + " --frames 5:12 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["frames"], 3);
+  EXPECT_NE(r.err.find("has frames 0-7; --frames 5:12 decoded frames 5:8"), std::string::npos) << r.err;
+  r = Meshwave("decode " + mwv + " -o " + dir_.path("tail.pc2") + " --frames 5:8");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_EQ(r.err.find("note"), std::string::npos) << r.err;
   r = Meshwave("decode " + mwv + " -o " + dir_.path("late.pc2") + " --frames 9:12");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("first frame 9 is past the stream's 8 frames"), std::string::npos) << r.err;

@@ -214,6 +214,12 @@ int RunDecode(DecodeArgs& a) {
   if (a.options.lod > int(info.levels))
     std::fprintf(stderr, "meshwave: note: %s has levels 0-%u; --lod %d decoded level %u\n", a.input.c_str(), info.levels,
                  a.options.lod, info.levels);
+  // A frame range past the end is decoded to the end (DecodeOptions::frame_count): say so.
+  const uint64_t asked_end = uint64_t(a.options.first_frame) + a.options.frame_count;
+  if (a.options.frame_count && asked_end > info.frames_in_stream)
+    std::fprintf(stderr, "meshwave: note: %s has frames 0-%u; --frames %u:%llu decoded frames %u:%u\n", a.input.c_str(),
+                 info.frames_in_stream - 1, a.options.first_frame, static_cast<unsigned long long>(asked_end),
+                 a.options.first_frame, info.frames_in_stream);
   nlohmann::ordered_json j;
   j["input"] = a.input;
   j["frames"] = frames;
