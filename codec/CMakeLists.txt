@@ -14,6 +14,7 @@ add_library(meshwave_common STATIC
   common/gop_temporal.cpp
   common/huge_pages.cpp
   common/zerotree_decoder.cpp
+  common/polygons.cpp
   common/format.cpp)
 add_library(meshwave::common ALIAS meshwave_common)
 # The batch synthesis: square roots without errno (the same values), and no
@@ -138,6 +139,7 @@ add_library(meshwave_encoder STATIC
   encoder/orig_chunk.cpp
   encoder/attribute_chunk.cpp
   encoder/part_chunk.cpp
+  encoder/polygon_chunk.cpp
   encoder/vertex_mode.cpp
   encoder/auto_mode.cpp
   encoder/gop_coding.cpp

@@ -37,8 +37,8 @@ for opt in 00 01 03 41; do { printf "\\x$opt"; cat "$seeds/attr.mwv"; } > "$seed
 "$mw" generate "$seeds/parts.glb" --frames 8 --major 12 --minor 6 --parts 3 > /dev/null  # PART (spec 4.8)
 "$mw" encode "$seeds/parts.glb" -o "$seeds/parts.mwv" --mode iv --rate 12 --gop 4 --vertex-base 24 > /dev/null
 for opt in 00 01 03 41; do { printf "\\x$opt"; cat "$seeds/parts.mwv"; } > "$seeds/parts-$opt.seed"; done
-# Isolated vertices (spec 3): the conformance vectors of the torus with loose vertices, modes 4 and 3.
-for v in mode4-isolated mode3-isolated; do
+# Isolated vertices (spec 3) and polygons (POLY, 4.9): conformance vectors of the torus.
+for v in mode4-isolated mode3-isolated mode4-polygons mode1-polygons; do
   for opt in 00 01 03 41; do { printf "\\x$opt"; cat format-spec/conformance/valid/$v.mwv; } > "$seeds"/$v-$opt.seed; done
 done
 for f in "$seeds"/*.seed; do { printf '\x03\x10\x40\xff\x00\x07\x80\x20'; tail -c +2 "$f"; } > "${f%.seed}.stream"; done

@@ -27,8 +27,8 @@ for opt in 00 01 03 41; do { printf "\\x$opt"; cat "$work/attr.mwv"; } > "$work/
 "$mw" generate "$work/parts.glb" --frames 8 --major 12 --minor 6 --parts 3 > /dev/null
 "$mw" encode "$work/parts.glb" -o "$work/parts.mwv" --mode iv --rate 12 --gop 4 --vertex-base 24 > /dev/null
 for opt in 00 01 03 41; do { printf "\\x$opt"; cat "$work/parts.mwv"; } > "$work/parts-$opt.seed"; done
-# Isolated vertices (spec 3): the conformance vectors of the torus with loose vertices, modes 4 and 3.
-for v in mode4-isolated mode3-isolated; do
+# Isolated vertices (spec 3) and polygons (POLY, 4.9): conformance vectors of the torus.
+for v in mode4-isolated mode3-isolated mode4-polygons mode1-polygons; do
   for opt in 00 01 03 41; do { printf "\\x$opt"; cat "$(dirname "$0")/../format-spec/conformance/valid"/$v.mwv; } > "$work"/$v-$opt.seed; done
 done
 "$2" 20000 "$work"/*.seed

@@ -8,7 +8,7 @@ target_compile_definitions(meshwave_test_support PUBLIC
   MESHWAVE_CLI_PATH="$<TARGET_FILE:meshwave>")
 
 target_link_libraries(meshwave_test_support PUBLIC nlohmann_json::nlohmann_json)
-foreach(name io_test obj_texcoords_test obj_materials_test ply_attributes_test prepare_test topology_test metrics_test data_test cli_test remesh_test codec_test hostile_test stream_test vertex_mode_test scale_test attributes_test parts_test period_test isolated_vertices_test)
+foreach(name io_test obj_texcoords_test obj_materials_test ply_attributes_test prepare_test topology_test metrics_test data_test cli_test remesh_test codec_test hostile_test stream_test vertex_mode_test scale_test attributes_test parts_test period_test isolated_vertices_test polygons_test)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE meshwave_test_support meshwave_io meshwave_metrics meshwave_encoder meshwave_decoder TinyGLTF::TinyGLTF GTest::gtest_main
     meshwave_build_flags)

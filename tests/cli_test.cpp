@@ -134,7 +134,7 @@ TEST_F(Cli, InfoDescribesAStreamAndItsPrefixes) {
 }
 
 // What preparation changes in the input is said, on stderr and in --json:
-// here a quad fanned into triangles as read and a degenerate triangle.
+// here a degenerate triangle. A quad is no warning: it comes back whole.
 TEST_F(Cli, EncodeWarnsOfWhatThePreparationChanged) {
   std::filesystem::create_directories(dir_.path("quads"));
   for (int f = 0; f < 3; ++f)
@@ -144,10 +144,14 @@ TEST_F(Cli, EncodeWarnsOfWhatThePreparationChanged) {
   CliRun e = Meshwave("encode " + dir_.path("quads") + " -o " + dir_.path("quads.mwv") + " --quality 80 --json");
   ASSERT_EQ(e.exit_code, 0) << e.err;
   const nlohmann::json w = nlohmann::json::parse(e.out)["warnings"];
-  ASSERT_EQ(w.size(), 2u) << w.dump();
+  ASSERT_EQ(w.size(), 1u) << w.dump();
   EXPECT_NE(w[0].get<std::string>().find("1 degenerate triangle(s)"), std::string::npos) << w.dump();
-  EXPECT_NE(w[1].get<std::string>().find("1 polygon(s) of more than 3 corners fanned into triangles"), std::string::npos);
-  EXPECT_NE(e.err.find("meshwave: warning: " + dir_.path("quads") + ": 1 polygon(s)"), std::string::npos) << e.err;
+  EXPECT_NE(e.err.find("meshwave: warning: " + dir_.path("quads") + ": 1 degenerate"), std::string::npos) << e.err;
+  CliRun d = Meshwave("decode " + dir_.path("quads.mwv") + " -o " + dir_.path("quads-out") + " --original-connectivity");
+  ASSERT_EQ(d.exit_code, 0) << d.err;
+  const std::vector<uint8_t> obj = test::ReadBytes(dir_.path("quads-out/frame_00000.obj"));
+  const std::string text(obj.begin(), obj.end());
+  EXPECT_NE(text.find("\nf 1 2 3 4\n"), std::string::npos) << text;
   // An input that needs no change has none.
   e = Meshwave("encode " + dir_.path("torus.pc2") + " -o " + dir_.path("torus.mwv") + " --quality 60 --json");
   ASSERT_EQ(e.exit_code, 0) << e.err;

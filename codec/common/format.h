@@ -33,6 +33,7 @@ constexpr uint32_t kChunkBase = FourCC("BASE");
 constexpr uint32_t kChunkOrig = FourCC("ORIG");
 constexpr uint32_t kChunkAttr = FourCC("ATTR");  // the input's static vertex attributes and texture (spec 4.7)
 constexpr uint32_t kChunkPart = FourCC("PART");  // the input's parts and their materials (spec 4.8)
+constexpr uint32_t kChunkPoly = FourCC("POLY");  // the input's polygons (spec 4.9)
 constexpr uint32_t kChunkToc = FourCC("TOC_");
 constexpr uint32_t kChunkGop = FourCC("GOP_");
 constexpr uint32_t kChunkEnd = FourCC("END_");

@@ -158,6 +158,8 @@ Result<Animation> Decoder::DecodeGops(const PreparedStream& prep, const uint8_t*
   }
   if (want_shape) {
     out.triangles = prep.triangles;
+    out.polygon_corners = prep.polygon_corners;
+    for (uint32_t c : out.polygon_corners) out.polygons_triangulated += c > 3;
     out.attributes = prep.parts.attributes.attributes;
     out.texture = prep.parts.attributes.texture;
     out.parts = prep.parts.part_table.parts;
@@ -263,10 +265,11 @@ Status StreamDecoder::Push(const uint8_t* data, size_t size, const FrameCallback
     if (type == kChunkSegment)
       return Fail(Status(StatusCode::kInvalidData, "chunk SEGM at byte " + std::to_string(consumed_) +
                                                        ": this stream is one segment of a segment-parallel encode; join the segments with meshwave concat"));
-    if (type == kChunkHead || type == kChunkBase || type == kChunkOrig || type == kChunkAttr || type == kChunkPart) {
-      if ((type == kChunkOrig || type == kChunkAttr || type == kChunkPart) && gops_ > 0)
+    if (type == kChunkHead || type == kChunkBase || type == kChunkOrig || type == kChunkAttr || type == kChunkPart ||
+        type == kChunkPoly) {
+      if ((type == kChunkOrig || type == kChunkAttr || type == kChunkPart || type == kChunkPoly) && gops_ > 0)
         return Fail(Status(StatusCode::kParseError, "stream: " + FourCCName(type) + " after a GOP at byte " + std::to_string(consumed_)));
-      if (!first_chunks && type != kChunkOrig && type != kChunkAttr && type != kChunkPart)
+      if (!first_chunks && type != kChunkOrig && type != kChunkAttr && type != kChunkPart && type != kChunkPoly)
         return Fail(Status(StatusCode::kParseError, "stream: a second " + FourCCName(type) + " at byte " + std::to_string(consumed_)));
       prefix_.insert(prefix_.end(), buffer_.begin(), buffer_.begin() + ptrdiff_t(total));
     } else if (type == kChunkToc) {

@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "../common/byte_io.h"
+#include "../common/polygons.h"
 #include "../common/zerotree.h"
 
 namespace meshwave {
@@ -120,6 +121,17 @@ Status PrepareStream(const uint8_t* data, const std::vector<ChunkRef>& chunks, c
   if (!opt.original_connectivity || partial_mesh) parts.attributes = AttributeData(), parts.part_table = PartData();
   // The input's parts: its triangles grouped by part, each part's range set.
   GroupTrianglesByPart(&p->triangles, &parts.part_table.parts);
+  // The input's polygons, on its own mesh (spec 4.9): the triangles face by face.
+  if (parts.polygons && opt.original_connectivity && !partial_mesh) {
+    const ChunkRef& c = *parts.polygons;
+    ByteReader r(data + c.offset, c.size, c.offset);
+    uint32_t polygon_count;
+    if (!r.U32(&polygon_count)) return r.Error("POLY.polygon_count", "truncated");
+    if (polygon_count == 0 || polygon_count > p->triangles.size() / 2)
+      return r.Error("POLY.polygon_count", "must be 1 .. half the " + std::to_string(p->triangles.size()) + " triangles");
+    MESHWAVE_RETURN_IF_ERROR(DecodePolygons(r.cursor(), r.remaining(), r.offset(), polygon_count, &p->triangles, &p->polygon_corners));
+  }
+  parts.polygons = nullptr;  // it points into the bytes
 
   p->levels = VertexLevels(h);
   p->output = std::make_unique<OutputMap>(head, h, lod, opt.original_connectivity, orig, std::move(out_index), unweld,
@@ -135,7 +147,8 @@ Status PrepareStream(const uint8_t* data, const std::vector<ChunkRef>& chunks, c
 
   p->header_bytes = 12 + chunks[0].size + 12 + chunks[1].size + 12;
   for (size_t i = 2; i < chunks.size(); ++i)
-    if ((chunks[i].type == kChunkOrig || chunks[i].type == kChunkAttr || chunks[i].type == kChunkPart) && chunks[i].complete &&
+    if ((chunks[i].type == kChunkOrig || chunks[i].type == kChunkAttr || chunks[i].type == kChunkPart ||
+         chunks[i].type == kChunkPoly) && chunks[i].complete &&
         opt.original_connectivity)
       p->header_bytes += chunks[i].size + 12;
   return Status::Ok();

@@ -31,6 +31,7 @@ struct PreparedStream {
   uint32_t nv = 0, out_vertices = 0;
   size_t width = 0;                  // floats per synthesized row
   std::vector<Triangle> triangles;   // of the output
+  std::vector<uint32_t> polygon_corners;  // with POLY: each output face's corners (Animation::polygon_corners)
   std::vector<uint8_t> levels;       // level of each hierarchy vertex
   std::unique_ptr<OutputMap> output;
   SpatialTransform low_t, high_t;

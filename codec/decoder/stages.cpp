@@ -131,8 +131,8 @@ Status ReadChunksBeforeGops(const std::vector<ChunkRef>& chunks, const uint8_t* 
   const uint32_t mesh_vertices = head.mode == CodecMode::kVertexHierarchy ? h.vertex_count() : h.base_count();
   for (size_t i = 2; i < chunks.size(); ++i) {
     const ChunkRef& c = chunks[i];
-    if (c.type == kChunkOrig && c.complete && !has_orig && !out->has_attributes && !out->has_parts && !has_toc &&
-        gop_chunks.empty()) {
+    if (c.type == kChunkOrig && c.complete && !has_orig && !out->has_attributes && !out->has_parts && !out->polygons &&
+        !has_toc && gop_chunks.empty()) {
       if (opt.original_connectivity) {
         // Modes 1 and 4: BASE is the prepared mesh; its triangles in input numbering.
         std::vector<Triangle> input_mesh;
@@ -149,15 +149,18 @@ Status ReadChunksBeforeGops(const std::vector<ChunkRef>& chunks, const uint8_t* 
                                            opt.limits.max_vertices, input_mesh, &orig));
       }
       has_orig = true;
-    } else if (c.type == kChunkAttr && c.complete && !out->has_attributes && !out->has_parts && !has_toc && gop_chunks.empty()) {
+    } else if (c.type == kChunkAttr && c.complete && !out->has_attributes && !out->has_parts && !out->polygons && !has_toc &&
+               gop_chunks.empty()) {
       if (opt.original_connectivity)
         MESHWAVE_RETURN_IF_ERROR(ParseAttributeChunk(data + c.offset, c.size, c.offset, head.input_vertex_count, opt.limits,
                                                      &out->attributes));
       out->has_attributes = true;
-    } else if (c.type == kChunkPart && c.complete && !out->has_parts && !has_toc && gop_chunks.empty()) {
+    } else if (c.type == kChunkPart && c.complete && !out->has_parts && !out->polygons && !has_toc && gop_chunks.empty()) {
       if (opt.original_connectivity)
         MESHWAVE_RETURN_IF_ERROR(ParsePartChunk(data + c.offset, c.size, c.offset, head.input_vertex_count, &out->part_table));
       out->has_parts = true;
+    } else if (c.type == kChunkPoly && c.complete && !out->polygons && !has_toc && gop_chunks.empty()) {
+      out->polygons = &c;
     } else if (c.type == kChunkToc && c.complete && gop_chunks.empty() && !has_toc) {
       ByteReader tr(data + c.offset, c.size, c.offset);
       MESHWAVE_RETURN_IF_ERROR(ReadToc(&tr, head.gop_count(), &toc));
@@ -179,6 +182,7 @@ Status ReadChunksBeforeGops(const std::vector<ChunkRef>& chunks, const uint8_t* 
                             : std::string()) +
                         "; join the segments with meshwave concat");
     } else if (c.complete && (c.type == kChunkToc || c.type == kChunkOrig || c.type == kChunkAttr || c.type == kChunkPart ||
+                              c.type == kChunkPoly ||
                               c.type == kChunkHead ||
                               c.type == kChunkBase)) {
       return Status(StatusCode::kParseError, "chunk " + FourCCName(c.type) + " at byte " + std::to_string(c.offset - 8) +

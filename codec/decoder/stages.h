@@ -44,6 +44,7 @@ struct StreamChunks {
   bool has_attributes = false;
   PartData part_table;
   bool has_parts = false;
+  const ChunkRef* polygons = nullptr;  // POLY (spec 4.9), read once the output's triangles are known
   std::vector<const ChunkRef*> gops;
 };
 Status ReadChunksBeforeGops(const std::vector<ChunkRef>& chunks, const uint8_t* data, const SequenceHeader& head,

@@ -23,6 +23,7 @@
 #include "forward_transform.h"
 #include "location_coder.h"
 #include "part_chunk.h"
+#include "polygon_chunk.h"
 #include "unweld_corners.h"
 #include "gop_coding.h"
 #include "gop_signal.h"
@@ -220,6 +221,13 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(FrameSource& input
     uint64_t part_bytes = 0;
     MESHWAVE_RETURN_IF_ERROR(AppendPartChunk(input.shape(), &prefix, &part_bytes));
     rep.bytes_attributes += part_bytes;
+    uint64_t polygon_bytes = 0;
+    uint32_t polygons_lost = 0;
+    MESHWAVE_RETURN_IF_ERROR(AppendPolygonChunk(input.shape(), &prefix, &polygon_bytes, &polygons_lost));
+    rep.bytes_original += polygon_bytes;
+    if (polygons_lost)
+      rep.warnings.push_back(std::to_string(polygons_lost) + " of " + std::to_string(input.shape().polygons_triangulated) +
+                             " polygon(s) come back as triangles (the output does not hold their triangles once each)");
   }
   if (segment) WriteSegmentChunk(first_gop, end_gop - first_gop, gop_count, &prefix);
 

@@ -90,6 +90,7 @@ Status AddPolygon(const uint32_t* corners, size_t count, uint32_t vertex_count, 
   }
   for (size_t k = 1; k + 1 < count; ++k) mesh->triangles.push_back({corners[0], corners[k], corners[k + 1]});
   if (count > 3) ++mesh->polygons_triangulated;
+  mesh->face_corners.push_back(uint32_t(count));
   return Status::Ok();
 }
 

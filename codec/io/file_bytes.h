@@ -25,6 +25,7 @@ struct MeshFile {
   std::vector<float> positions;
   std::vector<Triangle> triangles;
   uint32_t polygons_triangulated = 0;  // faces with more than 3 corners, fanned
+  std::vector<uint32_t> face_corners;  // each face's corner count, in file order
   // An OBJ whose every face corner names a texture coordinate (vt): one vertex
   // per distinct (position, vt) pair, by position index then vt index (a
   // position no face uses keeps one vertex, at u = v = 0). uv: u and 1 - v of

@@ -121,10 +121,6 @@ ValidationReport ValidateAnimation(const Animation& a, const ValidateOptions& op
     r.warnings.push_back(std::to_string(r.degenerate_triangles) + " degenerate triangle(s) (zero area in frame 0" +
                          std::string(r.repeated_index_triangles ? " or repeated index" : "") +
                          "), e.g. triangles " + ListIndices(degenerate));
-  if (a.polygons_triangulated)
-    r.warnings.push_back(std::to_string(a.polygons_triangulated) +
-                         " polygon(s) of more than 3 corners fanned into triangles as read: the decoded mesh has "
-                         "triangles there");
   FindNonManifold(a, options.max_listed, &r);
   if (r.non_manifold_edges) {
     std::string list;

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <filesystem>
 
+#include "../common/polygons.h"
 #include "file_bytes.h"
 #include "mtl.h"
 
@@ -99,6 +100,28 @@ struct ObjMaterials {
   std::vector<int> part_of_vertex;  // -1: in no part
 };
 
+// The faces to write: the polygons when the animation's face list fits its
+// triangles (Animation::polygon_corners), else each triangle. `max_corners`
+// bounds a face (PLY's uchar counts): past it, the triangles too.
+struct FaceList {
+  std::vector<uint32_t> corners;  // flattened
+  std::vector<uint32_t> counts;
+};
+FaceList Faces(const Animation& a, uint32_t max_corners = UINT32_MAX) {
+  FaceList f;
+  const bool polygons = !a.polygon_corners.empty() &&
+                        *std::max_element(a.polygon_corners.begin(), a.polygon_corners.end()) <= max_corners &&
+                        FacesFromFans(a.triangles, a.polygon_corners, &f.corners);
+  if (polygons) {
+    f.counts = a.polygon_corners;
+    return f;
+  }
+  f.corners.clear();
+  for (const Triangle& t : a.triangles) f.corners.insert(f.corners.end(), t.begin(), t.end());
+  f.counts.assign(a.triangles.size(), 3);
+  return f;
+}
+
 // Writes the library of the animation's materials as `mtl_path` (and the base
 // color texture beside it, as <stem>_basecolor.png or .jpg) when a part uses one.
 Result<ObjMaterials> WriteMaterialLibrary(const Animation& a, const std::filesystem::path& mtl_path) {
@@ -163,9 +186,13 @@ std::string ObjText(const Animation& a, size_t frame, const std::vector<uint32_t
       out += '\n';
     }
   int part = -2;
-  for (const Triangle& t : a.triangles) {
-    if (materials && materials->part_of_vertex[t[0]] != part) {
-      part = materials->part_of_vertex[t[0]];
+  const FaceList faces = Faces(a);
+  const uint32_t* corner = faces.corners.data();
+  for (const uint32_t count : faces.counts) {
+    const uint32_t* face = corner;
+    corner += count;
+    if (materials && materials->part_of_vertex[face[0]] != part) {
+      part = materials->part_of_vertex[face[0]];
       const InputPart* pt = part >= 0 ? &a.parts[size_t(part)] : nullptr;
       std::string name = pt ? pt->name : std::string();
       for (char& c : name) c = c == '\n' || c == '\r' ? ' ' : c;
@@ -174,7 +201,8 @@ std::string ObjText(const Animation& a, size_t frame, const std::vector<uint32_t
       out += named ? "usemtl " + materials->names[size_t(pt->material)] + "\n" : std::string("usemtl\n");
     }
     out += 'f';
-    for (uint32_t i : t) {
+    for (const uint32_t* c = face; c != corner; ++c) {
+      const uint32_t i = *c;
       out += ' ';
       AppendUint(uint64_t(shared ? (*shared)[i] : i) + 1, &out);
       if (uv) {
@@ -188,10 +216,11 @@ std::string ObjText(const Animation& a, size_t frame, const std::vector<uint32_t
 }
 
 std::string OffText(const Animation& a, size_t frame) {
+  const FaceList faces = Faces(a);
   std::string out = "OFF\n";
   AppendUint(a.vertex_count, &out);
   out += ' ';
-  AppendUint(a.triangles.size(), &out);
+  AppendUint(faces.counts.size(), &out);
   out += " 0\n";
   const float* p = a.frame(frame);
   for (uint32_t v = 0; v < a.vertex_count; ++v) {
@@ -201,11 +230,12 @@ std::string OffText(const Animation& a, size_t frame) {
     }
     out += '\n';
   }
-  for (const Triangle& t : a.triangles) {
-    out += '3';
-    for (uint32_t i : t) {
+  const uint32_t* corner = faces.corners.data();
+  for (const uint32_t count : faces.counts) {
+    AppendUint(count, &out);
+    for (const uint32_t* end = corner + count; corner != end; ++corner) {
       out += ' ';
-      AppendUint(i, &out);
+      AppendUint(*corner, &out);
     }
     out += '\n';
   }
@@ -224,7 +254,8 @@ std::string PlyBytes(const Animation& a, size_t frame) {
   if (uv) out += "property float s\nproperty float t\n";
   if (color) out += std::string("property uchar red\nproperty uchar green\nproperty uchar blue\n") +
                     (color->components == 4 ? "property uchar alpha\n" : "");
-  out += "element face " + std::to_string(a.triangles.size()) + "\nproperty list uchar uint vertex_indices\nend_header\n";
+  const FaceList faces = Faces(a, 255);
+  out += "element face " + std::to_string(faces.counts.size()) + "\nproperty list uchar uint vertex_indices\nend_header\n";
   auto put = [&out](const void* p, size_t n) { out.append(static_cast<const char*>(p), n); };
   uint16_t probe = 1;
   const bool little_host = *reinterpret_cast<const unsigned char*>(&probe) == 1;
@@ -246,9 +277,10 @@ std::string PlyBytes(const Animation& a, size_t frame) {
       out += char(uint8_t(k == 3 ? std::floor(std::min(1.f, std::max(0.f, x)) * 255.f + 0.5f) : io::LinearToSrgbByte(x)));
     }
   }
-  for (const Triangle& t : a.triangles) {
-    out += char(3);
-    for (uint32_t i : t) put32(i);
+  const uint32_t* corner = faces.corners.data();
+  for (const uint32_t count : faces.counts) {
+    out += char(uint8_t(count));
+    for (const uint32_t* end = corner + count; corner != end; ++corner) put32(*corner);
   }
   return out;
 }

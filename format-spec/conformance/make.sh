@@ -54,6 +54,23 @@ open(sys.argv[4], "w").write("\n".join([verts[0]] + verts + verts[-2:] + faces) 
 PY
 "$mw" encode "$work/loose.pc2" --mesh "$work/loose.obj" -o "$here/valid/mode4-isolated.mwv" --mode iv --rate 8 --gop 4 --vertex-base 24 > /dev/null
 "$mw" encode "$work/loose.pc2" --mesh "$work/loose.obj" -o "$here/valid/mode3-isolated.mwv" --mode iii --rate 12 --gop 4 --levels 1 > /dev/null
+# POLY (4.9): the torus's triangle pairs (a, b, c), (a, c, d) as quads a b c d, every fifth
+# quad joined with the next triangle of its fan into a pentagon where one follows.
+/usr/bin/python3 - "$work/torus.obj" "$work/quads.obj" <<'PY'
+import sys
+lines = open(sys.argv[1]).read().splitlines()
+verts = [l for l in lines if l.startswith("v ")]
+tris = [[int(x) for x in l.split()[1:]] for l in lines if l.startswith("f ")]
+faces, i = [], 0
+while i < len(tris):
+    f = list(tris[i]); i += 1
+    while i < len(tris) and len(f) < (5 if len(faces) % 5 == 0 else 4) and tris[i][0] == f[0] and tris[i][1] == f[-1]:
+        f.append(tris[i][2]); i += 1
+    faces.append(f)
+open(sys.argv[2], "w").write("\n".join(verts + ["f " + " ".join(map(str, f)) for f in faces]) + "\n")
+PY
+"$mw" encode "$work/torus.pc2" --mesh "$work/quads.obj" -o "$here/valid/mode4-polygons.mwv" --mode iv --rate 8 --gop 4 --vertex-base 24 > /dev/null
+"$mw" encode "$work/torus.pc2" --mesh "$work/quads.obj" -o "$here/valid/mode1-polygons.mwv" --mode i --rate 8 --gop 4 > /dev/null
 # ATTR (4.7): the torus as glTF with TEXCOORD_0 and COLOR_0, 12 and 0 (float32) bits.
 "$mw" generate "$work/torus.glb" --frames 12 --major 24 --minor 8 --attributes > /dev/null
 "$mw" encode "$work/torus.glb" -o "$here/valid/mode4-attributes.mwv" --mode iv --rate 24 --gop 4 --vertex-base 24 --attribute-bits 12 > /dev/null
@@ -96,6 +113,9 @@ PY
   echo -e "mode4-isolated-original\tmode4-isolated\t--original-connectivity"
   echo -e "mode4-isolated\tmode4-isolated\t-"
   echo -e "mode3-isolated-original\tmode3-isolated\t--original-connectivity"
+  echo -e "mode4-polygons-original\tmode4-polygons\t--original-connectivity"
+  echo -e "mode4-polygons-lod1\tmode4-polygons\t--original-connectivity --lod 1"
+  echo -e "mode1-polygons-original\tmode1-polygons\t--original-connectivity"
 } > "$work/cases.tsv"
 {
   echo -e "# name\tstream\toptions\tframes\tvertices\ttriangles\tpositions_fnv1a64\ttriangles_fnv1a64\tattributes_fnv1a64"
@@ -196,6 +216,13 @@ draco_size = struct.unpack_from("<I", src4, bpos + 8 + 9)[0]
 order_at = bpos + 8 + 13 + draco_size
 b = bytearray(src4); b[order_at:bpos + 8 + blen] = b"\xff" * (bpos + 8 + blen - order_at)
 cases.append(("base-order-garbage", repair(b), "BASE.vertex_order"))
+# POLY (4.9), read with the original connectivity: one polygon fewer than the faces give, none at all.
+srcy = open(f"{here}/valid/mode4-polygons.mwv", "rb").read()
+ypos = [c for c in chunks(srcy) if c[1] == b"POLY"][0][0]
+b = bytearray(srcy); struct.pack_into("<I", b, ypos + 8, struct.unpack_from("<I", b, ypos + 8)[0] - 1)
+cases.append(("poly-count", repair(b), "POLY.faces", "--original-connectivity"))
+b = bytearray(srcy); struct.pack_into("<I", b, ypos + 8, 0)
+cases.append(("poly-count-zero", repair(b), "POLY.polygon_count", "--original-connectivity"))
 # ATTR (4.7), read with the original connectivity: a forged component count,
 # a name that is not a glTF semantic, a byte after the last field, ATTR after TOC_.
 srca = open(f"{here}/valid/mode4-attributes.mwv", "rb").read()

@@ -70,8 +70,13 @@ struct Animation {
   bool frame_rate_known = false;  // false when the input format does not store one
   double start_time = 0.0;   // seconds, time of frame 0
   // Faces of more than 3 corners in the mesh file, each fanned into triangles
-  // as read: the codec keeps triangles, so these polygons come back split.
+  // as read. polygon_corners: then the corner count of every face in order,
+  // face i being the next (corners - 2) entries of `triangles`, the fan
+  // (c_0, c_j, c_{j+1}) of its corners; empty when every face is a triangle.
+  // The writers of OBJ, PLY and OFF write such faces whole; a decode on the
+  // input's connectivity gives them back (the POLY chunk, spec 4.9).
   uint32_t polygons_triangulated = 0;
+  std::vector<uint32_t> polygon_corners;
 
   // Provenance. input_to_vertex maps each vertex of the input (as read) to its
   // vertex here; empty means identity. It is filled when vertices are welded or

@@ -1,0 +1,94 @@
+#include "polygon_chunk.h"
+
+#include <algorithm>
+#include <array>
+#include <utility>
+#include <vector>
+
+#include "../common/format.h"
+#include "../common/polygons.h"
+#include "../decoder/prepared_stream.h"
+#include "../decoder/stages.h"
+
+namespace meshwave {
+namespace {
+
+// An oriented triangle with its least corner first (the same triangle under rotation).
+std::array<uint32_t, 3> Rotated(const Triangle& t) {
+  const int m = t[0] <= t[1] && t[0] <= t[2] ? 0 : t[1] <= t[2] ? 1 : 2;
+  return {t[size_t(m)], t[size_t(m + 1) % 3], t[size_t(m + 2) % 3]};
+}
+
+}  // namespace
+
+Status AppendPolygonChunk(const Animation& input, ByteWriter* prefix, uint64_t* bytes, uint32_t* not_kept) {
+  *bytes = 0;
+  *not_kept = 0;
+  if (input.polygon_corners.empty()) return Status::Ok();
+  std::vector<uint32_t> flat;
+  if (!FacesFromFans(input.triangles, input.polygon_corners, &flat))
+    return Status(StatusCode::kInvalidData, "encode: the input's polygons do not match its triangles");
+  // The triangles a decoder outputs on the input's connectivity.
+  const std::vector<uint8_t>& stream = prefix->bytes();
+  std::vector<ChunkRef> chunks;
+  bool ended = false;
+  MESHWAVE_RETURN_IF_ERROR(ReadContainer(stream.data(), stream.size(), &chunks, &ended));
+  DecodeOptions o;
+  o.original_connectivity = true;
+  PreparedStream prep;
+  std::vector<const ChunkRef*> gops;
+  MESHWAVE_RETURN_IF_ERROR(PrepareStream(stream.data(), chunks, o, &prep, &gops));
+  const std::vector<Triangle>& out = prep.triangles;
+  std::vector<std::pair<std::array<uint32_t, 3>, uint32_t>> index(out.size());
+  for (uint32_t t = 0; t < out.size(); ++t) index[t] = {Rotated(out[t]), t};
+  std::sort(index.begin(), index.end());
+  std::vector<uint8_t> used(out.size(), 0);
+  std::vector<PolygonFace> faces;
+  std::vector<uint32_t> corners, check;
+  size_t at = 0;
+  for (const uint32_t count : input.polygon_corners) {
+    corners.assign(flat.begin() + ptrdiff_t(at), flat.begin() + ptrdiff_t(at + count));
+    at += count;
+    if (count == 3) continue;
+    PolygonFace f;
+    for (uint32_t j = 1; j + 1 < count; ++j) {
+      const std::array<uint32_t, 3> key = Rotated({corners[0], corners[j], corners[j + 1]});
+      auto it = std::lower_bound(index.begin(), index.end(), std::make_pair(key, uint32_t(0)));
+      while (it != index.end() && it->first == key && (used[it->second] || std::count(f.triangles.begin(), f.triangles.end(), it->second)))
+        ++it;
+      if (it == index.end() || it->first != key) break;
+      f.triangles.push_back(it->second);
+    }
+    if (f.triangles.size() + 2 != count) {
+      ++*not_kept;
+      continue;
+    }
+    std::sort(f.triangles.begin(), f.triangles.end());
+    const Triangle& first = out[f.triangles[0]];
+    f.apex_corner = first[0] == corners[0] ? 0 : first[1] == corners[0] ? 1 : 2;
+    if (!PolygonCorners(out, f, &check) || check != corners) {
+      ++*not_kept;
+      continue;
+    }
+    for (uint32_t t : f.triangles) used[t] = 1;
+    faces.push_back(std::move(f));
+  }
+  if (faces.empty()) return Status::Ok();
+  std::sort(faces.begin(), faces.end(), [](const PolygonFace& a, const PolygonFace& b) { return a.triangles[0] < b.triangles[0]; });
+  ByteWriter payload;
+  payload.U32(uint32_t(faces.size()));
+  payload.Bytes(EncodePolygons(uint32_t(out.size()), faces));
+  // What a decoder reads back: the same faces.
+  std::vector<Triangle> decoded = out;
+  std::vector<uint32_t> decoded_corners;
+  const std::vector<uint8_t>& p = payload.bytes();
+  if (!DecodePolygons(p.data() + 4, p.size() - 4, 0, uint32_t(faces.size()), &decoded, &decoded_corners).ok() ||
+      decoded.size() != out.size())
+    return Status(StatusCode::kInvalidData, "encode: the POLY chunk does not decode to its polygons");
+  const size_t before = prefix->size();
+  WriteChunk(kChunkPoly, payload.bytes(), prefix);
+  *bytes = prefix->size() - before;
+  return Status::Ok();
+}
+
+}  // namespace meshwave
