@@ -93,24 +93,22 @@ TEST(Polygons, TheSegmentRoundTripsAndHostileBytesAreRefusedOrConsistent) {
     const Triangle& t = torus.triangles[order[i]];
     shuffled[i] = i % 3 == 0 ? t : Triangle{t[1], t[2], t[0]};  // rotated, as a decoder's may be
   }
-  std::vector<PolygonFace> faces;
+  std::vector<PolygonFan> fans;
   size_t t = 0;
   for (uint32_t c : torus.polygon_corners) {
-    PolygonFace f;
-    for (uint32_t j = 0; j + 2 < c; ++j) f.triangles.push_back(position[t + j]);
-    const uint32_t apex = torus.triangles[t][0];
+    PolygonFan f;
+    for (uint32_t j = 0; j + 2 < c; ++j) f.triangles.push_back(position[t + j]);  // in fan order
+    f.apex = torus.triangles[t][0];
     t += c - 2;
-    if (c == 3) continue;
-    std::sort(f.triangles.begin(), f.triangles.end());
-    const Triangle& first = shuffled[f.triangles[0]];
-    f.apex_corner = first[0] == apex ? 0 : first[1] == apex ? 1 : 2;
-    faces.push_back(f);
+    if (c > 3) fans.push_back(f);
   }
-  std::sort(faces.begin(), faces.end(), [](const PolygonFace& a, const PolygonFace& b) { return a.triangles[0] < b.triangles[0]; });
-  const std::vector<uint8_t> seg = EncodePolygons(uint32_t(shuffled.size()), faces);
+  uint32_t kept = 0, left_out = 0;
+  const std::vector<uint8_t> seg = EncodePolygons(shuffled, fans, &kept, &left_out);
+  EXPECT_EQ(kept, fans.size());  // a manifold mesh: every fan found across its edges
+  EXPECT_EQ(left_out, 0u);
   std::vector<Triangle> tri = shuffled;
   std::vector<uint32_t> corners;
-  ASSERT_TRUE(DecodePolygons(seg.data(), seg.size(), 0, uint32_t(faces.size()), &tri, &corners).ok());
+  ASSERT_TRUE(DecodePolygons(seg.data(), seg.size(), 0, kept, &tri, &corners).ok());
   Animation back;
   back.triangles = tri;
   back.polygon_corners = corners;
@@ -120,7 +118,7 @@ TEST(Polygons, TheSegmentRoundTripsAndHostileBytesAreRefusedOrConsistent) {
   EXPECT_EQ(got, want);  // every face with its own first corner
   // A wrong polygon count, and random bytes: an error, or faces that cover the triangles.
   tri = shuffled;
-  EXPECT_FALSE(DecodePolygons(seg.data(), seg.size(), 0, uint32_t(faces.size()) + 1, &tri, &corners).ok());
+  EXPECT_FALSE(DecodePolygons(seg.data(), seg.size(), 0, kept + 1, &tri, &corners).ok());
   for (int trial = 0; trial < 2000; ++trial) {
     std::vector<uint8_t> junk(1 + rng() % 64);
     for (uint8_t& b : junk) b = uint8_t(rng());
@@ -141,12 +139,12 @@ TEST(Polygons, ClosedAndBrokenFansAreNoPolygon) {
   // Around vertex 0: a closed fan of 4 triangles, then a fan whose rim forks.
   const std::vector<Triangle> t = {{0, 1, 2}, {0, 2, 3}, {0, 3, 4}, {0, 4, 1}, {0, 5, 6}, {0, 5, 7}};
   std::vector<uint32_t> c;
-  EXPECT_FALSE(PolygonCorners(t, PolygonFace{{0, 1, 2, 3}, 0}, &c));
-  EXPECT_TRUE(PolygonCorners(t, PolygonFace{{0, 1, 2}, 0}, &c));
+  EXPECT_FALSE(PolygonCorners(t, {0, 1, 2, 3}, 0, &c));
+  EXPECT_TRUE(PolygonCorners(t, {0, 1, 2}, 0, &c));
   EXPECT_EQ(c, (std::vector<uint32_t>{0, 1, 2, 3, 4}));
-  EXPECT_FALSE(PolygonCorners(t, PolygonFace{{4, 5}, 0}, &c));   // two edges from 5
-  EXPECT_FALSE(PolygonCorners(t, PolygonFace{{0, 4}, 0}, &c));   // not one chain
-  EXPECT_FALSE(PolygonCorners(t, PolygonFace{{0, 1}, 1}, &c));   // apex 1 is not in triangle 1
+  EXPECT_FALSE(PolygonCorners(t, {4, 5}, 0, &c));  // two edges from 5
+  EXPECT_FALSE(PolygonCorners(t, {0, 4}, 0, &c));  // not one chain
+  EXPECT_FALSE(PolygonCorners(t, {0, 1}, 1, &c));  // vertex 1 is not in triangle 1
 }
 
 TEST(Polygons, TheMeshWritersKeepThem) {
@@ -188,8 +186,10 @@ TEST(Polygons, EveryModeGivesTheFacesBackOnRealData) {
     EXPECT_TRUE(rep.warnings.empty()) << rep.warnings[0];
     uint32_t poly_bytes = 0;
     ASSERT_TRUE(test::FindChunk(*bytes, "POLY", nullptr, &poly_bytes));
-    // Measured 3.3 bits a polygon on horse-gallop (3,337 bytes for 8,104) when this test was written.
-    if (!remesh) EXPECT_LT(poly_bytes * 8, in.polygons_triangulated * 4) << "bits per polygon";
+    // Measured 1.98 bits a polygon on horse-gallop (2,005 bytes with the chunk
+    // header for 8,104) when this test was written; 3.3 with each further
+    // triangle's index gap instead of the edge it lies across.
+    if (!remesh) EXPECT_LT(poly_bytes * 8, in.polygons_triangulated * 5 / 2) << "bits per polygon";
     DecodeOptions o;
     o.original_connectivity = true;
     Result<Animation> dec = Decoder(o).Decode(*bytes);

@@ -15,21 +15,28 @@
 
 namespace meshwave {
 
-// A polygon of the output: its triangles' indices in the output's triangle
-// list, ascending, and the corner (0-2) of the first that is the apex.
-struct PolygonFace {
+// A polygon of the output, as the encoder knows it: its triangles' indices
+// in the output's triangle list in fan order, the j-th being the triangle
+// (apex, c_j, c_{j+1}) of corners c_0 = apex, c_1, ... (in any rotation).
+struct PolygonFan {
   std::vector<uint32_t> triangles;
-  uint32_t apex_corner = 0;
+  uint32_t apex = 0;
 };
 
-// The range-coded segment of POLY for faces of `triangle_count` triangles
-// (faces in increasing order of their first triangle, none sharing one).
-std::vector<uint8_t> EncodePolygons(uint32_t triangle_count, const std::vector<PolygonFace>& faces);
+// The range-coded segment of POLY over the output's triangles. Each fan is
+// coded from its least triangle, growing across its edges through the apex
+// (spec 4.9); a fan that way cannot name (another triangle, free and earlier
+// in order, holds the edge it would be found by) is left out and counted in
+// *left_out. *kept: the fans coded (POLY.polygon_count).
+std::vector<uint8_t> EncodePolygons(const std::vector<Triangle>& triangles, const std::vector<PolygonFan>& fans, uint32_t* kept,
+                                    uint32_t* left_out);
 
-// The corners of the polygon that `face` makes of `triangles` (apex first, then
-// the fan's rim in order), or false when its triangles are no open fan around
-// the apex (each holding the apex once, their rims chained into one path).
-bool PolygonCorners(const std::vector<Triangle>& triangles, const PolygonFace& face, std::vector<uint32_t>* corners);
+// The corners of the polygon that `members` (triangle indices) make around
+// the vertex `apex` (apex first, then the fan's rim in order), or false when
+// they are no open fan around it (each holding the apex once, their rims
+// chained into one path).
+bool PolygonCorners(const std::vector<Triangle>& triangles, const std::vector<uint32_t>& members, uint32_t apex,
+                    std::vector<uint32_t>* corners);
 
 // Reads the segment (`offset`: its position in the stream, for messages) for
 // the output's triangles, which it then lists face by face: faces in order of

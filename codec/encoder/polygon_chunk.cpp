@@ -43,14 +43,16 @@ Status AppendPolygonChunk(const Animation& input, ByteWriter* prefix, uint64_t* 
   for (uint32_t t = 0; t < out.size(); ++t) index[t] = {Rotated(out[t]), t};
   std::sort(index.begin(), index.end());
   std::vector<uint8_t> used(out.size(), 0);
-  std::vector<PolygonFace> faces;
-  std::vector<uint32_t> corners, check;
+  std::vector<PolygonFan> fans;
+  std::vector<uint32_t> corners;
   size_t at = 0;
   for (const uint32_t count : input.polygon_corners) {
     corners.assign(flat.begin() + ptrdiff_t(at), flat.begin() + ptrdiff_t(at + count));
     at += count;
     if (count == 3) continue;
-    PolygonFace f;
+    // Its fan triangles among the output's, each once.
+    PolygonFan f;
+    f.apex = corners[0];
     for (uint32_t j = 1; j + 1 < count; ++j) {
       const std::array<uint32_t, 3> key = Rotated({corners[0], corners[j], corners[j + 1]});
       auto it = std::lower_bound(index.begin(), index.end(), std::make_pair(key, uint32_t(0)));
@@ -63,28 +65,38 @@ Status AppendPolygonChunk(const Animation& input, ByteWriter* prefix, uint64_t* 
       ++*not_kept;
       continue;
     }
-    std::sort(f.triangles.begin(), f.triangles.end());
-    const Triangle& first = out[f.triangles[0]];
-    f.apex_corner = first[0] == corners[0] ? 0 : first[1] == corners[0] ? 1 : 2;
-    if (!PolygonCorners(out, f, &check) || check != corners) {
-      ++*not_kept;
-      continue;
-    }
     for (uint32_t t : f.triangles) used[t] = 1;
-    faces.push_back(std::move(f));
+    fans.push_back(std::move(f));
   }
-  if (faces.empty()) return Status::Ok();
-  std::sort(faces.begin(), faces.end(), [](const PolygonFace& a, const PolygonFace& b) { return a.triangles[0] < b.triangles[0]; });
+  if (fans.empty()) return Status::Ok();
+  uint32_t kept = 0, left_out = 0;
+  std::vector<uint8_t> segment = EncodePolygons(out, fans, &kept, &left_out);
+  *not_kept += left_out;
+  if (kept == 0) return Status::Ok();
   ByteWriter payload;
-  payload.U32(uint32_t(faces.size()));
-  payload.Bytes(EncodePolygons(uint32_t(out.size()), faces));
-  // What a decoder reads back: the same faces.
+  payload.U32(kept);
+  payload.Bytes(segment);
+  // What a decoder reads back: every coded polygon, with its own first corner.
   std::vector<Triangle> decoded = out;
   std::vector<uint32_t> decoded_corners;
-  const std::vector<uint8_t>& p = payload.bytes();
-  if (!DecodePolygons(p.data() + 4, p.size() - 4, 0, uint32_t(faces.size()), &decoded, &decoded_corners).ok() ||
-      decoded.size() != out.size())
+  uint32_t polygons = 0;
+  if (!DecodePolygons(segment.data(), segment.size(), 0, kept, &decoded, &decoded_corners).ok() || decoded.size() != out.size())
     return Status(StatusCode::kInvalidData, "encode: the POLY chunk does not decode to its polygons");
+  std::vector<std::vector<uint32_t>> input_faces, decoded_faces;
+  for (size_t i = 0, k = 0; i < input.polygon_corners.size(); k += input.polygon_corners[i++])
+    if (input.polygon_corners[i] > 3) input_faces.emplace_back(flat.begin() + ptrdiff_t(k), flat.begin() + ptrdiff_t(k + input.polygon_corners[i]));
+  std::sort(input_faces.begin(), input_faces.end());
+  std::vector<uint32_t> decoded_flat;
+  if (!FacesFromFans(decoded, decoded_corners, &decoded_flat))
+    return Status(StatusCode::kInvalidData, "encode: the POLY chunk does not decode to its polygons");
+  for (size_t i = 0, k = 0; i < decoded_corners.size(); k += decoded_corners[i++]) {
+    if (decoded_corners[i] == 3) continue;
+    ++polygons;
+    const std::vector<uint32_t> face(decoded_flat.begin() + ptrdiff_t(k), decoded_flat.begin() + ptrdiff_t(k + decoded_corners[i]));
+    if (!std::binary_search(input_faces.begin(), input_faces.end(), face))
+      return Status(StatusCode::kInvalidData, "encode: the POLY chunk decodes to a polygon the input does not have");
+  }
+  if (polygons != kept) return Status(StatusCode::kInvalidData, "encode: the POLY chunk does not decode to its polygons");
   const size_t before = prefix->size();
   WriteChunk(kChunkPoly, payload.bytes(), prefix);
   *bytes = prefix->size() - before;
