@@ -15,6 +15,8 @@ class Animation:
     @property
     def triangles(self) -> npt.NDArray[np.int32]: ...  # (triangles, 3)
     @property
+    def faces(self) -> Optional[npt.NDArray[np.uint32]]: ...  # corners per face, with polygons
+    @property
     def fps(self) -> float: ...
     @property
     def frame_count(self) -> int: ...

@@ -374,6 +374,17 @@ PYBIND11_MODULE(_meshwave, m) {
       .def_property_readonly("positions", &PositionsView, "float32 array (frames, vertices, 3), a view without a copy")
       .def_property_readonly("triangles", [](const PyAnimation& p) { return TrianglesArray(p.a->triangles); },
                              "int32 array (triangles, 3)")
+      .def_property_readonly(
+          "faces",
+          [](const PyAnimation& p) -> py::object {
+            if (p.a->polygon_corners.empty()) return py::none();
+            py::array_t<uint32_t> counts(py::ssize_t(p.a->polygon_corners.size()));
+            std::copy(p.a->polygon_corners.begin(), p.a->polygon_corners.end(), counts.mutable_data());
+            return counts;
+          },
+          "with polygons (an OBJ's, PLY's or OFF's faces of more than 3 corners): each face's corner count, face i "
+          "being the next count - 2 rows of `triangles`, the fan of its corners from the first; None when every face "
+          "is a triangle")
       .def_property_readonly("fps", [](const PyAnimation& p) { return p.a->frame_rate; }, "frames per second")
       .def_property_readonly("frame_count", [](const PyAnimation& p) { return p.a->frame_count(); })
       .def_property_readonly("vertex_count", [](const PyAnimation& p) { return p.a->vertex_count; })

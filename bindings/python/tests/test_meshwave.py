@@ -226,3 +226,16 @@ def test_help_shows_the_api():
     text = __import__("pydoc").render_doc(meshwave)
     for name in ("read_animation", "encode", "decode", "StreamDecoder", "surface_distance"):
         assert name in text
+
+
+def test_polygons_come_back(tmp_path):
+    # Two frames of an OBJ with a quad and a triangle: the decode on the input's
+    # connectivity gives the faces back (`faces`: corners per face).
+    for f in range(2):
+        (tmp_path / f"f{f}.obj").write_text(
+            f"v 0 0 {0.1 * f}\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nf 1 2 3 4\nf 2 5 3\n")
+    anim = meshwave.read_animation(str(tmp_path))
+    assert list(anim.faces) == [4, 3]
+    dec = meshwave.decode(meshwave.encode(anim, quality=80), original_connectivity=True)
+    assert dec.faces is not None and sorted(int(c) for c in dec.faces) == [3, 4]
+    assert meshwave.read_animation(data("horse-gallop.pc2")).faces is None
