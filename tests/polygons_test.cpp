@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstring>
 #include <map>
 #include <random>
 
@@ -11,6 +12,7 @@
 #include "meshwave/decoder.h"
 #include "meshwave/encoder.h"
 #include "meshwave/io.h"
+#include "meshwave/meshwave_c.h"
 #include "meshwave/metrics.h"
 #include "meshwave/procedural.h"
 #include "test_support.h"
@@ -205,6 +207,25 @@ TEST(Polygons, EveryModeGivesTheFacesBackOnRealData) {
     ASSERT_NE(sd.shape(), nullptr);
     EXPECT_EQ(sd.shape()->polygon_corners, dec->polygon_corners);
     EXPECT_EQ(sd.shape()->triangles, dec->triangles);
+    // The C API gives the same faces.
+    if (mode == EncodeMode::kTemporal) {
+      mw_decoder_options options;
+      mw_decoder_options_init(&options);
+      options.original_connectivity = 1;
+      mw_decoder* d = mw_decoder_create(&options);
+      ASSERT_NE(d, nullptr);
+      EXPECT_EQ(mw_decoder_face_count(d), 0u);  // before the first GOP
+      ASSERT_EQ(mw_decoder_push(d, bytes->data(), bytes->size(), [](void*, uint32_t, const float*, uint32_t) { return 1; },
+                                nullptr),
+                MW_OK);
+      std::vector<uint32_t> counts(mw_decoder_face_count(d));
+      ASSERT_EQ(mw_decoder_face_corners(d, counts.data()), MW_OK);
+      EXPECT_EQ(counts, dec->polygon_corners);
+      std::vector<uint32_t> tri(size_t(mw_decoder_triangle_count(d)) * 3);
+      ASSERT_EQ(mw_decoder_triangles(d, tri.data()), MW_OK);
+      EXPECT_EQ(std::memcmp(tri.data(), dec->triangles.data(), tri.size() * 4), 0);
+      mw_decoder_destroy(d);
+    }
     // A coarser level of mode iv has other triangles: no polygons there.
     if (mode == EncodeMode::kVertexHierarchy) {
       o.lod = 2;

@@ -100,6 +100,18 @@ int mw_decoder_triangles(const mw_decoder* decoder, uint32_t* indices) {
   return MW_OK;
 }
 
+uint32_t mw_decoder_face_count(const mw_decoder* decoder) {
+  return decoder && decoder->stream.shape() ? uint32_t(decoder->stream.shape()->polygon_corners.size()) : 0;
+}
+
+int mw_decoder_face_corners(const mw_decoder* decoder, uint32_t* out) {
+  if (!decoder || !out) return MW_ERROR_INVALID_ARGUMENT;
+  const meshwave::Animation* shape = decoder->stream.shape();
+  if (!shape) return MW_NEEDS_MORE_DATA;
+  std::copy(shape->polygon_corners.begin(), shape->polygon_corners.end(), out);
+  return MW_OK;
+}
+
 double mw_decoder_frame_rate(const mw_decoder* decoder) {
   return decoder && decoder->stream.shape() ? decoder->stream.shape()->frame_rate : 0.0;
 }

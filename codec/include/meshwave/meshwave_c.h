@@ -62,6 +62,13 @@ uint32_t mw_decoder_vertex_count(const mw_decoder* decoder);
 uint32_t mw_decoder_triangle_count(const mw_decoder* decoder);
 /* Copies triangle_count * 3 indices. */
 int mw_decoder_triangles(const mw_decoder* decoder, uint32_t* indices);
+/* With polygons (an OBJ's, PLY's or OFF's faces of more than 3 corners; POLY,
+ * on the input's connectivity at the finest level), known once the first GOP
+ * is decoded: the number of faces (0: every face a triangle) and each face's
+ * corner count copied to out; face i is the next count - 2 triangles, the fan
+ * of its corners from the first. */
+uint32_t mw_decoder_face_count(const mw_decoder* decoder);
+int mw_decoder_face_corners(const mw_decoder* decoder, uint32_t* out);
 double mw_decoder_frame_rate(const mw_decoder* decoder);
 /* The input's static vertex attributes (glTF TEXCOORD_n, COLOR_0), on the
  * input's connectivity at the finest level, known once the first GOP is
