@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstring>
 #include <map>
 #include <random>
@@ -188,10 +189,12 @@ TEST(Polygons, EveryModeGivesTheFacesBackOnRealData) {
     EXPECT_TRUE(rep.warnings.empty()) << rep.warnings[0];
     uint32_t poly_bytes = 0;
     ASSERT_TRUE(test::FindChunk(*bytes, "POLY", nullptr, &poly_bytes));
-    // Measured 1.98 bits a polygon on horse-gallop (2,005 bytes with the chunk
+    // Measured 1.99 bits a polygon on horse-gallop (2,017 bytes with the chunk
     // header for 8,104) when this test was written; 3.3 with each further
     // triangle's index gap instead of the edge it lies across.
     if (!remesh) EXPECT_LT(poly_bytes * 8, in.polygons_triangulated * 5 / 2) << "bits per polygon";
+    std::printf("mode %d: POLY %u bytes with its header for %u polygons, %.2f bits a polygon\n", int(mode), poly_bytes + 12,
+                in.polygons_triangulated, double(poly_bytes + 12) * 8 / in.polygons_triangulated);
     DecodeOptions o;
     o.original_connectivity = true;
     Result<Animation> dec = Decoder(o).Decode(*bytes);
