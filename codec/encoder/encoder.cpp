@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <memory>
 #include <mutex>
@@ -40,6 +41,13 @@ namespace {
 
 double SecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// A rate for messages: "8", "95.99" (std::to_string gives "8.000000").
+std::string RateText(double bpvf) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.4g", bpvf);
+  return text;
 }
 
 }  // namespace
@@ -402,8 +410,8 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(FrameSource& input
         chosen = allocator.SelectAt(INFINITY);
       } else if (minimum > target) {
         return Status(StatusCode::kInvalidArgument,
-                      "encode: --rate " + std::to_string(rate_target) + " is below what the headers, base mesh, map and attributes need (" +
-                          std::to_string(double(minimum - rep.bytes_texture) * 8 / vertex_frames) + " bpvf" +
+                      "encode: --rate " + RateText(rate_target) + " is below what the headers, base mesh, map and attributes need (" +
+                          RateText(double(minimum - rep.bytes_texture) * 8 / vertex_frames) + " bpvf" +
                           (rep.bytes_texture ? ", the texture aside" : "") + ")" +
                           (rep.bytes_attributes > rep.bytes_texture
                                ? "; the vertex attributes and parts take " +
