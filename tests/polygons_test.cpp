@@ -72,18 +72,16 @@ Animation WithPolygons(const Animation& in) {
   Animation out = in;
   out.triangles.clear();
   out.polygon_corners.clear();
-  out.polygons_triangulated = 0;
   for (const std::vector<uint32_t>& f : faces) {
     for (size_t j = 1; j + 1 < f.size(); ++j) out.triangles.push_back({f[0], f[j], f[j + 1]});
     out.polygon_corners.push_back(uint32_t(f.size()));
-    out.polygons_triangulated += f.size() > 3;
   }
   return out;
 }
 
 TEST(Polygons, TheSegmentRoundTripsAndHostileBytesAreRefusedOrConsistent) {
   const Animation torus = WithPolygons(MakeWavingTorus(16, 8, 2));
-  ASSERT_GT(torus.polygons_triangulated, 50u);
+  ASSERT_GT(torus.polygon_count(), 50u);
   // The encoder's view: the faces over the triangles in a shuffled order.
   std::vector<uint32_t> order(torus.triangles.size());
   for (uint32_t i = 0; i < order.size(); ++i) order[i] = i;
@@ -106,12 +104,12 @@ TEST(Polygons, TheSegmentRoundTripsAndHostileBytesAreRefusedOrConsistent) {
     if (c > 3) fans.push_back(f);
   }
   uint32_t kept = 0, left_out = 0;
-  const std::vector<uint8_t> seg = EncodePolygons(shuffled, fans, &kept, &left_out);
+  const std::vector<uint8_t> payload = EncodePolygons(shuffled, fans, &kept, &left_out);
   EXPECT_EQ(kept, fans.size());  // a manifold mesh: every fan found across its edges
   EXPECT_EQ(left_out, 0u);
   std::vector<Triangle> tri = shuffled;
   std::vector<uint32_t> corners;
-  ASSERT_TRUE(DecodePolygons(seg.data(), seg.size(), 0, kept, &tri, &corners).ok());
+  ASSERT_TRUE(DecodePolygons(payload.data(), payload.size(), 0, &tri, &corners).ok());
   Animation back;
   back.triangles = tri;
   back.polygon_corners = corners;
@@ -121,12 +119,15 @@ TEST(Polygons, TheSegmentRoundTripsAndHostileBytesAreRefusedOrConsistent) {
   EXPECT_EQ(got, want);  // every face with its own first corner
   // A wrong polygon count, and random bytes: an error, or faces that cover the triangles.
   tri = shuffled;
-  EXPECT_FALSE(DecodePolygons(seg.data(), seg.size(), 0, kept + 1, &tri, &corners).ok());
+  std::vector<uint8_t> miscounted = payload;
+  miscounted[0] = uint8_t(miscounted[0] + 1);  // polygon_count (u32, little-endian) + 1
+  EXPECT_FALSE(DecodePolygons(miscounted.data(), miscounted.size(), 0, &tri, &corners).ok());
   for (int trial = 0; trial < 2000; ++trial) {
-    std::vector<uint8_t> junk(1 + rng() % 64);
+    std::vector<uint8_t> junk(5 + rng() % 64);
     for (uint8_t& b : junk) b = uint8_t(rng());
+    junk[0] = uint8_t(1 + rng() % 40), junk[1] = junk[2] = junk[3] = 0;  // polygon_count 1 .. 40
     tri = shuffled;
-    const Status st = DecodePolygons(junk.data(), junk.size(), 0, 1 + rng() % 40, &tri, &corners);
+    const Status st = DecodePolygons(junk.data(), junk.size(), 0, &tri, &corners);
     if (!st.ok()) {
       EXPECT_NE(st.message().find("POLY.faces"), std::string::npos) << st.message();
       continue;
@@ -170,7 +171,7 @@ TEST(Polygons, EveryModeGivesTheFacesBackOnRealData) {
   Result<Animation> horse = ReadAnimation(test::DataPath("horse-gallop.pc2"));
   ASSERT_TRUE(horse.ok()) << horse.status().ToString();
   const Animation input = WithPolygons(*horse);
-  ASSERT_GT(input.polygons_triangulated, 7000u);
+  ASSERT_GT(input.polygon_count(), 7000u);
   std::vector<std::vector<uint32_t>> want = FaceCorners(input);
   std::sort(want.begin(), want.end());
   const Animation torus = WithPolygons(MakeWavingTorus(32, 24, 12));
@@ -192,14 +193,14 @@ TEST(Polygons, EveryModeGivesTheFacesBackOnRealData) {
     // Measured 1.99 bits a polygon on horse-gallop (2,017 bytes with the chunk
     // header for 8,104) when this test was written; 3.3 with each further
     // triangle's index gap instead of the edge it lies across.
-    if (!remesh) EXPECT_LT(poly_bytes * 8, in.polygons_triangulated * 5 / 2) << "bits per polygon";
+    if (!remesh) EXPECT_LT(poly_bytes * 8, in.polygon_count() * 5 / 2) << "bits per polygon";
     std::printf("mode %d: POLY %u bytes with its header for %u polygons, %.2f bits a polygon\n", int(mode), poly_bytes + 12,
-                in.polygons_triangulated, double(poly_bytes + 12) * 8 / in.polygons_triangulated);
+                in.polygon_count(), double(poly_bytes + 12) * 8 / in.polygon_count());
     DecodeOptions o;
     o.original_connectivity = true;
     Result<Animation> dec = Decoder(o).Decode(*bytes);
     ASSERT_TRUE(dec.ok()) << dec.status().ToString();
-    EXPECT_EQ(dec->polygons_triangulated, in.polygons_triangulated);
+    EXPECT_EQ(dec->polygon_count(), in.polygon_count());
     std::vector<std::vector<uint32_t>> got = FaceCorners(*dec);
     std::sort(got.begin(), got.end());
     EXPECT_EQ(got, remesh ? torus_want : want) << int(mode);

@@ -70,7 +70,7 @@ void PrintText(const ordered_json& j) {
                 t["boundary_loops"].get<unsigned>(), t["genus"].is_null() ? std::string("n/a (non-manifold)").c_str() : std::to_string(t["genus"].get<long long>()).c_str(), t["non_manifold_edges"].get<unsigned>(),
                 t["non_manifold_vertices"].get<unsigned>());
   }
-  if (j.contains("polygons") && j["polygons"].get<unsigned>() > 0)
+  if (j["polygons"].get<unsigned>() > 0)
     std::printf("polygons     %u faces of more than 3 corners, fanned into the triangles above (kept whole by the OBJ, "
                 "PLY and OFF writers and by decode --original-connectivity)\n",
                 j["polygons"].get<unsigned>());
@@ -129,7 +129,7 @@ int RunInfo(const std::string& path, ReadOptions read, bool json) {
   j["frame_rate_known"] = a.frame_rate_known;
   j["duration_s"] = a.frame_count() > 1 ? double(a.frame_count() - 1) / a.frame_rate : 0.0;
   j["input_mesh"] = TopologyJson(ComputeTopology(a.vertex_count, a.triangles));
-  j["polygons"] = a.polygons_triangulated;  // faces of more than 3 corners (fanned into the triangles above)
+  j["polygons"] = a.polygon_count();  // faces of more than 3 corners (fanned into the triangles above)
   ValidateOptions vopt;
   vopt.min_frames = 1;  // info describes single meshes too
   ValidationReport report = ValidateAnimation(a, vopt);

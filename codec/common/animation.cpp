@@ -34,7 +34,6 @@ Animation EmptyLike(const Animation& source) {
   out.frame_rate = source.frame_rate;
   out.frame_rate_known = source.frame_rate_known;
   out.start_time = source.start_time;
-  out.polygons_triangulated = source.polygons_triangulated;
   out.polygon_corners = source.polygon_corners;
   out.parts = source.parts;
   out.materials = source.materials;

@@ -119,7 +119,10 @@ std::vector<uint8_t> EncodePolygons(const std::vector<Triangle>& triangles, cons
     for (uint32_t u : f.triangles) taken[u] = 1;
     ++*kept;
   }
-  return rc.Finish();
+  ByteWriter payload;
+  payload.U32(*kept);
+  payload.Bytes(rc.Finish());
+  return payload.bytes();
 }
 
 bool PolygonCorners(const std::vector<Triangle>& triangles, const std::vector<uint32_t>& members, uint32_t apex,
@@ -164,13 +167,17 @@ bool PolygonCorners(const std::vector<Triangle>& triangles, const std::vector<ui
   return true;
 }
 
-Status DecodePolygons(const uint8_t* data, size_t size, size_t offset, uint32_t polygon_count, std::vector<Triangle>* triangles,
+Status DecodePolygons(const uint8_t* data, size_t size, size_t offset, std::vector<Triangle>* triangles,
                       std::vector<uint32_t>* corners) {
   ByteReader at(data, size, offset);
   const std::vector<Triangle>& t = *triangles;
   const uint32_t n = uint32_t(t.size());
+  uint32_t polygon_count;
+  if (!at.U32(&polygon_count)) return at.Error("POLY.polygon_count", "truncated");
+  if (polygon_count == 0 || polygon_count > n / 2)
+    return at.Error("POLY.polygon_count", "must be 1 .. half the " + std::to_string(n) + " triangles");
   const EdgeIndex edges(t);
-  RangeDecoder rc(data, size);
+  RangeDecoder rc(at.cursor(), at.remaining());
   PolygonModels m;
   std::vector<uint8_t> taken(n, 0);
   std::vector<std::pair<uint32_t, std::vector<uint32_t>>> faces;  // first triangle, corners

@@ -23,11 +23,12 @@ struct PolygonFan {
   uint32_t apex = 0;
 };
 
-// The range-coded segment of POLY over the output's triangles. Each fan is
+// POLY's payload over the output's triangles: polygon_count, then the
+// range-coded segment. Each fan is
 // coded from its least triangle, growing across its edges through the apex
 // (spec 4.9); a fan that way cannot name (another triangle, free and earlier
 // in order, holds the edge it would be found by) is left out and counted in
-// *left_out. *kept: the fans coded (POLY.polygon_count).
+// *left_out. *kept: the fans coded (POLY.polygon_count; with none, write no chunk).
 std::vector<uint8_t> EncodePolygons(const std::vector<Triangle>& triangles, const std::vector<PolygonFan>& fans, uint32_t* kept,
                                     uint32_t* left_out);
 
@@ -38,12 +39,11 @@ std::vector<uint8_t> EncodePolygons(const std::vector<Triangle>& triangles, cons
 bool PolygonCorners(const std::vector<Triangle>& triangles, const std::vector<uint32_t>& members, uint32_t apex,
                     std::vector<uint32_t>* corners);
 
-// Reads the segment (`offset`: its position in the stream, for messages) for
-// the output's triangles, which it then lists face by face: faces in order of
-// their first triangle, each polygon as its fan from the apex, the other
+// Reads POLY's payload (`offset`: its position in the stream, for messages)
+// for the output's triangles, which it then lists face by face: faces in order
+// of their first triangle, each polygon as its fan from the apex, the other
 // triangles as they were. corners: each face's corner count (3 for a triangle).
-// `polygon_count` must be the number of polygons the segment gives.
-Status DecodePolygons(const uint8_t* data, size_t size, size_t offset, uint32_t polygon_count, std::vector<Triangle>* triangles,
+Status DecodePolygons(const uint8_t* data, size_t size, size_t offset, std::vector<Triangle>* triangles,
                       std::vector<uint32_t>* corners);
 
 // A face list that fits `triangles` (each face's corners - 2 triangles, in

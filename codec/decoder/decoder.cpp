@@ -159,7 +159,6 @@ Result<Animation> Decoder::DecodeGops(const PreparedStream& prep, const uint8_t*
   if (want_shape) {
     out.triangles = prep.triangles;
     out.polygon_corners = prep.polygon_corners;
-    for (uint32_t c : out.polygon_corners) out.polygons_triangulated += c > 3;
     out.attributes = prep.parts.attributes.attributes;
     out.texture = prep.parts.attributes.texture;
     out.parts = prep.parts.part_table.parts;

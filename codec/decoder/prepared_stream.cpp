@@ -124,12 +124,7 @@ Status PrepareStream(const uint8_t* data, const std::vector<ChunkRef>& chunks, c
   // The input's polygons, on its own mesh (spec 4.9): the triangles face by face.
   if (parts.polygons && opt.original_connectivity && !partial_mesh) {
     const ChunkRef& c = *parts.polygons;
-    ByteReader r(data + c.offset, c.size, c.offset);
-    uint32_t polygon_count;
-    if (!r.U32(&polygon_count)) return r.Error("POLY.polygon_count", "truncated");
-    if (polygon_count == 0 || polygon_count > p->triangles.size() / 2)
-      return r.Error("POLY.polygon_count", "must be 1 .. half the " + std::to_string(p->triangles.size()) + " triangles");
-    MESHWAVE_RETURN_IF_ERROR(DecodePolygons(r.cursor(), r.remaining(), r.offset(), polygon_count, &p->triangles, &p->polygon_corners));
+    MESHWAVE_RETURN_IF_ERROR(DecodePolygons(data + c.offset, c.size, c.offset, &p->triangles, &p->polygon_corners));
   }
   parts.polygons = nullptr;  // it points into the bytes
 

@@ -234,8 +234,9 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(FrameSource& input
     MESHWAVE_RETURN_IF_ERROR(AppendPolygonChunk(input.shape(), &prefix, &polygon_bytes, &polygons_lost));
     rep.bytes_original += polygon_bytes;
     if (polygons_lost)
-      rep.warnings.push_back(std::to_string(polygons_lost) + " of " + std::to_string(input.shape().polygons_triangulated) +
-                             " polygon(s) come back as triangles (the output does not hold their triangles once each)");
+      rep.warnings.push_back(std::to_string(polygons_lost) + " of " + std::to_string(input.shape().polygon_count()) +
+                             " polygon(s) come back as triangles (the output does not hold their triangles once each, or "
+                             "another triangle holds the edge they would be found by)");
   }
   if (segment) WriteSegmentChunk(first_gop, end_gop - first_gop, gop_count, &prefix);
 

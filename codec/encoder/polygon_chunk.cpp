@@ -44,12 +44,13 @@ Status AppendPolygonChunk(const Animation& input, ByteWriter* prefix, uint64_t* 
   std::sort(index.begin(), index.end());
   std::vector<uint8_t> used(out.size(), 0);
   std::vector<PolygonFan> fans;
-  std::vector<uint32_t> corners;
+  std::vector<std::vector<uint32_t>> input_faces;  // the polygons' corners
   size_t at = 0;
   for (const uint32_t count : input.polygon_corners) {
-    corners.assign(flat.begin() + ptrdiff_t(at), flat.begin() + ptrdiff_t(at + count));
+    const std::vector<uint32_t> corners(flat.begin() + ptrdiff_t(at), flat.begin() + ptrdiff_t(at + count));
     at += count;
     if (count == 3) continue;
+    input_faces.push_back(corners);
     // Its fan triangles among the output's, each once.
     PolygonFan f;
     f.apex = corners[0];
@@ -70,25 +71,17 @@ Status AppendPolygonChunk(const Animation& input, ByteWriter* prefix, uint64_t* 
   }
   if (fans.empty()) return Status::Ok();
   uint32_t kept = 0, left_out = 0;
-  std::vector<uint8_t> segment = EncodePolygons(out, fans, &kept, &left_out);
+  const std::vector<uint8_t> payload = EncodePolygons(out, fans, &kept, &left_out);
   *not_kept += left_out;
   if (kept == 0) return Status::Ok();
-  ByteWriter payload;
-  payload.U32(kept);
-  payload.Bytes(segment);
   // What a decoder reads back: every coded polygon, with its own first corner.
-  std::vector<Triangle> decoded = out;
-  std::vector<uint32_t> decoded_corners;
-  uint32_t polygons = 0;
-  if (!DecodePolygons(segment.data(), segment.size(), 0, kept, &decoded, &decoded_corners).ok() || decoded.size() != out.size())
-    return Status(StatusCode::kInvalidData, "encode: the POLY chunk does not decode to its polygons");
-  std::vector<std::vector<uint32_t>> input_faces, decoded_faces;
-  for (size_t i = 0, k = 0; i < input.polygon_corners.size(); k += input.polygon_corners[i++])
-    if (input.polygon_corners[i] > 3) input_faces.emplace_back(flat.begin() + ptrdiff_t(k), flat.begin() + ptrdiff_t(k + input.polygon_corners[i]));
   std::sort(input_faces.begin(), input_faces.end());
-  std::vector<uint32_t> decoded_flat;
-  if (!FacesFromFans(decoded, decoded_corners, &decoded_flat))
+  std::vector<Triangle> decoded = out;
+  std::vector<uint32_t> decoded_corners, decoded_flat;
+  const Status read = DecodePolygons(payload.data(), payload.size(), 0, &decoded, &decoded_corners);
+  if (!read.ok() || decoded.size() != out.size() || !FacesFromFans(decoded, decoded_corners, &decoded_flat))
     return Status(StatusCode::kInvalidData, "encode: the POLY chunk does not decode to its polygons");
+  uint32_t polygons = 0;
   for (size_t i = 0, k = 0; i < decoded_corners.size(); k += decoded_corners[i++]) {
     if (decoded_corners[i] == 3) continue;
     ++polygons;
@@ -98,7 +91,7 @@ Status AppendPolygonChunk(const Animation& input, ByteWriter* prefix, uint64_t* 
   }
   if (polygons != kept) return Status(StatusCode::kInvalidData, "encode: the POLY chunk does not decode to its polygons");
   const size_t before = prefix->size();
-  WriteChunk(kChunkPoly, payload.bytes(), prefix);
+  WriteChunk(kChunkPoly, payload, prefix);
   *bytes = prefix->size() - before;
   return Status::Ok();
 }

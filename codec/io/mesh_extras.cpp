@@ -19,7 +19,6 @@ Status ApplyMeshFile(const MeshFile& mesh, const std::string& path, Animation* a
   anim->materials.clear();
   anim->texture = TextureImage();
   anim->attributes = mesh.attributes;
-  anim->polygons_triangulated = mesh.polygons_triangulated;
   anim->polygon_corners = mesh.polygons_triangulated ? mesh.face_corners : std::vector<uint32_t>();
   if (!mesh.uv.empty()) anim->attributes.push_back(VertexAttribute{"TEXCOORD_0", 2, mesh.uv});
   if (mesh.part_materials.empty()) return Status::Ok();

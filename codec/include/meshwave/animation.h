@@ -70,12 +70,11 @@ struct Animation {
   bool frame_rate_known = false;  // false when the input format does not store one
   double start_time = 0.0;   // seconds, time of frame 0
   // Faces of more than 3 corners in the mesh file, each fanned into triangles
-  // as read. polygon_corners: then the corner count of every face in order,
-  // face i being the next (corners - 2) entries of `triangles`, the fan
-  // (c_0, c_j, c_{j+1}) of its corners; empty when every face is a triangle.
-  // The writers of OBJ, PLY and OFF write such faces whole; a decode on the
-  // input's connectivity gives them back (the POLY chunk, spec 4.9).
-  uint32_t polygons_triangulated = 0;
+  // as read: then the corner count of every face in order, face i being the
+  // next (corners - 2) entries of `triangles`, the fan (c_0, c_j, c_{j+1}) of
+  // its corners; empty when every face is a triangle. The writers of OBJ, PLY
+  // and OFF write such faces whole; a decode on the input's connectivity gives
+  // them back (the POLY chunk, spec 4.9).
   std::vector<uint32_t> polygon_corners;
 
   // Provenance. input_to_vertex maps each vertex of the input (as read) to its
@@ -89,6 +88,12 @@ struct Animation {
   std::vector<VertexAttribute> attributes;
   TextureImage texture;
 
+  // The faces of more than 3 corners (polygon_corners).
+  uint32_t polygon_count() const {
+    uint32_t n = 0;
+    for (uint32_t c : polygon_corners) n += c > 3;
+    return n;
+  }
   size_t frame_count() const {
     return vertex_count == 0 ? 0 : positions.size() / (size_t(vertex_count) * 3);
   }

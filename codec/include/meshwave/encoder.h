@@ -148,7 +148,8 @@ struct EncodeReport {
   uint32_t remesh_sample_frames = 0;  // modes (ii), (iii): frames the remesh was built from
   RemeshReport remesh;
   // What validation found in the input and preparation repaired or changed
-  // (degenerate triangles, non-manifold elements split, polygons fanned).
+  // (degenerate triangles, non-manifold elements split), and the polygons
+  // that could not be kept (they come back as triangles).
   std::vector<std::string> warnings;
 };
 
