@@ -34,7 +34,6 @@ Animation EmptyLike(const Animation& source) {
   out.frame_rate = source.frame_rate;
   out.frame_rate_known = source.frame_rate_known;
   out.start_time = source.start_time;
-  out.polygon_corners = source.polygon_corners;
   out.parts = source.parts;
   out.materials = source.materials;
   out.attributes = source.attributes;
@@ -46,6 +45,7 @@ Animation ExtractFrames(const Animation& animation, size_t first, size_t count) 
   Animation out = EmptyLike(animation);
   out.vertex_count = animation.vertex_count;
   out.triangles = animation.triangles;
+  out.polygon_corners = animation.polygon_corners;
   out.input_to_vertex = animation.input_to_vertex;
   out.input_triangles = animation.input_triangles;
   const size_t frames = animation.frame_count();

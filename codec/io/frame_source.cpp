@@ -25,6 +25,7 @@ class BorrowedAnimation : public FrameSource {
     shape_ = EmptyLike(a);
     shape_.vertex_count = a.vertex_count;
     shape_.triangles = a.triangles;
+    shape_.polygon_corners = a.polygon_corners;
     shape_.input_to_vertex = a.input_to_vertex;
     shape_.input_triangles = a.input_triangles;
   }
@@ -168,6 +169,7 @@ Result<Animation> ReadSourceFrames(FrameSource& source, size_t first, size_t cou
   Animation out = EmptyLike(source.shape());
   out.vertex_count = source.shape().vertex_count;
   out.triangles = source.shape().triangles;
+  out.polygon_corners = source.shape().polygon_corners;
   out.input_to_vertex = source.shape().input_to_vertex;
   out.input_triangles = source.shape().input_triangles;
   out.start_time = source.shape().start_time + double(first) / out.frame_rate;
