@@ -450,6 +450,36 @@ TEST_P(CodecModes, RoundTripAndDeterminism) {
   EXPECT_LT(*kg, GetParam() == EncodeMode::kRemeshedTemporal ? 40.0 : 3.0);
 }
 
+// The smallest meshes: a lone triangle (whose vertex order is all predicted,
+// so BASE's vertex-order stream is empty), two triangles sharing an edge, a
+// tetrahedron, in every mode and auto.
+TEST_P(CodecModes, TinyMeshesRoundTrip) {
+  const std::vector<std::vector<Triangle>> meshes = {{{0, 1, 2}}, {{0, 1, 2}, {0, 2, 3}}, {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {0, 3, 2}}};
+  for (const std::vector<Triangle>& tris : meshes) {
+    Animation a;
+    a.vertex_count = tris.size() == 1 ? 3 : 4;
+    a.triangles = tris;
+    const float corners[4][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {tris.size() == 2 ? 1.f : 0.f, tris.size() == 2 ? 1.f : 0.f, tris.size() == 2 ? 0.f : 1.f}};
+    for (int f = 0; f < 12; ++f)
+      for (uint32_t v = 0; v < a.vertex_count; ++v)
+        for (int k = 0; k < 3; ++k) a.positions.push_back(corners[v][k] + 0.05f * float(std::sin(0.4 * f + v + k)));
+    for (bool automatic : {false, true}) {
+      EncoderSettings s = FastSettings(GetParam());
+      s.auto_mode = automatic;
+      Result<std::vector<uint8_t>> bytes = Encoder(s).Encode(a);
+      ASSERT_TRUE(bytes.ok()) << tris.size() << " triangles: " << bytes.status().ToString();
+      DecodeOptions o;
+      o.original_connectivity = true;
+      Result<Animation> dec = Decoder(o).Decode(*bytes);
+      ASSERT_TRUE(dec.ok()) << tris.size() << " triangles, auto " << automatic << ": " << dec.status().ToString();
+      ASSERT_EQ(dec->vertex_count, a.vertex_count);
+      ASSERT_EQ(dec->frame_count(), a.frame_count());
+      EXPECT_TRUE(SameTriangleSet(dec->triangles, a.triangles));
+      EXPECT_LT(*KarniGotsmanError(a, *dec), 0.1) << tris.size() << " triangles, auto " << automatic;
+    }
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Modes, CodecModes,
                          ::testing::Values(EncodeMode::kTemporal, EncodeMode::kRemeshedTemporal, EncodeMode::kSpatioTemporal,
                                            EncodeMode::kVertexHierarchy),

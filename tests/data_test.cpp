@@ -9,6 +9,8 @@
 #include <cstring>
 #include <set>
 
+#include "meshwave/decoder.h"
+#include "meshwave/encoder.h"
 #include "meshwave/io.h"
 #include "meshwave/metrics.h"
 #include "meshwave/prepare.h"
@@ -112,6 +114,25 @@ TEST_P(SharedGltf, BakesWithReadmeCountsAndMoves) {
   Result<Animation> p = PrepareAnimation(*a);
   ASSERT_TRUE(p.ok()) << p.status().ToString();
   EXPECT_TRUE(test::SameAnimation(Unweld(*p), *a));
+}
+
+// What a user does first: encode with the defaults, decode onto their own mesh.
+TEST_P(SharedGltf, EncodesWithDefaultsAndDecodesOntoItsMesh) {
+  MESHWAVE_REQUIRE_DATA();
+  Result<Animation> a = ReadAnimation(DataPath(std::string("gltf/") + GetParam().path));
+  ASSERT_TRUE(a.ok()) << a.status().ToString();
+  Result<std::vector<uint8_t>> bytes = Encoder(EncoderSettings{}).Encode(*a);
+  ASSERT_TRUE(bytes.ok()) << bytes.status().ToString();
+  DecodeOptions o;
+  o.original_connectivity = true;
+  Result<Animation> dec = Decoder(o).Decode(*bytes);
+  ASSERT_TRUE(dec.ok()) << dec.status().ToString();
+  ASSERT_EQ(dec->vertex_count, a->vertex_count);
+  ASSERT_EQ(dec->frame_count(), a->frame_count());
+  EXPECT_TRUE(SameTriangleSet(dec->triangles, a->triangles));
+  Result<double> kg = KarniGotsmanError(*a, *dec);
+  ASSERT_TRUE(kg.ok()) << kg.status().ToString();
+  EXPECT_LT(*kg, 0.05);
 }
 
 INSTANTIATE_TEST_SUITE_P(Readme, SharedGltf,

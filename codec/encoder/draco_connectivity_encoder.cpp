@@ -67,6 +67,7 @@ Result<EncodedConnectivity> EncodeConnectivity(uint32_t vertex_count, const std:
       if (!DecodeVertexOrder(out.order.data(), out.order.size(), 0, with->triangles, vertex_count, "vertex order check", &check).ok() ||
           check != with->original_index)
         return Status(StatusCode::kInvalidData, "encode: the vertex order does not decode to itself");
+      out.order_stream = true;
       out.bytes = std::move(*plain);
     } else {
       out.bytes = std::move(*indexed);  // Draco's order depends on the positions: the indices go inside

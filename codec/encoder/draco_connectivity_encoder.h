@@ -6,8 +6,11 @@ namespace meshwave {
 
 struct EncodedConnectivity {
   std::vector<uint8_t> bytes;  // the Draco mesh
-  // With indices: when not empty, they are not in the Draco mesh but here
-  // (EncodeVertexOrder, BASE flags bit 1), which costs about half.
+  // With indices: when order_stream, they are not in the Draco mesh but here
+  // (EncodeVertexOrder, BASE flags bit 1), which costs about half. The stream
+  // may be empty (a lone triangle's order is all predicted), so the flag, not
+  // its size, says where the indices are.
+  bool order_stream = false;
   std::vector<uint8_t> order;
   // The connectivity as the decoder will see it (Draco's order), and for each
   // decoded vertex the vertex of the input it is.

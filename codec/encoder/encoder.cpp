@@ -169,8 +169,8 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(FrameSource& input
   ByteWriter base_payload;
   base_payload.U32(base_count);
   base_payload.U32(uint32_t(old_mesh.level_triangles[0].size()));
-  base_payload.U8(uint8_t(base_with_index ? (base->order.empty() ? 1 : 3) : 0));
-  if (!base->order.empty()) base_payload.U32(uint32_t(base->bytes.size()));
+  base_payload.U8(uint8_t(base_with_index ? (base->order_stream ? 3 : 1) : 0));
+  if (base->order_stream) base_payload.U32(uint32_t(base->bytes.size()));
   base_payload.Bytes(base->bytes);
   base_payload.Bytes(base->order);
   // ORIG: the map onto the surface (modes 2, 3) and the input's own vertex

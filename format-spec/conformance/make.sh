@@ -80,6 +80,18 @@ PY
 # PART (4.8): three tori, each an input part; materials red, blue and none.
 "$mw" generate "$work/parts.glb" --frames 12 --major 24 --minor 8 --parts 3 > /dev/null
 "$mw" encode "$work/parts.glb" -o "$here/valid/mode4-parts.mwv" --mode iv --rate 8 --gop 4 --vertex-base 24 > /dev/null
+# The smallest mesh, a lone triangle that moves (3): its vertex order is all
+# predicted, so BASE (flags 3) ends with an empty vertex-order segment.
+/usr/bin/python3 - "$work/lone.pc2" "$work/lone.obj" <<'PY'
+import math, struct, sys
+out = bytearray(struct.pack("<12siiffi", b"POINTCACHE2\0", 1, 3, 0.0, 1.0, 8))
+for f in range(8):
+    for v, (x, y) in enumerate([(0, 0), (1, 0), (0, 1)]):
+        out += struct.pack("<3f", x + 0.1 * math.sin(0.5 * f + v), y + 0.05 * f, 0.1 * math.cos(0.3 * f * v))
+open(sys.argv[1], "wb").write(bytes(out))
+open(sys.argv[2], "w").write("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+PY
+"$mw" encode "$work/lone.pc2" --mesh "$work/lone.obj" -o "$here/valid/mode4-lone-triangle.mwv" --mode iv --rate 200 --gop 4 > /dev/null
 # name, stream, decode options (space-separated, "-" for none)
 {
   echo -e "mode1-original\tmode1\t--original-connectivity"
@@ -116,6 +128,7 @@ PY
   echo -e "mode4-polygons-original\tmode4-polygons\t--original-connectivity"
   echo -e "mode4-polygons-lod1\tmode4-polygons\t--original-connectivity --lod 1"
   echo -e "mode1-polygons-original\tmode1-polygons\t--original-connectivity"
+  echo -e "mode4-lone-triangle-original\tmode4-lone-triangle\t--original-connectivity"
 } > "$work/cases.tsv"
 {
   echo -e "# name\tstream\toptions\tframes\tvertices\ttriangles\tpositions_fnv1a64\ttriangles_fnv1a64\tattributes_fnv1a64"
