@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "meshwave/io.h"
@@ -182,6 +183,43 @@ TEST_F(Cli, DecodeSaysWhatItClampsOrRefuses) {
   r = Meshwave("decode " + mwv + " -o " + dir_.path("one.obj") + " --original-connectivity");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find(".glb/.gltf"), std::string::npos) << r.err;
+}
+
+// .mwv streams through pipes: encode -o - writes the bytes of a file encode
+// to stdout (its report to stderr); decode - and info - read stdin.
+TEST_F(Cli, StreamsGoThroughPipes) {
+  const std::string in = dir_.path("torus.pc2"), mwv = dir_.path("torus.mwv"), piped = dir_.path("piped.mwv");
+  const std::string cli = MESHWAVE_CLI_PATH;
+  ASSERT_EQ(Meshwave("encode " + in + " -o " + mwv + " --mode iv --rate 6 --gop 4").exit_code, 0);
+  CliRun r = Meshwave("encode " + in + " -o - --mode iv --rate 6 --gop 4 > " + piped);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("stdout: "), std::string::npos) << r.err;  // the report, on stderr
+  EXPECT_EQ(test::ReadBytes(piped), test::ReadBytes(mwv));
+  const std::string file_json = Meshwave("decode " + mwv + " --original-connectivity --json").out;
+  r = Meshwave("encode " + in + " -o - --mode iv --rate 6 --gop 4 2>/dev/null | " + cli +
+               " decode - --original-connectivity --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["positions_fnv1a64"], nlohmann::json::parse(file_json)["positions_fnv1a64"]);
+  r = Meshwave("info - --json < " + mwv);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["bytes"], test::ReadBytes(mwv).size());
+  // A stream cut short decodes as its prefix, with a note; --bytes asks for one and gets none.
+  r = Meshwave("decode - --original-connectivity < " + mwv + " --bytes 1500");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err.find("note"), std::string::npos) << r.err;
+  test::WriteText(piped + ".cut", std::string(reinterpret_cast<const char*>(test::ReadBytes(mwv).data()), 1500));
+  r = Meshwave("decode - --original-connectivity --json < " + piped + ".cut");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_FALSE(nlohmann::json::parse(r.out)["complete"].get<bool>());
+  EXPECT_NE(r.err.find("ends after 1500 bytes, before its END_ chunk"), std::string::npos) << r.err;
+  // Animations are files: "-" is refused before anything is read or written, as is encoding stdin.
+  const std::vector<std::string> refused = {"decode " + mwv + " -o -", "convert " + in + " -", "generate -",
+                                            "encode - -o " + piped};
+  for (const std::string& cmd : refused)
+    EXPECT_EQ(Meshwave(cmd).exit_code, 2) << cmd;
+  EXPECT_NE(Meshwave("decode " + mwv + " -o -").err.find("only .mwv streams go to stdout"), std::string::npos);
+  EXPECT_NE(Meshwave("encode - -o " + piped).err.find("save the animation to a file first"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists("-"));  // generate and convert ran in the working directory
 }
 
 TEST_F(Cli, AttributesCanBeLeftOutAndTheRateErrorSaysSo) {

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <map>
 #include <fstream>
+#include <iostream>
 #include <iterator>
 #include <nlohmann/json.hpp>
 
@@ -34,6 +35,16 @@ int RunEncode(EncodeArgs& a) {
     if (!m.ok()) return ReportError(Status(m.status().code(), "--max-memory: " + m.status().message()));
     s.max_memory = *m;
   }
+  if (a.input == "-")
+    return ReportError(Status(StatusCode::kInvalidArgument,
+                              "-: encode reads its input from files (frames are read as each GOP needs them, some more than "
+                              "once); save the animation to a file first"));
+  // -o -: the stream goes to stdout as it is coded, and the report to stderr.
+  const bool to_stdout = a.output == "-";
+  if (to_stdout) {
+    Status st = CheckBinaryStdout();
+    if (!st.ok()) return ReportError(st);
+  }
   Result<std::unique_ptr<FrameSource>> input = OpenFrameSource(a.input, a.read);
   if (!input.ok()) return ReportError(input.status());
   s.mode = a.mode == "i"    ? EncodeMode::kTemporal
@@ -52,12 +63,20 @@ int RunEncode(EncodeArgs& a) {
   s.progress = bar.callback();
   EncodeReport rep;
   AtomicFile out;
-  Status opened = out.Open(a.output);
-  if (!opened.ok()) return ReportError(opened);
-  Status encoded = Encoder(s).Encode(**input, out.stream(), &rep);
+  if (!to_stdout) {
+    Status opened = out.Open(a.output);
+    if (!opened.ok()) return ReportError(opened);
+  }
+  Status encoded = Encoder(s).Encode(**input, to_stdout ? std::cout : out.stream(), &rep);
   if (!encoded.ok()) return ReportError(Status(encoded.code(), a.input + ": " + encoded.message()));
-  Status written = out.Commit();
-  if (!written.ok()) return ReportError(written);
+  if (to_stdout) {
+    std::cout.flush();
+    if (!std::cout) return ReportError(Status(StatusCode::kIoError, "-o -: cannot write the stream to stdout"));
+  } else {
+    Status written = out.Commit();
+    if (!written.ok()) return ReportError(written);
+  }
+  FILE* report = to_stdout ? stderr : stdout;
   nlohmann::ordered_json j;
   j["input"] = a.input;
   j["output"] = a.output;
@@ -95,9 +114,10 @@ int RunEncode(EncodeArgs& a) {
   j["warnings"] = rep.warnings;
   for (const std::string& w : rep.warnings) std::fprintf(stderr, "meshwave: warning: %s: %s\n", a.input.c_str(), w.c_str());
   if (a.json) {
-    std::printf("%s\n", j.dump(2).c_str());
+    std::fprintf(report, "%s\n", j.dump(2).c_str());
   } else {
-    std::printf("%s: %llu bytes, %.4f bpvf, mode %s, %.2f s (remeshing %.2f s)\n", a.output.c_str(),
+    std::fprintf(report, "%s: %llu bytes, %.4f bpvf, mode %s, %.2f s (remeshing %.2f s)\n",
+                 to_stdout ? "stdout" : a.output.c_str(),
                 static_cast<unsigned long long>(rep.bytes), rep.bpvf, j["mode_used"].get<std::string>().c_str(), rep.seconds,
                 rep.seconds_remesh);
   }
@@ -111,9 +131,20 @@ struct DecodeArgs {
 };
 
 int RunDecode(DecodeArgs& a) {
-  std::ifstream in(a.input, std::ios::binary);
-  if (!in) return ReportError(Status(StatusCode::kIoError, a.input + ": cannot open"));
-  std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  Status out_ok = CheckAnimationOutput(a.output);
+  if (!out_ok.ok()) return ReportError(out_ok);
+  // "-": the stream from stdin, read whole (a player decodes as the bytes
+  // come with the StreamDecoder or the C API).
+  std::vector<uint8_t> bytes;
+  if (a.input == "-") {
+    Result<std::vector<uint8_t>> piped = ReadStdin();
+    if (!piped.ok()) return ReportError(piped.status());
+    bytes = std::move(*piped);
+  } else {
+    std::ifstream in(a.input, std::ios::binary);
+    if (!in) return ReportError(Status(StatusCode::kIoError, a.input + ": cannot open"));
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
   if (!a.frames.empty()) {
     uint32_t end = 0;
     Status st = ParseFrameRange(a.frames, &a.options.first_frame, &end);
@@ -214,6 +245,13 @@ int RunDecode(DecodeArgs& a) {
   if (a.options.lod > int(info.levels))
     std::fprintf(stderr, "meshwave: note: %s has levels 0-%u; --lod %d decoded level %u\n", a.input.c_str(), info.levels,
                  a.options.lod, info.levels);
+  // A stream cut short (a download or a pipe that stopped) decodes as the
+  // prefix it is, coarser: say so, unless --bytes asked for a prefix.
+  if (!info.complete && a.options.max_bytes == 0)
+    std::fprintf(stderr,
+                 "meshwave: note: %s ends after %zu bytes, before its END_ chunk: decoded the prefix it holds, coarser "
+                 "than the whole stream\n",
+                 a.input.c_str(), bytes.size());
   // A frame range past the end is decoded to the end (DecodeOptions::frame_count): say so.
   const uint64_t asked_end = uint64_t(a.options.first_frame) + a.options.frame_count;
   if (a.options.frame_count && asked_end > info.frames_in_stream)
@@ -277,7 +315,8 @@ void RegisterCodec(CLI::App& app, int* exit_code) {
   auto* enc = app.add_subcommand("encode", "Compress an animation into a .mwv stream");
   auto ea = std::make_shared<EncodeArgs>();
   enc->add_option("input", ea->input, "Input animation")->required();
-  enc->add_option("-o,--output", ea->output, "Output .mwv file")->required();
+  enc->add_option("-o,--output", ea->output, "Output .mwv file (-: stdout, as the stream is coded; the report goes to stderr)")
+      ->required();
   enc->add_option("--rate", ea->settings.rate_bpvf, "Target rate in bits per input vertex per frame");
   enc->add_option("--max-error", ea->settings.max_error, "Target RMS surface distance, % of the bounding-box diagonal");
   enc->add_option("--quality", ea->settings.quality,
@@ -342,7 +381,7 @@ void RegisterCodec(CLI::App& app, int* exit_code) {
 
   auto* dec = app.add_subcommand("decode", "Decode a .mwv stream");
   auto da = std::make_shared<DecodeArgs>();
-  dec->add_option("input", da->input, "Input .mwv file")->required();
+  dec->add_option("input", da->input, "Input .mwv file (-: stdin)")->required();
   dec->add_option("-o,--output", da->output, "Animation to write (.pc2/.mdd, .glb/.gltf, or a directory of .obj/.ply/.off); optional");
   dec->add_flag("--original-connectivity", da->options.original_connectivity, "Output on the input's connectivity");
   dec->add_option("--frames", da->frames, "Frame range A:B (B excluded)");

@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "commands.h"
+#include "file_output.h"
 #include "meshwave/prepare.h"
 #include "progress_bar.h"
 
@@ -15,6 +16,8 @@ struct ConvertArgs {
 };
 
 int RunConvert(const ConvertArgs& args) {
+  Status out_ok = CheckAnimationOutput(args.output);
+  if (!out_ok.ok()) return ReportError(out_ok);
   ReadOptions read = args.read;
   ProgressBar read_bar("reading");
   read.progress = read_bar.callback();

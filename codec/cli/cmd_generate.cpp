@@ -1,5 +1,6 @@
 // meshwave generate OUT: writes the project's own procedural sample animation.
 #include "commands.h"
+#include "file_output.h"
 #include "meshwave/procedural.h"
 
 namespace meshwave::cli {
@@ -29,7 +30,8 @@ void RegisterGenerate(CLI::App& app, int* exit_code) {
     const Animation torus = args->parts > 1   ? MakeTorusParts(args->parts, args->major, args->minor, args->frames)
                             : args->attributes ? MakeTexturedTorus(args->major, args->minor, args->frames)
                                                : MakeWavingTorus(args->major, args->minor, args->frames);
-    Status s = WriteAnimation(torus, args->output);
+    Status s = CheckAnimationOutput(args->output);
+    if (s.ok()) s = WriteAnimation(torus, args->output);
     *exit_code = s.ok() ? kExitOk : ReportError(s);
   });
 }

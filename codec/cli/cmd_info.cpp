@@ -178,13 +178,15 @@ void RegisterInfo(CLI::App& app, int* exit_code) {
     bool json = false, counts = false;
   };
   auto args = std::make_shared<Args>();
-  cmd->add_option("input", args->input, "Animation (directory or glob of OBJ/PLY/OFF, .pc2/.mdd, .gltf/.glb) or .mwv stream")->required();
+  cmd->add_option("input", args->input,
+                  "Animation (directory or glob of OBJ/PLY/OFF, .pc2/.mdd, .gltf/.glb) or .mwv stream (-: a stream from stdin)")
+      ->required();
   AddReadOptions(cmd, &args->read);
   cmd->add_flag("--json", args->json, "Print one JSON object");
   cmd->add_flag("--counts", args->counts,
                 "Only frames, vertices and triangles, from the file's header (point caches and sequences: no frame read)");
   cmd->callback([args, exit_code]() {
-    if (IsStreamFile(args->input)) {
+    if (args->input == "-" || IsStreamFile(args->input)) {  // "-": a .mwv stream from stdin
       *exit_code = RunStreamInfo(args->input, args->json);
       return;
     }

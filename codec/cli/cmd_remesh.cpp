@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "file_output.h"
 #include "meshwave/metrics.h"
 #include "meshwave/prepare.h"
 #include "meshwave/remesh.h"
@@ -22,6 +23,8 @@ struct RemeshArgs {
 };
 
 int RunRemesh(RemeshArgs& args) {
+  Status out_ok = CheckAnimationOutput(args.output);
+  if (!out_ok.ok()) return ReportError(out_ok);
   const auto start = std::chrono::steady_clock::now();
   Result<Animation> input = ReadAnimation(args.input, args.read);
   if (!input.ok()) return ReportError(input.status());

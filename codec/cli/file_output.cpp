@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
@@ -24,6 +25,38 @@ extern "C" void RemoveTemporaryAndExit(int sig) {
 }
 
 }  // namespace
+
+Status CheckAnimationOutput(const std::string& path) {
+  if (path != "-") return Status::Ok();
+  return Status(StatusCode::kInvalidArgument,
+                "-: animations are written to files (.pc2/.mdd, .glb/.gltf, or a directory of .obj/.ply/.off); only .mwv "
+                "streams go to stdout (encode -o -)");
+}
+
+Result<std::vector<uint8_t>> ReadStdin() {
+  if (::isatty(STDIN_FILENO) == 1)
+    return Status(StatusCode::kInvalidArgument,
+                  "-: stdin is a terminal; pipe or redirect a .mwv stream into it (< IN.mwv)");
+  std::vector<uint8_t> bytes;
+  uint8_t buf[1 << 16];
+  for (;;) {
+    const ssize_t n = ::read(STDIN_FILENO, buf, sizeof(buf));
+    if (n == 0) break;
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return Status(StatusCode::kIoError, std::string("-: cannot read stdin (") + std::strerror(errno) + ")");
+    }
+    bytes.insert(bytes.end(), buf, buf + n);
+  }
+  return bytes;
+}
+
+Status CheckBinaryStdout() {
+  if (::isatty(STDOUT_FILENO) == 1)
+    return Status(StatusCode::kInvalidArgument,
+                  "-o -: stdout is a terminal; redirect it (> OUT.mwv) or pipe it into a command");
+  return Status::Ok();
+}
 
 Status AtomicFile::Open(const std::string& path) {
   path_ = path;

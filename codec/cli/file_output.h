@@ -34,6 +34,15 @@ class AtomicFile {
 
 Status WriteFileAtomically(const std::string& path, const std::vector<uint8_t>& bytes);
 
+// "-" names stdin or stdout, for .mwv streams only (encode -o -, decode -,
+// info -): refused where an animation would be written, which is a file or a
+// directory (a directory named "-" is never what was meant).
+Status CheckAnimationOutput(const std::string& path);
+// The whole of stdin, refused from a terminal (a stream is binary).
+Result<std::vector<uint8_t>> ReadStdin();
+// Refused when stdout is a terminal.
+Status CheckBinaryStdout();
+
 // "A:B" (B excluded; "A:" means to the end, end = 0).
 Status ParseFrameRange(const std::string& text, uint32_t* first, uint32_t* end);
 // "2G", "500M", "64k", or plain bytes (powers of 1024).

@@ -11,6 +11,7 @@
 #include "../common/format.h"
 #include "../decoder/stages.h"
 #include "commands.h"
+#include "file_output.h"
 #include "meshwave/decoder.h"
 
 namespace meshwave::cli {
@@ -23,9 +24,16 @@ bool IsStreamFile(const std::string& path) {
 }
 
 int RunStreamInfo(const std::string& path, bool json) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return ReportError(Status(StatusCode::kIoError, path + ": cannot open"));
-  const std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::vector<uint8_t> bytes;
+  if (path == "-") {  // a stream from stdin
+    Result<std::vector<uint8_t>> piped = ReadStdin();
+    if (!piped.ok()) return ReportError(piped.status());
+    bytes = std::move(*piped);
+  } else {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return ReportError(Status(StatusCode::kIoError, path + ": cannot open"));
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
   auto named = [&](const Status& st) { return ReportError(Status(st.code(), path + ": " + st.message())); };
   std::vector<ChunkRef> chunks;
   bool ended = false;
