@@ -288,6 +288,11 @@ int RunDecode(DecodeArgs& a) {
     attr_hash = fnv(attr_hash, at.values.data(), at.values.size() * sizeof(float));
   }
   j["attributes_fnv1a64"] = hex(attr_hash);
+  // The faces (POLY, format-spec 4.9): each face's corner count, in order, as
+  // uint32 (empty when every face is a triangle); with the triangles' hash it
+  // pins the faces, face i being the next (corners - 2) triangles.
+  j["faces"] = shape.polygon_corners.empty() ? shape.triangles.size() : shape.polygon_corners.size();
+  j["faces_fnv1a64"] = hex(fnv(kFnvOffset, shape.polygon_corners.data(), shape.polygon_corners.size() * sizeof(uint32_t)));
   j["texture_bytes"] = shape.texture.bytes.size();
   // The input's parts and their materials (format-spec 4.8).
   j["parts"] = nlohmann::ordered_json::array();

@@ -5,12 +5,12 @@ set -euo pipefail
 mw="$1"
 here="$(cd "$(dirname "$0")" && pwd)"
 fail=0
-while IFS=$'\t' read -r name stream opts frames vertices triangles ph th ah; do
+while IFS=$'\t' read -r name stream opts frames vertices triangles ph th ah fh; do
   [[ "$name" == \#* ]] && continue
   o=(); [ "$opts" != "-" ] && read -r -a o <<< "$opts"
   j=$("$mw" decode "$here/valid/$stream.mwv" "${o[@]}" --json)
-  got=$(/usr/bin/python3 -c 'import json,sys; j=json.loads(sys.argv[1]); print("\t".join([str(j["frames"]), str(j["vertices"]), str(j["triangles"]), j["positions_fnv1a64"], j["triangles_fnv1a64"], j["attributes_fnv1a64"]]))' "$j")
-  want=$(echo -e "$frames\t$vertices\t$triangles\t$ph\t$th\t$ah")
+  got=$(/usr/bin/python3 -c 'import json,sys; j=json.loads(sys.argv[1]); print("\t".join([str(j["frames"]), str(j["vertices"]), str(j["triangles"]), j["positions_fnv1a64"], j["triangles_fnv1a64"], j["attributes_fnv1a64"], j["faces_fnv1a64"]]))' "$j")
+  want=$(echo -e "$frames\t$vertices\t$triangles\t$ph\t$th\t$ah\t$fh")
   if [ "$got" != "$want" ]; then echo "FAIL $name: got $got, want $want"; fail=1; else echo "ok   $name"; fi
 done < "$here/valid.tsv"
 while IFS=$'\t' read -r name text opts; do

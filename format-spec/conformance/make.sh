@@ -131,11 +131,11 @@ PY
   echo -e "mode4-lone-triangle-original\tmode4-lone-triangle\t--original-connectivity"
 } > "$work/cases.tsv"
 {
-  echo -e "# name\tstream\toptions\tframes\tvertices\ttriangles\tpositions_fnv1a64\ttriangles_fnv1a64\tattributes_fnv1a64"
+  echo -e "# name\tstream\toptions\tframes\tvertices\ttriangles\tpositions_fnv1a64\ttriangles_fnv1a64\tattributes_fnv1a64\tfaces_fnv1a64"
   while IFS=$'\t' read -r name stream opts; do
     o=(); [ "$opts" != "-" ] && read -r -a o <<< "$opts"
     j=$("$mw" decode "$here/valid/$stream.mwv" "${o[@]}" --json)
-    /usr/bin/python3 -c 'import json,sys; j=json.loads(sys.argv[1]); print("\t".join([sys.argv[2], sys.argv[3], sys.argv[4], str(j["frames"]), str(j["vertices"]), str(j["triangles"]), j["positions_fnv1a64"], j["triangles_fnv1a64"], j["attributes_fnv1a64"]]))' "$j" "$name" "$stream" "$opts"
+    /usr/bin/python3 -c 'import json,sys; j=json.loads(sys.argv[1]); print("\t".join([sys.argv[2], sys.argv[3], sys.argv[4], str(j["frames"]), str(j["vertices"]), str(j["triangles"]), j["positions_fnv1a64"], j["triangles_fnv1a64"], j["attributes_fnv1a64"], j["faces_fnv1a64"]]))' "$j" "$name" "$stream" "$opts"
   done < "$work/cases.tsv"
 } > "$here/valid.tsv"
 # Must-fail streams, made from mode3.mwv, with the error text a decoder reports.
