@@ -140,6 +140,7 @@ add_library(meshwave_encoder STATIC
   encoder/attribute_chunk.cpp
   encoder/part_chunk.cpp
   encoder/polygon_chunk.cpp
+  encoder/header_check.cpp
   encoder/vertex_mode.cpp
   encoder/auto_mode.cpp
   encoder/gop_coding.cpp

@@ -14,6 +14,7 @@
 #include "../codec/common/wavelet.h"
 #include "../codec/common/zerotree.h"
 #include "../codec/encoder/forward_transform.h"
+#include "../codec/encoder/header_check.h"
 #include "../codec/encoder/zerotree_encoder.h"
 #include "meshwave/decoder.h"
 #include "meshwave/encoder.h"
@@ -478,6 +479,35 @@ TEST_P(CodecModes, TinyMeshesRoundTrip) {
       EXPECT_LT(*KarniGotsmanError(a, *dec), 0.1) << tris.size() << " triangles, auto " << automatic;
     }
   }
+}
+
+// The encoder's check of its header chunks accepts what it wrote and refuses
+// headers that would decode to another mesh than the input.
+TEST_P(CodecModes, HeaderCheckTellsTheInputsMeshFromAnother) {
+  const Animation torus = MakeWavingTorus(32, 12, 20);
+  EncoderSettings s = FastSettings(GetParam());
+  s.rate_bpvf = 6;
+  Result<std::vector<uint8_t>> bytes = Encoder(s).Encode(torus);
+  ASSERT_TRUE(bytes.ok()) << bytes.status().ToString();
+  size_t toc = 0;
+  ASSERT_TRUE(test::FindChunk(*bytes, "TOC_", &toc));
+  const std::vector<uint8_t> prefix(bytes->begin(), bytes->begin() + ptrdiff_t(toc));
+  std::vector<Triangle> out;
+  ASSERT_TRUE(CheckHeaderChunks(prefix, torus, true, 0, &out).ok());
+  EXPECT_TRUE(SameTriangleSet(out, torus.triangles));
+  Animation other = torus;
+  std::swap(other.triangles[5][1], other.triangles[5][2]);  // one triangle flipped
+  const Status flipped = CheckHeaderChunks(prefix, other, true, 0, &out);
+  EXPECT_FALSE(flipped.ok());
+  EXPECT_NE(flipped.message().find("other triangles than the input's"), std::string::npos) << flipped.ToString();
+  other = torus;
+  other.vertex_count += 1;
+  EXPECT_FALSE(CheckHeaderChunks(prefix, other, true, 0, &out).ok());
+  // Cut inside BASE: the decoder's own error, named.
+  const std::vector<uint8_t> cut(prefix.begin(), prefix.begin() + ptrdiff_t(prefix.size() - 20));
+  const Status truncated = CheckHeaderChunks(cut, torus, true, 0, &out);
+  EXPECT_FALSE(truncated.ok());
+  EXPECT_NE(truncated.message().find("internal error"), std::string::npos) << truncated.ToString();
 }
 
 INSTANTIATE_TEST_SUITE_P(Modes, CodecModes,

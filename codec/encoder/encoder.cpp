@@ -24,6 +24,7 @@
 #include "forward_transform.h"
 #include "location_coder.h"
 #include "part_chunk.h"
+#include "header_check.h"
 #include "polygon_chunk.h"
 #include "unweld_corners.h"
 #include "gop_coding.h"
@@ -229,14 +230,13 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(FrameSource& input
     uint64_t part_bytes = 0;
     MESHWAVE_RETURN_IF_ERROR(AppendPartChunk(input.shape(), &prefix, &part_bytes));
     rep.bytes_attributes += part_bytes;
+  }
+  std::vector<Triangle> output_triangles;
+  MESHWAVE_RETURN_IF_ERROR(CheckHeaderChunks(prefix.bytes(), input.shape(), s.original_connectivity, nv, &output_triangles));
+  if (s.original_connectivity) {
     uint64_t polygon_bytes = 0;
-    uint32_t polygons_lost = 0;
-    MESHWAVE_RETURN_IF_ERROR(AppendPolygonChunk(input.shape(), &prefix, &polygon_bytes, &polygons_lost));
+    MESHWAVE_RETURN_IF_ERROR(AppendPolygonChunk(input.shape(), output_triangles, &prefix, &polygon_bytes, &rep.warnings));
     rep.bytes_original += polygon_bytes;
-    if (polygons_lost)
-      rep.warnings.push_back(std::to_string(polygons_lost) + " of " + std::to_string(input.shape().polygon_count()) +
-                             " polygon(s) come back as triangles (the output does not hold their triangles once each, or "
-                             "another triangle holds the edge they would be found by)");
   }
   if (segment) WriteSegmentChunk(first_gop, end_gop - first_gop, gop_count, &prefix);
 

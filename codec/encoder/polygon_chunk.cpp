@@ -2,13 +2,12 @@
 
 #include <algorithm>
 #include <array>
+#include <string>
 #include <utility>
 #include <vector>
 
 #include "../common/format.h"
 #include "../common/polygons.h"
-#include "../decoder/prepared_stream.h"
-#include "../decoder/stages.h"
 
 namespace meshwave {
 namespace {
@@ -19,26 +18,14 @@ std::array<uint32_t, 3> Rotated(const Triangle& t) {
   return {t[size_t(m)], t[size_t(m + 1) % 3], t[size_t(m + 2) % 3]};
 }
 
-}  // namespace
-
-Status AppendPolygonChunk(const Animation& input, ByteWriter* prefix, uint64_t* bytes, uint32_t* not_kept) {
+Status WritePolygonChunk(const Animation& input, const std::vector<Triangle>& out, ByteWriter* prefix, uint64_t* bytes,
+                         uint32_t* not_kept) {
   *bytes = 0;
   *not_kept = 0;
   if (input.polygon_corners.empty()) return Status::Ok();
   std::vector<uint32_t> flat;
   if (!FacesFromFans(input.triangles, input.polygon_corners, &flat))
     return Status(StatusCode::kInvalidData, "encode: the input's polygons do not match its triangles");
-  // The triangles a decoder outputs on the input's connectivity.
-  const std::vector<uint8_t>& stream = prefix->bytes();
-  std::vector<ChunkRef> chunks;
-  bool ended = false;
-  MESHWAVE_RETURN_IF_ERROR(ReadContainer(stream.data(), stream.size(), &chunks, &ended));
-  DecodeOptions o;
-  o.original_connectivity = true;
-  PreparedStream prep;
-  std::vector<const ChunkRef*> gops;
-  MESHWAVE_RETURN_IF_ERROR(PrepareStream(stream.data(), chunks, o, &prep, &gops));
-  const std::vector<Triangle>& out = prep.triangles;
   std::vector<std::pair<std::array<uint32_t, 3>, uint32_t>> index(out.size());
   for (uint32_t t = 0; t < out.size(); ++t) index[t] = {Rotated(out[t]), t};
   std::sort(index.begin(), index.end());
@@ -93,6 +80,19 @@ Status AppendPolygonChunk(const Animation& input, ByteWriter* prefix, uint64_t* 
   const size_t before = prefix->size();
   WriteChunk(kChunkPoly, payload, prefix);
   *bytes = prefix->size() - before;
+  return Status::Ok();
+}
+
+}  // namespace
+
+Status AppendPolygonChunk(const Animation& input, const std::vector<Triangle>& out, ByteWriter* prefix, uint64_t* bytes,
+                          std::vector<std::string>* warnings) {
+  uint32_t not_kept = 0;
+  MESHWAVE_RETURN_IF_ERROR(WritePolygonChunk(input, out, prefix, bytes, &not_kept));
+  if (not_kept)
+    warnings->push_back(std::to_string(not_kept) + " of " + std::to_string(input.polygon_count()) +
+                        " polygon(s) come back as triangles (the output does not hold their triangles once each, or "
+                        "another triangle holds the edge they would be found by)");
   return Status::Ok();
 }
 

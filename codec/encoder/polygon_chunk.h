@@ -3,6 +3,8 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
+#include <vector>
 
 #include "../common/byte_io.h"
 #include "meshwave/animation.h"
@@ -11,10 +13,11 @@
 namespace meshwave {
 
 // Appends the POLY chunk to the stream's prefix (its header chunks, HEAD to
-// PART) when the input (as read) has polygons: the output's triangles are
-// those a decode of that prefix on the input's connectivity gives. *bytes: the
-// chunk's size; *not_kept: polygons whose triangles the output does not hold
-// each once (they come back as triangles).
-Status AppendPolygonChunk(const Animation& input, ByteWriter* prefix, uint64_t* bytes, uint32_t* not_kept);
+// PART) when the input (as read) has polygons. `out`: the triangles a decode
+// of that prefix on the input's connectivity gives (CheckHeaderChunks).
+// *bytes: the chunk's size. Polygons whose triangles the output does not
+// hold each once come back as triangles, with a line in *warnings.
+Status AppendPolygonChunk(const Animation& input, const std::vector<Triangle>& out, ByteWriter* prefix, uint64_t* bytes,
+                          std::vector<std::string>* warnings);
 
 }  // namespace meshwave
