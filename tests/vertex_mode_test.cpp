@@ -243,6 +243,43 @@ TEST(VertexMode, SeamSplitGltfComesBackWithItsOwnVertices) {
   }
 }
 
+// An input without seams (nothing welded) keeps its triangle order too when
+// asked: ORIG then holds a table of the order alone (measured 20,827 bytes on
+// horse-gallop, 9.9 bits a triangle); by default it has no ORIG and the
+// triangles come in BASE's order.
+TEST(VertexMode, AnInputWithoutSeamsKeepsItsTriangleOrderWhenAsked) {
+  MESHWAVE_REQUIRE_DATA();
+  Result<Animation> input = ReadAnimation(test::DataPath("horse-gallop.pc2"));
+  ASSERT_TRUE(input.ok()) << input.status().ToString();
+  for (EncodeMode mode : {EncodeMode::kVertexHierarchy, EncodeMode::kTemporal}) {
+    for (bool keep_order : {false, true}) {
+      EncoderSettings s;
+      s.mode = mode;
+      s.auto_mode = false;
+      s.rate_bpvf = 4;
+      s.keep_triangle_order = keep_order;
+      EncodeReport rep;
+      Result<std::vector<uint8_t>> bytes = Encoder(s).Encode(*input, &rep);
+      ASSERT_TRUE(bytes.ok()) << bytes.status().ToString();
+      if (keep_order) {
+        EXPECT_GT(rep.bytes_original, 0u);
+        EXPECT_LT(rep.bytes_original * 8, input->triangles.size() * 12) << "about 10 bits a triangle";
+      } else {
+        EXPECT_EQ(rep.bytes_original, 0u);
+      }
+      DecodeOptions o;
+      o.original_connectivity = true;
+      Result<Animation> dec = Decoder(o).Decode(*bytes);
+      ASSERT_TRUE(dec.ok()) << dec.status().ToString();
+      ASSERT_EQ(dec->vertex_count, input->vertex_count);
+      if (keep_order) EXPECT_EQ(dec->triangles, input->triangles);
+      else EXPECT_NE(dec->triangles, input->triangles);  // Draco's order: what the option is for
+      EXPECT_TRUE(SameTriangleSet(dec->triangles, input->triangles));
+      EXPECT_LT(*KarniGotsmanError(*input, *dec), mode == EncodeMode::kVertexHierarchy ? 0.1 : 0.5) << int(mode);
+    }
+  }
+}
+
 class VertexLifting : public ::testing::TestWithParam<bool> {};
 
 TEST_P(VertexLifting, PerfectReconstruction) {

@@ -375,7 +375,8 @@ void RegisterCodec(CLI::App& app, int* exit_code) {
                   "Bits per component of the input's vertex attributes (glTF TEXCOORD_n, COLOR_0); 0: float32 as is")
       ->check(CLI::Range(0u, 24u))->capture_default_str();
   enc->add_flag("--keep-triangle-order", ea->settings.keep_triangle_order,
-                "On a welded input (seams), keep the input's triangle order (a larger unweld table)");
+                "Keep the input's triangle order and first corners (about 10 bits a triangle; "
+                "by default they come in Draco's order)");
   enc->add_flag("--texture", ea->settings.texture, "Also carry the input's base color texture (glTF), for players and glTF output");
   enc->add_flag("--no-attributes", [ea](int64_t) { ea->settings.attributes = false; },
                 "Do not carry the input's vertex attributes (UVs, colours) nor its texture");

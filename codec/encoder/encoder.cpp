@@ -182,7 +182,7 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(FrameSource& input
   bool changed = shape.has_provenance_map() && (shape.input_to_vertex.size() != shape.vertex_count ||
                                                 shape.input_triangles != shape.triangles);
   for (size_t v = 0; v < shape.input_to_vertex.size() && !changed; ++v) changed = shape.input_to_vertex[v] != v;
-  const bool orig_unweld = s.original_connectivity && changed;
+  const bool orig_unweld = s.original_connectivity && (changed || s.keep_triangle_order);
   // The map's Draco mesh of the input (ORIG's map and its unweld table); the table by corners unless the order is kept.
   Result<EncodedConnectivity> map_mesh = orig_map ? EncodeConnectivity(shape.vertex_count, shape.triangles, false) : EncodedConnectivity{};
   if (!map_mesh.ok()) return map_mesh.status();
@@ -204,8 +204,8 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeImpl(FrameSource& input
                                               s.map_corrections ? float(head.step * 4) : 0.f, &prepared, center, &w));
     }
     if (orig_unweld) {
-      w.U32(uint32_t(shape.input_to_vertex.size()));
-      w.U32(uint32_t(shape.input_triangles.size()));
+      w.U32(unweld.input_vertices);
+      w.U32(unweld.input_triangles);
       w.U32(uint32_t(unweld.bytes.size()));
       w.Bytes(unweld.bytes);
     }

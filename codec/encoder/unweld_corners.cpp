@@ -63,6 +63,15 @@ std::vector<uint8_t> EncodeUnweldByCorners(const std::vector<uint32_t>& input_to
 UnweldTable EncodeUnweldTable(const Animation& shape, bool keep_order, const EncodedConnectivity* map_mesh, const std::vector<Triangle>& finest,
                               const std::vector<uint32_t>& vertex_of, const std::vector<uint32_t>& input_vertex) {
   UnweldTable out;
+  std::vector<uint32_t> identity;
+  if (!shape.has_provenance_map()) {
+    identity.resize(shape.vertex_count);
+    for (uint32_t v = 0; v < shape.vertex_count; ++v) identity[v] = v;
+  }
+  const std::vector<uint32_t>& input_to_vertex = shape.has_provenance_map() ? shape.input_to_vertex : identity;
+  const std::vector<Triangle>& input_triangles = shape.has_provenance_map() ? shape.input_triangles : shape.triangles;
+  out.input_vertices = uint32_t(input_to_vertex.size());
+  out.input_triangles = uint32_t(input_triangles.size());
   // The prepared mesh as the decoder builds it, in prepared numbering.
   std::vector<Triangle> canonical;
   if (map_mesh) {  // ParseMap's triangles
@@ -75,10 +84,10 @@ UnweldTable EncodeUnweldTable(const Animation& shape, bool keep_order, const Enc
       for (uint32_t& x : t) x = input_vertex[vertex_of.empty() ? x : vertex_of[x]];
   }
   if (!keep_order && !canonical.empty()) {
-    out.bytes = EncodeUnweldByCorners(shape.input_to_vertex, shape.input_triangles, shape.vertex_count, canonical);
+    out.bytes = EncodeUnweldByCorners(input_to_vertex, input_triangles, shape.vertex_count, canonical);
     out.by_corners = !out.bytes.empty();
   }
-  if (!out.by_corners) out.bytes = EncodeUnweld(shape.input_to_vertex, shape.input_triangles, shape.vertex_count, shape.triangles);
+  if (!out.by_corners) out.bytes = EncodeUnweld(input_to_vertex, input_triangles, shape.vertex_count, shape.triangles);
   return out;
 }
 

@@ -31,7 +31,13 @@ std::vector<uint8_t> EncodeUnweldByCorners(const std::vector<uint32_t>& input_to
 struct UnweldTable {
   std::vector<uint8_t> bytes;
   bool by_corners = false;  // ORIG flags bit 2
+  // The input's vertex and triangle counts the table restores (ORIG's unweld
+  // header).
+  uint32_t input_vertices = 0, input_triangles = 0;
 };
+// A shape without a provenance map (preparation changed nothing) gets the
+// identity one: with keep_order, the table then carries the input's triangle
+// order alone (EncoderSettings::keep_triangle_order).
 UnweldTable EncodeUnweldTable(const Animation& shape, bool keep_order, const EncodedConnectivity* map_mesh, const std::vector<Triangle>& finest,
                               const std::vector<uint32_t>& vertex_of, const std::vector<uint32_t>& input_vertex);
 

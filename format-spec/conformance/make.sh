@@ -17,6 +17,8 @@ enc mode3-haar-loop-lowband --mode iii --rate 6 --gop 4 --levels 1 --temporal-fi
 enc mode3-no-orig --mode iii --rate 4 --gop 12 --levels 2 --no-original-connectivity
 enc mode4 --mode iv --rate 6 --gop 4 --vertex-base 24
 enc mode4-flat --mode iv --rate 6 --gop 4
+# ORIG with an unweld table whose vertex map is the identity: the torus's triangle order alone (4.1).
+enc mode4-keep-order --mode iv --rate 12 --gop 4 --vertex-base 24 --keep-triangle-order
 enc mode4-local-53 --mode iv --rate 6 --gop 8 --temporal-filter 53 --vertex-local-frames --vertex-blocks 2 --vertex-base 32
 # HEAD.period (6): the torus's first 6 frames twice, found by the encoder (period 6) in
 # mode 4, and given in mode 1 with a GOP that ends inside the second cycle.
@@ -128,6 +130,7 @@ PY
   echo -e "mode4-polygons-original\tmode4-polygons\t--original-connectivity"
   echo -e "mode4-polygons-lod1\tmode4-polygons\t--original-connectivity --lod 1"
   echo -e "mode1-polygons-original\tmode1-polygons\t--original-connectivity"
+  echo -e "mode4-keep-order-original\tmode4-keep-order\t--original-connectivity"
   echo -e "mode4-lone-triangle-original\tmode4-lone-triangle\t--original-connectivity"
 } > "$work/cases.tsv"
 {

@@ -81,10 +81,12 @@ struct EncoderSettings {
   uint32_t attribute_bits = 16;
   bool texture = false;
   bool attributes = true;  // false: no ATTR chunk (neither attributes nor texture)
-  // A welded input: keep the input's triangle order in ORIG's unweld table
-  // (the per-triangle table). Off: the table codes only which copy each corner
-  // uses, and the triangles come in the order of the mesh the decoder holds
-  // (BASE's in modes i and iv, the map's Draco mesh in modes ii and iii).
+  // Keep the input's triangle order (and each triangle's first corner) in
+  // ORIG's unweld table (the per-triangle table), on any input: one without
+  // seams gets a table of the order alone. Off: the table codes only which
+  // copy each corner uses, and the triangles come in the order of the mesh the
+  // decoder holds (BASE's in modes i and iv, the map's Draco mesh in modes ii
+  // and iii).
   bool keep_triangle_order = false;
   // ORIG: each input vertex's mean offset from the resampled surface, in its
   // local frame (3 values per vertex, once): lowers the remeshing's KG floor.
