@@ -222,6 +222,29 @@ TEST_F(Cli, StreamsGoThroughPipes) {
   EXPECT_FALSE(std::filesystem::exists("-"));  // generate and convert ran in the working directory
 }
 
+// An option for other modes than the one used gets a note, and changes
+// nothing: mode iv with --spatial-filter loop wrote a HEAD no decoder reads.
+TEST_F(Cli, OptionsForOtherModesGetANote) {
+  const std::string in = dir_.path("torus.pc2"), mwv = dir_.path("torus.mwv"), plain = dir_.path("plain.mwv");
+  ASSERT_EQ(Meshwave("encode " + in + " -o " + plain + " --mode iv --rate 6 --gop 4 --vertex-base 24").exit_code, 0);
+  CliRun r = Meshwave("encode " + in + " -o " + mwv +
+                      " --mode iv --rate 6 --gop 4 --vertex-base 24 --spatial-filter loop --levels 3");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("note: --spatial-filter is for mode iii"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("note: --levels is for modes ii and iii"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("--vertex-base"), std::string::npos) << r.err;
+  EXPECT_EQ(test::ReadBytes(mwv), test::ReadBytes(plain));
+  EXPECT_EQ(Meshwave("decode " + mwv + " --original-connectivity").exit_code, 0);
+  r = Meshwave("encode " + in + " -o " + mwv + " --mode i --rate 6 --gop 4 --no-vertex-local-frames");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("note: --[no-]vertex-local-frames is for mode iv; mode i did not use it"), std::string::npos)
+      << r.err;
+  // Auto says which mode it could not use: mode iii's map needs 4.7 bpvf here.
+  r = Meshwave("encode " + in + " -o " + mwv + " --rate 3 --gop 4 --auto-remesh");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("--mode auto: mode iii could not encode it (encode: --rate 3 is below"), std::string::npos) << r.err;
+}
+
 TEST_F(Cli, AttributesCanBeLeftOutAndTheRateErrorSaysSo) {
   // A textured torus as an OBJ sequence: its vt come along as TEXCOORD_0.
   ASSERT_EQ(Meshwave("generate " + dir_.path("tex.glb") + " --frames 4 --attributes").exit_code, 0);

@@ -22,6 +22,30 @@ struct EncodeArgs {
   ReadOptions read;
   EncoderSettings settings;
   bool json = false, no_original = false;
+  std::vector<std::string> given;  // the mode-specific options on the command line (kModeOptions)
+};
+
+// Options that only some modes read, and the modes (bit m for mode m): after
+// an encode, one given for none of the mode used gets a note.
+struct ModeOption {
+  const char* name;
+  unsigned modes;
+  const char* what;
+};
+constexpr unsigned kRemeshed = (1u << 2) | (1u << 3);
+const ModeOption kModeOptions[] = {
+    {"--levels", kRemeshed, "modes ii and iii (the remesh)"},
+    {"--base-vertices", kRemeshed, "modes ii and iii (the remesh)"},
+    {"--tracking", kRemeshed, "modes ii and iii (the remesh)"},
+    {"--snap", kRemeshed, "modes ii and iii (the remesh)"},
+    {"--location-bits", kRemeshed, "modes ii and iii (the map onto the remesh)"},
+    {"--level-split", kRemeshed, "modes ii and iii (mode iv: --vertex-blocks)"},
+    {"--spatial-filter", 1u << 3, "mode iii (mode iv predicts over its own hierarchy)"},
+    {"--no-spatial-high-bands", 1u << 3, "mode iii"},
+    {"--no-local-frames", 1u << 3, "mode iii (mode iv: --no-vertex-local-frames)"},
+    {"--vertex-base", 1u << 4, "mode iv"},
+    {"--vertex-blocks", 1u << 4, "mode iv"},
+    {"--vertex-local-frames", 1u << 4, "mode iv"},  // and its --no- form: one option
 };
 
 int RunEncode(EncodeArgs& a) {
@@ -113,6 +137,12 @@ int RunEncode(EncodeArgs& a) {
   if (s.segment_first || s.segment_end) j["segment"] = {s.segment_first, s.segment_first + rep.frames};
   j["warnings"] = rep.warnings;
   for (const std::string& w : rep.warnings) std::fprintf(stderr, "meshwave: warning: %s: %s\n", a.input.c_str(), w.c_str());
+  for (const std::string& name : a.given)
+    for (const ModeOption& m : kModeOptions)
+      if (name == m.name && !(m.modes & (1u << rep.mode)))
+        std::fprintf(stderr, "meshwave: note: %s is for %s; mode %s did not use it\n",
+                     name == "--vertex-local-frames" ? "--[no-]vertex-local-frames" : m.name, m.what,
+                     j["mode_used"].get<std::string>().c_str());
   if (a.json) {
     std::fprintf(report, "%s\n", j.dump(2).c_str());
   } else {
@@ -383,7 +413,11 @@ void RegisterCodec(CLI::App& app, int* exit_code) {
   enc->add_option("--threads", ea->settings.threads, "Worker threads (0 = all cores)")->capture_default_str();
   enc->add_flag("--json", ea->json, "Print one JSON object");
   AddReadOptions(enc, &ea->read);
-  enc->callback([ea, exit_code]() { *exit_code = RunEncode(*ea); });
+  enc->callback([ea, exit_code, enc]() {
+    for (const ModeOption& m : kModeOptions)
+      if (enc->count(m.name)) ea->given.push_back(m.name);
+    *exit_code = RunEncode(*ea);
+  });
 
   auto* dec = app.add_subcommand("decode", "Decode a .mwv stream");
   auto da = std::make_shared<DecodeArgs>();

@@ -49,7 +49,8 @@ SequenceHeader MakeSequenceHeader(const EncoderSettings& s, FrameSource& source,
   SequenceHeader head;
   head.mode = s.mode;
   head.temporal_filter = TemporalFilter(s.temporal_filter);
-  head.spatial_filter = SpatialFilter(s.spatial_filter);
+  // The semiregular modes' filter; mode 4 predicts over its own hierarchy, and its HEAD holds 0.
+  head.spatial_filter = vertex_mode ? SpatialWavelet::kLinear : SpatialFilter(s.spatial_filter);
   head.spatial_high_bands = (s.mode == EncodeMode::kSpatioTemporal && s.spatial_high_bands) || vertex_mode;
   head.frame_rate_known = shape.frame_rate_known;
   head.global_frame_low_band = vertex_mode ? !s.vertex_local_frames : s.mode == EncodeMode::kSpatioTemporal && !s.local_frames;
