@@ -84,6 +84,7 @@ try {
 const seconds = Number(process.hrtime.bigint() - start) / 1e9;
 const vertices = decoder.vertexCount;
 const triangles = decoder.triangles;
+const faces = decoder.faces;
 const attributes = decoder.attributes.map((a) => ({
   name: a.name, components: a.components, values_fnv1a64: api.fnvHex(api.fnv1a64(api.bytesOf(a.values))),
 }));
@@ -100,6 +101,8 @@ if (o.json) {
     seconds,
     positions_fnv1a64: api.fnvHex(positions ?? { hi: 0xcbf29ce4, lo: 0x84222325 }),
     triangles_fnv1a64: api.fnvHex(api.fnv1a64(api.bytesOf(triangles))),
+    faces: faces.length ? faces.length : triangles.length / 3,
+    faces_fnv1a64: api.fnvHex(api.fnv1a64(api.bytesOf(faces))),
     first_frame_fnv1a64: first,
     last_frame_fnv1a64: last,
     vertex_frames_per_second: (frames * vertices) / seconds,

@@ -198,6 +198,24 @@ class StreamDecoder {
     }
   }
 
+  // With polygons (an OBJ's, PLY's or OFF's faces of more than 3 corners), on
+  // the input's connectivity at the finest level: each face's corner count,
+  // face i being the next count - 2 triangles, the fan of its corners; empty
+  // when every face is a triangle. Known once the first GOP is decoded.
+  get faces() {
+    const m = this.module;
+    const n = m._meshwave_face_count(this.handle);
+    if (n === 0) return new Uint32Array(0);
+    const ptr = m._malloc(n * 4);
+    if (!ptr) throw new MeshwaveError(Status.LIMIT, 'out of memory for the faces');
+    try {
+      this._check(m._meshwave_face_corners(this.handle, ptr));
+      return new Uint32Array(m.HEAPU32.buffer, ptr, n).slice();
+    } finally {
+      m._free(ptr);
+    }
+  }
+
   // The input's static vertex attributes (on its connectivity, finest level),
   // once the first GOP is decoded: [{ name, components, values: Float32Array }].
   get attributes() {

@@ -58,6 +58,9 @@ EMSCRIPTEN_KEEPALIVE const char* meshwave_error_message(const mw_decoder* d) { r
 EMSCRIPTEN_KEEPALIVE uint32_t meshwave_vertex_count(const mw_decoder* d) { return mw_decoder_vertex_count(d); }
 EMSCRIPTEN_KEEPALIVE uint32_t meshwave_triangle_count(const mw_decoder* d) { return mw_decoder_triangle_count(d); }
 EMSCRIPTEN_KEEPALIVE int meshwave_triangles(const mw_decoder* d, uint32_t* out) { return mw_decoder_triangles(d, out); }
+// With polygons (POLY): the face count (0: every face a triangle) and each face's corner count.
+EMSCRIPTEN_KEEPALIVE uint32_t meshwave_face_count(const mw_decoder* d) { return mw_decoder_face_count(d); }
+EMSCRIPTEN_KEEPALIVE int meshwave_face_corners(const mw_decoder* d, uint32_t* out) { return mw_decoder_face_corners(d, out); }
 EMSCRIPTEN_KEEPALIVE double meshwave_frame_rate(const mw_decoder* d) { return mw_decoder_frame_rate(d); }
 EMSCRIPTEN_KEEPALIVE uint32_t meshwave_attribute_count(const mw_decoder* d) { return mw_decoder_attribute_count(d); }
 EMSCRIPTEN_KEEPALIVE const char* meshwave_attribute_name(const mw_decoder* d, uint32_t i) {

@@ -5,7 +5,7 @@
 //        [--web build-web/web] [--work DIR] [--browser /usr/bin/chromium]
 //
 // 1. decode.mjs under node gives the native decoder's counts and hashes
-//    (positions of every frame, triangles) on real streams: modes iv and iii,
+//    (positions of every frame, triangles, faces) on real streams: modes iv and iii,
 //    the input's connectivity, coarser levels, lower frame rates; a cut stream
 //    exits 1 (needs more data), a corrupt one exits 2 with the decoder's message.
 // 2. The player in headless Chromium (puppeteer-core driving the system
@@ -82,6 +82,8 @@ const cases = [
   [samba, ['--original-connectivity']],
   [cesium, ['--original-connectivity']],
   [robot, ['--original-connectivity']],
+  // An OBJ's quads and pentagons (POLY, format-spec 4.9): the conformance vector.
+  [path.join(root, 'format-spec', 'conformance', 'valid', 'mode4-polygons.mwv'), ['--original-connectivity']],
 ];
 for (const [stream, options] of cases) {
   const n = native(stream, options);
@@ -95,6 +97,8 @@ for (const [stream, options] of cases) {
     `${name}: ${w.json.frames} frames of ${w.json.vertices} vertices, ${w.json.triangles} triangles (native ${n.frames}, ${n.vertices}, ${n.triangles})`);
   check(w.json.positions_fnv1a64 === n.positions_fnv1a64 && w.json.triangles_fnv1a64 === n.triangles_fnv1a64,
     `${name}: positions ${w.json.positions_fnv1a64} triangles ${w.json.triangles_fnv1a64} (native ${n.positions_fnv1a64} ${n.triangles_fnv1a64})`);
+  check(w.json.faces === n.faces && w.json.faces_fnv1a64 === n.faces_fnv1a64,
+    `${name}: ${w.json.faces} faces, ${w.json.faces_fnv1a64} (native ${n.faces}, ${n.faces_fnv1a64})`);
   if (n.parts.length || w.json.parts.length)
     check(JSON.stringify(w.json.parts) === JSON.stringify(n.parts) && JSON.stringify(w.json.materials) === JSON.stringify(n.materials),
       `${name}: ${w.json.parts.length} parts, materials ${w.json.materials.map((m) => m.name).join(', ')} ` +
