@@ -245,6 +245,24 @@ TEST_F(Cli, OptionsForOtherModesGetANote) {
   EXPECT_NE(r.err.find("--mode auto: mode iii could not encode it (encode: --rate 3 is below"), std::string::npos) << r.err;
 }
 
+// --size N: the rate that gives a stream of at most N bytes.
+TEST_F(Cli, SizeTargetsTheStreamsBytes) {
+  const std::string in = dir_.path("torus.pc2"), mwv = dir_.path("torus.mwv");
+  CliRun r = Meshwave("encode " + in + " -o " + mwv + " --mode iv --gop 4 --size 6k --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const size_t bytes = test::ReadBytes(mwv).size();
+  EXPECT_LE(bytes, 6144u);
+  EXPECT_GT(bytes, 0.97 * 6144);
+  EXPECT_EQ(nlohmann::json::parse(r.out)["bytes"], bytes);
+  r = Meshwave("encode " + in + " -o " + mwv + " --mode iv --gop 4 --size 1k");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--size 1k is --rate "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("is below what the headers"), std::string::npos) << r.err;
+  r = Meshwave("encode " + in + " -o " + mwv + " --size 6k --rate 2");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("give one of --size, --rate"), std::string::npos) << r.err;
+}
+
 TEST_F(Cli, AttributesCanBeLeftOutAndTheRateErrorSaysSo) {
   // A textured torus as an OBJ sequence: its vt come along as TEXCOORD_0.
   ASSERT_EQ(Meshwave("generate " + dir_.path("tex.glb") + " --frames 4 --attributes").exit_code, 0);

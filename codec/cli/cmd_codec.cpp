@@ -18,7 +18,8 @@ namespace meshwave::cli {
 namespace {
 
 struct EncodeArgs {
-  std::string input, output, mode = "auto", temporal = "97", spatial = "linear", tracking = "surface", frames, max_memory;
+  std::string input, output, mode = "auto", temporal = "97", spatial = "linear", tracking = "surface", frames, max_memory,
+      size;
   ReadOptions read;
   EncoderSettings settings;
   bool json = false, no_original = false;
@@ -85,6 +86,22 @@ int RunEncode(EncodeArgs& a) {
       uint32_t((s.segment_end ? std::min<size_t>(s.segment_end, (*input)->frame_count()) : (*input)->frame_count()) - s.segment_first);
   bar.SetTotal(segment_frames, "frames");
   s.progress = bar.callback();
+  // --size: the rate that gives that many bytes (bpvf counts every byte of the stream).
+  std::string size_note;
+  if (!a.size.empty()) {
+    if (s.rate_bpvf > 0 || s.quality >= 0 || s.max_error > 0)
+      return ReportError(Status(StatusCode::kInvalidArgument, "encode: give one of --size, --rate, --quality and --max-error"));
+    Result<uint64_t> bytes = ParseByteSize(a.size);
+    if (!bytes.ok()) return ReportError(Status(bytes.status().code(), "--size: " + bytes.status().message()));
+    const double vertex_frames = double((*input)->shape().vertex_count) * double(segment_frames);
+    if (*bytes == 0 || !(vertex_frames > 0))
+      return ReportError(Status(StatusCode::kInvalidArgument, "--size " + a.size + ": must be above 0 bytes, for a nonempty input"));
+    s.rate_bpvf = double(*bytes) * 8.0 / vertex_frames;
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "--size %s is --rate %.4g for %u vertices x %u frames: ", a.size.c_str(), s.rate_bpvf,
+                  (*input)->shape().vertex_count, segment_frames);
+    size_note = buf;
+  }
   EncodeReport rep;
   AtomicFile out;
   if (!to_stdout) {
@@ -92,7 +109,7 @@ int RunEncode(EncodeArgs& a) {
     if (!opened.ok()) return ReportError(opened);
   }
   Status encoded = Encoder(s).Encode(**input, to_stdout ? std::cout : out.stream(), &rep);
-  if (!encoded.ok()) return ReportError(Status(encoded.code(), a.input + ": " + encoded.message()));
+  if (!encoded.ok()) return ReportError(Status(encoded.code(), a.input + ": " + size_note + encoded.message()));
   if (to_stdout) {
     std::cout.flush();
     if (!std::cout) return ReportError(Status(StatusCode::kIoError, "-o -: cannot write the stream to stdout"));
@@ -353,6 +370,7 @@ void RegisterCodec(CLI::App& app, int* exit_code) {
   enc->add_option("-o,--output", ea->output, "Output .mwv file (-: stdout, as the stream is coded; the report goes to stderr)")
       ->required();
   enc->add_option("--rate", ea->settings.rate_bpvf, "Target rate in bits per input vertex per frame");
+  enc->add_option("--size", ea->size, "Target stream size in bytes (64k, 2M: powers of 1024), as the --rate that gives it");
   enc->add_option("--max-error", ea->settings.max_error, "Target RMS surface distance, % of the bounding-box diagonal");
   enc->add_option("--quality", ea->settings.quality,
                   "0-100, higher is better: one rate-distortion slope in every GOP (no pass over the whole sequence)")

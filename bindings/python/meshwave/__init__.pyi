@@ -41,6 +41,7 @@ def encode(
     max_error: Optional[float] = None,
     mode: str = "auto",
     report: Optional[Dict[str, Any]] = None,
+    size: Optional[int] = None,
     **settings: Any,
 ) -> bytes: ...
 def decode(

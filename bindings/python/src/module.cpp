@@ -174,7 +174,7 @@ void ApplySetting(EncoderSettings* s, const std::string& k, py::handle v) {
 }
 
 py::bytes Encode(py::object animation_or_positions, py::object triangles, py::object rate, py::object quality,
-                 py::object max_error, const std::string& mode, py::object report, py::kwargs settings) {
+                 py::object max_error, const std::string& mode, py::object report, py::object size, py::kwargs settings) {
   PyAnimation owned;
   const Animation* a = nullptr;
   if (py::isinstance<PyAnimation>(animation_or_positions)) {
@@ -192,6 +192,13 @@ py::bytes Encode(py::object animation_or_positions, py::object triangles, py::ob
   if (!rate.is_none()) s.rate_bpvf = rate.cast<double>();
   if (!quality.is_none()) s.quality = quality.cast<double>();
   if (!max_error.is_none()) s.max_error = max_error.cast<double>();
+  if (!size.is_none()) {  // bytes: the rate that gives them (bpvf counts every byte of the stream)
+    if (!rate.is_none() || !quality.is_none() || !max_error.is_none())
+      throw py::value_error("encode: give one of size, rate, quality and max_error");
+    const double bytes = size.cast<double>(), vertex_frames = double(a->vertex_count) * double(a->frame_count());
+    if (!(bytes > 0) || !(vertex_frames > 0)) throw py::value_error("encode: size must be above 0 bytes, for a nonempty animation");
+    s.rate_bpvf = bytes * 8.0 / vertex_frames;
+  }
   for (auto item : settings) ApplySetting(&s, item.first.cast<std::string>(), item.second);
   EncodeReport rep;
   Result<std::vector<uint8_t>> bytes = Status(StatusCode::kCancelled, "not run");
@@ -445,10 +452,10 @@ PYBIND11_MODULE(_meshwave, m) {
       "Writes NAME.pc2 / NAME.mdd (and NAME.obj beside it) or a directory of OBJ frames.");
   m.def("encode", &Encode, py::arg("animation_or_positions"), py::arg("triangles") = py::none(), py::arg("rate") = py::none(),
         py::arg("quality") = py::none(), py::arg("max_error") = py::none(), py::arg("mode") = "auto",
-        py::arg("report") = py::none(),
+        py::arg("report") = py::none(), py::arg("size") = py::none(),
         "Encodes an Animation (or a positions array with `triangles`) into .mwv bytes.\n\n"
-        "Give at most one of rate (bits per vertex per frame), quality (0-100) and max_error (RMS surface\n"
-        "distance, % of the diagonal). `report`: a dict that receives the encoder's report (the keys of\n"
+        "Give at most one of rate (bits per vertex per frame), size (bytes of the stream), quality (0-100)\n"
+        "and max_error (RMS surface distance, % of the diagonal). `report`: a dict that receives the encoder's report (the keys of\n"
         "`meshwave encode --json`). Settings: gop, threads, precision, levels, temporal_levels, vertex_base,\n"
         "vertex_blocks, original_connectivity, max_memory, auto_remesh, attribute_bits, texture,\n"
         "attributes (False: no vertex attributes nor texture), keep_triangle_order, period (-1: found by the encoder, the default; 0: none; P: frames repeat every P).");

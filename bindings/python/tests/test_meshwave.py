@@ -70,6 +70,19 @@ def test_same_bytes_as_the_cli(tmp_path, horse):
     assert meshwave.encode(horse, rate=2, mode="iv") == out.read_bytes()
 
 
+def test_size_targets_bytes_as_the_cli(tmp_path, horse):
+    if not CLI:
+        pytest.fail("MESHWAVE_CLI is not set")
+    out = tmp_path / "h.mwv"
+    subprocess.run([CLI, "encode", data("horse-gallop.pc2"), "-o", str(out), "--size", "64k", "--mode", "iv"],
+                   check=True, capture_output=True)
+    mwv = meshwave.encode(horse, size=65536, mode="iv")
+    assert mwv == out.read_bytes()
+    assert 0.97 * 65536 < len(mwv) <= 65536
+    with pytest.raises(ValueError):
+        meshwave.encode(horse, size=65536, rate=2)
+
+
 def test_positions_and_triangles_arrays(horse):
     sub = horse.positions[:9].astype(np.float64)  # any float dtype, converted
     mwv = meshwave.encode(sub, horse.triangles.astype(np.int64), quality=70, mode="iv", gop=8)
