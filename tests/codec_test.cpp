@@ -605,6 +605,19 @@ TEST(Codec, RejectsBadSettings) {
   const Result<std::vector<uint8_t>> r = Encoder(s).Encode(torus);
   EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument);
   EXPECT_NE(r.status().message().find("below"), std::string::npos);
+  // A negative thread count is refused by both sides, not taken as "every core".
+  s = EncoderSettings();
+  s.threads = -2;
+  const Result<std::vector<uint8_t>> neg = Encoder(s).Encode(torus);
+  EXPECT_EQ(neg.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(neg.status().message().find("threads must be 0"), std::string::npos) << neg.status().ToString();
+  Result<std::vector<uint8_t>> fine = Encoder(EncoderSettings{}).Encode(torus);
+  ASSERT_TRUE(fine.ok());
+  DecodeOptions o;
+  o.threads = -1;
+  EXPECT_EQ(Decoder(o).Decode(*fine).status().code(), StatusCode::kInvalidArgument);
+  StreamDecoder streamed(o);
+  EXPECT_EQ(streamed.Push(fine->data(), fine->size(), nullptr).code(), StatusCode::kInvalidArgument);
 }
 
 TEST(Codec, CorruptionIsDetected) {

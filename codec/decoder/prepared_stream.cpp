@@ -13,6 +13,9 @@ namespace meshwave {
 Status PrepareStream(const uint8_t* data, const std::vector<ChunkRef>& chunks, const DecodeOptions& opt, PreparedStream* p,
                      std::vector<const ChunkRef*>* gops) {
   DecodeInfo& info = p->info;
+  if (opt.threads < 0)
+    return Status(StatusCode::kInvalidArgument,
+                  "decode: threads must be 0 (every core) or a number of threads, is " + std::to_string(opt.threads));
   if (chunks.empty() || chunks[0].type != kChunkHead || !chunks[0].complete)
     return Status(StatusCode::kParseError, "stream: the first chunk must be a complete HEAD (needs more data?)");
   SequenceHeader& head = p->head;

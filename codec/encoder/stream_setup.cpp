@@ -30,6 +30,9 @@ Status CheckSettings(const EncoderSettings& s, const std::vector<double>& target
   if (s.quality > 100 || !std::isfinite(s.quality) || (s.quality < 0 && s.quality != -1))
     return Status(StatusCode::kInvalidArgument, "encode: --quality must be 0..100");
   if (s.gop < 1 || s.gop > 1024) return Status(StatusCode::kInvalidArgument, "encode: GOP size must be 1..1024");
+  if (s.threads < 0)
+    return Status(StatusCode::kInvalidArgument,
+                  "encode: threads must be 0 (every core) or a number of threads, is " + std::to_string(s.threads));
   if (s.period < -1 || (s.period > 0 && uint32_t(s.period) >= s.gop))
     return Status(StatusCode::kInvalidArgument, "encode: --period must be auto, 0 or 1 .. GOP size - 1 (" +
                                                     std::to_string(s.gop - 1) + "), is " + std::to_string(s.period));

@@ -6,6 +6,7 @@
 #include <pybind11/stl.h>
 
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -151,22 +152,43 @@ py::dict ReportDict(const EncodeReport& r) {
   return d;
 }
 
+// A setting's integer, in range, or a ValueError that names it.
+template <typename T>
+T SettingInt(const std::string& k, py::handle v) {
+  // Python's and numpy's integers (operator.index), not floats or bools.
+  PyObject* index = py::isinstance<py::bool_>(v) ? nullptr : PyNumber_Index(v.ptr());
+  if (!index) {
+    PyErr_Clear();
+    throw py::type_error("encode: " + k + " must be an integer, not " + std::string(py::str(py::type::of(v).attr("__name__"))));
+  }
+  const py::int_ as_int = py::reinterpret_steal<py::int_>(index);
+  const long long x = PyLong_AsLongLong(as_int.ptr());
+  if (x == -1 && PyErr_Occurred()) {
+    PyErr_Clear();
+    throw py::value_error("encode: " + k + " is out of range");
+  }
+  if (x < static_cast<long long>(std::numeric_limits<T>::min()) ||
+      (x > 0 && static_cast<unsigned long long>(x) > static_cast<unsigned long long>(std::numeric_limits<T>::max())))
+    throw py::value_error("encode: " + k + " = " + std::to_string(x) + " is out of range");
+  return static_cast<T>(x);
+}
+
 void ApplySetting(EncoderSettings* s, const std::string& k, py::handle v) {
-  if (k == "gop") s->gop = v.cast<uint32_t>();
-  else if (k == "threads") s->threads = v.cast<int>();
-  else if (k == "precision") s->precision_bits = v.cast<uint32_t>();
-  else if (k == "levels") s->remesh.levels = v.cast<uint32_t>();
-  else if (k == "temporal_levels") s->temporal_levels = v.cast<uint32_t>();
-  else if (k == "vertex_base") s->vertex_base_vertices = v.cast<uint32_t>();
-  else if (k == "vertex_blocks") s->vertex_level_blocks = v.cast<uint32_t>();
+  if (k == "gop") s->gop = SettingInt<uint32_t>(k, v);
+  else if (k == "threads") s->threads = SettingInt<int>(k, v);
+  else if (k == "precision") s->precision_bits = SettingInt<uint32_t>(k, v);
+  else if (k == "levels") s->remesh.levels = SettingInt<uint32_t>(k, v);
+  else if (k == "temporal_levels") s->temporal_levels = SettingInt<uint32_t>(k, v);
+  else if (k == "vertex_base") s->vertex_base_vertices = SettingInt<uint32_t>(k, v);
+  else if (k == "vertex_blocks") s->vertex_level_blocks = SettingInt<uint32_t>(k, v);
   else if (k == "original_connectivity") s->original_connectivity = v.cast<bool>();
-  else if (k == "max_memory") s->max_memory = v.cast<uint64_t>();
+  else if (k == "max_memory") s->max_memory = SettingInt<uint64_t>(k, v);
   else if (k == "auto_remesh") s->auto_remeshed_mode = v.cast<bool>();
-  else if (k == "attribute_bits") s->attribute_bits = v.cast<uint32_t>();
+  else if (k == "attribute_bits") s->attribute_bits = SettingInt<uint32_t>(k, v);
   else if (k == "texture") s->texture = v.cast<bool>();
   else if (k == "attributes") s->attributes = v.cast<bool>();
   else if (k == "keep_triangle_order") s->keep_triangle_order = v.cast<bool>();
-  else if (k == "period") s->period = v.cast<int>();
+  else if (k == "period") s->period = SettingInt<int>(k, v);
   else throw py::type_error("encode: unknown setting '" + k +
                             "' (gop, threads, precision, levels, temporal_levels, vertex_base, vertex_blocks, "
                             "original_connectivity, max_memory, auto_remesh, attribute_bits, texture, attributes, keep_triangle_order, "

@@ -83,6 +83,19 @@ def test_size_targets_bytes_as_the_cli(tmp_path, horse):
         meshwave.encode(horse, size=65536, rate=2)
 
 
+def test_settings_are_checked(horse):
+    sub = horse.positions[:8]
+    with pytest.raises(ValueError, match="gop = -1 is out of range"):
+        meshwave.encode(sub, horse.triangles, gop=-1)
+    with pytest.raises(TypeError, match="gop must be an integer, not float"):
+        meshwave.encode(sub, horse.triangles, gop=2.5)
+    with pytest.raises(ValueError, match="threads must be 0"):
+        meshwave.encode(sub, horse.triangles, threads=-1)
+    mwv = meshwave.encode(sub, horse.triangles, quality=50, gop=np.int64(8))  # numpy integers are integers
+    with pytest.raises(ValueError, match="threads must be 0"):
+        meshwave.decode(mwv, threads=-1)
+
+
 def test_positions_and_triangles_arrays(horse):
     sub = horse.positions[:9].astype(np.float64)  # any float dtype, converted
     mwv = meshwave.encode(sub, horse.triangles.astype(np.int64), quality=70, mode="iv", gop=8)
