@@ -334,6 +334,83 @@ TEST(VertexLifting, FanTurnsDoNotDependOnTheLastBitsOfLibm) {
 // fan's in-plane offsets turned back by their places: the same direction as
 // that sum taken the long way, in binary64, in the plane of the frame towards
 // r_0; where the normal vanishes, the frame towards r_0 (the identity here).
+// Fan frames do not depend on the units: a fan scaled by 2^k (exact in
+// binary32) has the very same frame, from edges of 2^-40 to 2^60 (the normal's
+// squared length, which grows with the fourth power of the edges, under- or
+// overflows binary32 beyond about 2^+-30; format-spec 6, "normalized"), and
+// so does mode iii's frame of an edge.
+TEST(VertexLifting, FramesDoNotDependOnTheUnits) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-1.f, 1.f);
+  for (uint32_t k = 3; k <= 12; ++k) {
+    Stencils s;
+    s.fan_begin = {0, k};
+    std::vector<float> p(size_t(k) * 3);
+    for (uint32_t i = 0; i < k; ++i) {
+      s.fan.push_back(i);
+      const double a = 6.283185307179586 * i / k;
+      p[i * 3] = float(std::cos(a)) + 0.3f * u(rng), p[i * 3 + 1] = float(std::sin(a)) + 0.3f * u(rng);
+      p[i * 3 + 2] = 0.3f * u(rng);
+    }
+    float unit[9];
+    wavelet_detail::FanFrame(s, 0, p.data(), unit);
+    float normal[3], edge[3] = {p[0], p[1], p[2]}, unit_edge[9];
+    std::copy_n(p.data() + 3, 3, normal);
+    wavelet_detail::OrthonormalFrame(normal, edge, unit_edge);
+    for (int e = -40; e <= 60; e += 5) {
+      std::vector<float> q(p);
+      for (float& x : q) x = std::ldexp(x, e);
+      float f[9], g[9], n2[3], e2[3];
+      wavelet_detail::FanFrame(s, 0, q.data(), f);
+      for (int d = 0; d < 3; ++d) n2[d] = std::ldexp(normal[d], 2 * e), e2[d] = std::ldexp(edge[d], e);  // a normal scales twice
+      wavelet_detail::OrthonormalFrame(n2, e2, g);
+      for (int j = 0; j < 9; ++j) {
+        ASSERT_EQ(f[j], unit[j]) << "fan of " << k << " at 2^" << e << ", entry " << j;
+        ASSERT_EQ(g[j], unit_edge[j]) << "edge frame at 2^" << e << ", entry " << j;
+      }
+    }
+  }
+  float zero[3] = {0, 0, 0}, edge[3] = {1, 0, 0}, f[9], unit[3];
+  EXPECT_FALSE(wavelet_detail::UnitNormal(zero, unit));
+  wavelet_detail::OrthonormalFrame(zero, edge, f);
+  for (int j = 0; j < 9; ++j) EXPECT_EQ(f[j], j % 4 == 0 ? 1.f : 0.f);  // no direction: the identity
+  const float inf[3] = {INFINITY, 0, 0};
+  EXPECT_FALSE(wavelet_detail::UnitNormal(inf, unit));
+}
+
+// The codec does not depend on the units: the torus scaled by 2^40 or 2^-40
+// (where fan normals' squared lengths over- and underflow binary32) decodes
+// to exactly 2^40 or 2^-40 times the unscaled decode. Before the scaled
+// normal (format-spec 6), the decode at 2^40, scaled back, was up to 0.068
+// units from the unscaled one (`meshwave generate`'s torus, this encode).
+TEST(VertexMode, ScaledInputsDecodeToTheScaledDecode) {
+  const Animation torus = MakeWavingTorus(24, 8, 12);
+  EncoderSettings s;
+  s.mode = EncodeMode::kVertexHierarchy;
+  s.auto_mode = false;
+  s.rate_bpvf = 6;
+  s.gop = 4;
+  s.vertex_base_vertices = 24;
+  DecodeOptions o;
+  o.original_connectivity = true;
+  Result<std::vector<uint8_t>> plain = Encoder(s).Encode(torus);
+  ASSERT_TRUE(plain.ok()) << plain.status().ToString();
+  Result<Animation> want = Decoder(o).Decode(*plain);
+  ASSERT_TRUE(want.ok());
+  for (int e : {40, -40, 20}) {
+    Animation scaled = torus;
+    for (float& x : scaled.positions) x = std::ldexp(x, e);
+    Result<std::vector<uint8_t>> bytes = Encoder(s).Encode(scaled);
+    ASSERT_TRUE(bytes.ok()) << bytes.status().ToString();
+    Result<Animation> got = Decoder(o).Decode(*bytes);
+    ASSERT_TRUE(got.ok()) << got.status().ToString();
+    ASSERT_EQ(got->positions.size(), want->positions.size());
+    size_t differ = 0;
+    for (size_t i = 0; i < got->positions.size(); ++i) differ += got->positions[i] != std::ldexp(want->positions[i], e);
+    EXPECT_EQ(differ, 0u) << "2^" << e;
+  }
+}
+
 TEST(VertexLifting, FanTangentIsTheTurnedSumOfTheInPlaneOffsets) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<float> u(-1.f, 1.f);

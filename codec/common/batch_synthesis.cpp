@@ -132,7 +132,8 @@ __attribute__((always_inline)) inline void FanFramesChunk(const Stencils& s, uin
           (cj.z - cn * nj.z) - (nj.x * sj.y - nj.y * sj.x)};
     const VF tl = Sqrt(tj.x * tj.x + tj.y * tj.y + tj.z * tj.z);
     tj.x /= tl, tj.y /= tl, tj.z /= tl;
-    const VI ok = (nl > 1e-30f) & (nl <= max) & (tl > 0) & (tl <= max);
+    const VI ok = (nl >= Splat(wavelet_detail::kUnitNormalMin)) & (nl <= Splat(wavelet_detail::kUnitNormalMax)) & (tl > 0) &
+                  (tl <= max);
     f[j][0] = nj, f[j][1] = tj;
     f[j][2] = {nj.y * tj.z - nj.z * tj.y, nj.z * tj.x - nj.x * tj.z, nj.x * tj.y - nj.y * tj.x};
     // A special case: that lane's frame from the one-row code.

@@ -98,16 +98,30 @@ void LocalFrame(const float* normals, const float* p, uint32_t a, uint32_t b, fl
   OrthonormalFrame(n, e, f);
 }
 
-void OrthonormalFrame(const float normal[3], const float e[3], float f[9]) {
-  float n[3] = {normal[0], normal[1], normal[2]};
+bool UnitNormal(const float n[3], float unit[3]) {
   const float nl = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+  if (nl >= kUnitNormalMin && nl <= kUnitNormalMax) {
+    for (int d = 0; d < 3; ++d) unit[d] = n[d] / nl;
+    return true;
+  }
+  if (!std::isfinite(n[0]) || !std::isfinite(n[1]) || !std::isfinite(n[2])) return false;
+  const float m = std::max({std::fabs(n[0]), std::fabs(n[1]), std::fabs(n[2])});
+  if (m == 0) return false;
+  const int e = std::ilogb(m);
+  const float s[3] = {std::ldexp(n[0], -e), std::ldexp(n[1], -e), std::ldexp(n[2], -e)};
+  const float sl = std::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
+  for (int d = 0; d < 3; ++d) unit[d] = s[d] / sl;
+  return true;
+}
+
+void OrthonormalFrame(const float normal[3], const float e[3], float f[9]) {
+  float n[3];
   const float el = std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
-  if (!(nl > 1e-30f) || !(el > 1e-30f) || !std::isfinite(nl) || !std::isfinite(el)) {
+  if (!UnitNormal(normal, n) || !(el > 1e-30f) || !std::isfinite(el)) {
     const float identity[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
     std::memcpy(f, identity, sizeof(identity));
     return;
   }
-  for (float& x : n) x /= nl;
   const float en = e[0] * n[0] + e[1] * n[1] + e[2] * n[2];
   float t[3] = {e[0] - en * n[0], e[1] - en * n[1], e[2] - en * n[2]};
   float tl = std::sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
@@ -183,9 +197,8 @@ void FanFrame(const Stencils& s, uint32_t i, const float* p, float frame[9], siz
   // Measured against the direction to r_0 alone (horse at 2 / 4 bpvf, KG %):
   // 0.267 / 0.089 against 0.280 / 0.095 (unit directions instead of offsets:
   // 0.272 / 0.091).
-  const float nl = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-  if (nl > 1e-30f && nl <= FLT_MAX) {
-    const float nn[3] = {n[0] / nl, n[1] / nl, n[2] / nl};
+  float nn[3];
+  if (UnitNormal(n, nn)) {
     const float cn = cs_sum[0] * nn[0] + cs_sum[1] * nn[1] + cs_sum[2] * nn[2];
     float t[3] = {(cs_sum[0] - cn * nn[0]) - (nn[1] * sn_sum[2] - nn[2] * sn_sum[1]),
                   (cs_sum[1] - cn * nn[1]) - (nn[2] * sn_sum[0] - nn[0] * sn_sum[2]),

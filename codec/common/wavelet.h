@@ -70,6 +70,15 @@ constexpr size_t kTemporalBlock = 1024;
 // Area-weighted (unnormalized) vertex normals of `triangles` for vertex_count vertices.
 void VertexNormals(uint32_t vertex_count, const std::vector<Triangle>& triangles, const float* positions,
                    std::vector<float>* normals);
+// n / |n| into `unit`, |n| the binary32 sqrt of x*x + y*y + z*z. Where that
+// is not in [2^-40, 2^40] (a normal summed from cross products grows with the
+// square of the edges, its squared length with the fourth power, which under-
+// or overflows binary32 for edges beyond about 2^+-30 units), n is first
+// scaled by 2^-e, e the exponent of its largest component, which is exact: the
+// direction does not depend on the units. False when n is zero or not finite
+// (format-spec 6).
+constexpr float kUnitNormalMin = 0x1p-40f, kUnitNormalMax = 0x1p40f;
+bool UnitNormal(const float n[3], float unit[3]);
 // Orthonormal frame (normal, tangent, bitangent) from a normal direction and an
 // edge: the edge minus its normal part gives the tangent (any tangent when the
 // edge is along the normal); the identity when either vanishes.

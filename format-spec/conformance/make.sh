@@ -94,6 +94,21 @@ open(sys.argv[1], "wb").write(bytes(out))
 open(sys.argv[2], "w").write("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
 PY
 "$mw" encode "$work/lone.pc2" --mesh "$work/lone.obj" -o "$here/valid/mode4-lone-triangle.mwv" --mode iv --rate 200 --gop 4 > /dev/null
+# Units (6, "normalized"): the torus scaled by 2^40, whose fan normals' squared lengths overflow
+# binary32, and by 2^-40, whose underflow: their frames come from the scaled normal.
+for e in 40 -40; do
+  /usr/bin/python3 - "$work/torus.pc2" "$work/scaled$e.pc2" "$e" <<'PY'
+import math, struct, sys
+b = open(sys.argv[1], "rb").read()
+n, frames = struct.unpack_from("<i", b, 16)[0], struct.unpack_from("<i", b, 28)[0]
+k = math.ldexp(1.0, int(sys.argv[3]))
+values = struct.unpack_from("<%df" % (n * frames * 3), b, 32)
+open(sys.argv[2], "wb").write(b[:32] + struct.pack("<%df" % len(values), *[v * k for v in values]))
+PY
+  cp "$work/torus.obj" "$work/scaled$e.obj"
+done
+"$mw" encode "$work/scaled40.pc2" -o "$here/valid/mode4-scale-up.mwv" --mode iv --rate 6 --gop 4 --vertex-base 24 > /dev/null
+"$mw" encode "$work/scaled-40.pc2" -o "$here/valid/mode4-scale-down.mwv" --mode iv --rate 6 --gop 4 --vertex-base 24 > /dev/null
 # name, stream, decode options (space-separated, "-" for none)
 {
   echo -e "mode1-original\tmode1\t--original-connectivity"
@@ -131,6 +146,8 @@ PY
   echo -e "mode4-polygons-lod1\tmode4-polygons\t--original-connectivity --lod 1"
   echo -e "mode1-polygons-original\tmode1-polygons\t--original-connectivity"
   echo -e "mode4-keep-order-original\tmode4-keep-order\t--original-connectivity"
+  echo -e "mode4-scale-up-original\tmode4-scale-up\t--original-connectivity"
+  echo -e "mode4-scale-down-original\tmode4-scale-down\t--original-connectivity"
   echo -e "mode4-lone-triangle-original\tmode4-lone-triangle\t--original-connectivity"
 } > "$work/cases.tsv"
 {
