@@ -213,6 +213,41 @@ INSTANTIATE_TEST_SUITE_P(Data, SharedRemesh,
                                            SharedRemeshCase{"objseq/dolphin-md2", 0.3, 1.5}),
                          [](const auto& param_info) { return test::ParamName(param_info.param.path); });
 
+// The remesh does not depend on the units: pcow (its first 40 frames) scaled
+// by 1e-12 to 1e12 keeps the same base (587 vertices when this was written)
+// and the same error. The simplification bound was on OpenMesh's
+// area-weighted quadric error in squared units, and the face normals of
+// binary32 overflowed past 1e9 units: the base grew with the units, to no
+// simplification at all at 1000 times the size.
+TEST(SharedRemesh, TheRemeshDoesNotDependOnTheUnits) {
+  MESHWAVE_REQUIRE_DATA();
+  Result<Animation> input = ReadAnimation(test::DataPath("pcow.pc2"));
+  ASSERT_TRUE(input.ok()) << input.status().ToString();
+  input->positions.resize(size_t(input->vertex_count) * 3 * 40);
+  uint32_t base = 0;
+  double rms = 0;
+  for (double scale : {1.0, 1e-12, 1e-3, 1e3, 1e12}) {
+    Animation a = *input;
+    for (float& x : a.positions) x = float(double(x) * scale);
+    Result<Remeshed> r = RemeshAnimation(a);
+    ASSERT_TRUE(r.ok()) << r.status().ToString();
+    const uint32_t got = r->mesh.level_vertices[0];
+    AnimationErrorOptions eo;
+    eo.sampling.samples_per_triangle = 1;
+    eo.frame_step = 8;
+    Result<AnimationError> e = CompareAnimations(a, r->animation, eo);
+    ASSERT_TRUE(e.ok());
+    const double got_rms = *e->rms_percent_diag;
+    std::printf("pcow x %g: %u base vertices, RMS %.5f %% of the diagonal\n", scale, got, got_rms);
+    if (scale == 1.0) {
+      base = got, rms = got_rms;
+      continue;
+    }
+    EXPECT_EQ(got, base) << "x " << scale;
+    EXPECT_NEAR(got_rms, rms, 0.01 * rms) << "x " << scale;
+  }
+}
+
 TEST(SharedRemeshTracking, SurfaceTrackingBeatsAffineOnHorse) {
   MESHWAVE_REQUIRE_DATA();
   Result<Animation> input = ReadAnimation(test::DataPath("horse-gallop.pc2"));

@@ -107,7 +107,8 @@ void RegisterRemesh(CLI::App& app, int* exit_code) {
   cmd->add_option("--levels", args->remesh.levels, "Subdivision levels")->check(CLI::Range(0u, 8u))->capture_default_str();
   cmd->add_option("--base-vertices", args->remesh.base_vertices, "Target base-mesh vertices (default: max(input vertices / 8, 128))");
   cmd->add_option("--max-simplification-error", args->remesh.max_simplification_error,
-                  "Stop simplifying where a collapse's quadric error passes this share of the diagonal, squared (0: no bound)")
+                  "Stop simplifying where a collapse's quadric error (squared distances to the merged faces' planes, "
+                  "area-weighted over the mean face area) passes this share of the diagonal, squared (0: no bound)")
       ->capture_default_str();
   cmd->add_option("--tracking", args->tracking, "How frames follow the input")
       ->check(CLI::IsMember({"surface", "affine"}))

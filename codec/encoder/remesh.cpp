@@ -42,17 +42,50 @@ Result<Remeshed> RemeshAnimation(const Animation& prepared, const RemeshOptions&
   maps_options.target_vertices = options.base_vertices
                                      ? options.base_vertices
                                      : std::max(prepared.vertex_count / 8, std::min(prepared.vertex_count, 128u));
+  float lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  for (size_t i = 0; i < average.size(); ++i) lo[i % 3] = std::min(lo[i % 3], average[i]), hi[i % 3] = std::max(hi[i % 3], average[i]);
+  double d2 = 0;
+  for (int k = 0; k < 3; ++k) d2 += double(hi[k] - lo[k]) * double(hi[k] - lo[k]);
   if (options.max_simplification_error > 0) {
-    float lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-    for (size_t i = 0; i < average.size(); ++i) lo[i % 3] = std::min(lo[i % 3], average[i]), hi[i % 3] = std::max(hi[i % 3], average[i]);
-    double d2 = 0;
-    for (int k = 0; k < 3; ++k) d2 += double(hi[k] - lo[k]) * double(hi[k] - lo[k]);
-    maps_options.max_quadric_error = options.max_simplification_error * options.max_simplification_error * d2;
+    // OpenMesh's quadrics weight each face's plane by its area, so a collapse's
+    // error is sum area * distance^2: the bound, in those units, is the
+    // squared distance times the mean face area, which makes it a bound on the
+    // sum of squared distances (each face weighted by its area relative to the
+    // mean) and the same whatever the units.
+    double area = 0;
+    for (const Triangle& t : prepared.triangles) {
+      const float* a = average.data() + size_t(t[0]) * 3;
+      const float* b = average.data() + size_t(t[1]) * 3;
+      const float* c = average.data() + size_t(t[2]) * 3;
+      const double u[3] = {double(b[0]) - a[0], double(b[1]) - a[1], double(b[2]) - a[2]};
+      const double v[3] = {double(c[0]) - a[0], double(c[1]) - a[1], double(c[2]) - a[2]};
+      area += 0.5 * std::sqrt(std::pow(u[1] * v[2] - u[2] * v[1], 2) + std::pow(u[2] * v[0] - u[0] * v[2], 2) +
+                              std::pow(u[0] * v[1] - u[1] * v[0], 2));
+    }
+    const double mean_area = area / double(prepared.triangles.size());
+    maps_options.max_quadric_error = options.max_simplification_error * options.max_simplification_error * d2 * mean_area;
   }
   maps_options.max_normal_flip_degrees = options.max_normal_flip_degrees;
   maps_options.min_aspect_ratio = options.min_aspect_ratio;
-  Result<maps::BaseDomain> domain = maps::BuildBaseDomain(prepared.vertex_count, prepared.triangles, average, maps_options);
+  // OpenMesh's face normals square binary32 cross products (the fourth power
+  // of the edges): past about 1e9 units they overflow, below 1e-9 they vanish,
+  // and the decimater then collapses nothing or anything (pcow at 1e12: no
+  // collapse at all). A diagonal outside [2^-20, 2^20] is scaled into [1, 2)
+  // first, by a power of two, and the base positions scaled back (exact);
+  // inside it nothing changes.
+  const int scale_exponent = d2 > 0 && std::isfinite(d2) ? std::ilogb(std::sqrt(d2)) : 0;
+  const bool rescale = scale_exponent < -20 || scale_exponent > 20;
+  std::vector<float> scaled;
+  if (rescale) {
+    scaled.resize(average.size());
+    for (size_t i = 0; i < average.size(); ++i) scaled[i] = std::ldexp(average[i], -scale_exponent);
+    maps_options.max_quadric_error = std::ldexp(maps_options.max_quadric_error, -4 * scale_exponent);  // area x distance^2
+  }
+  Result<maps::BaseDomain> domain =
+      maps::BuildBaseDomain(prepared.vertex_count, prepared.triangles, rescale ? scaled : average, maps_options);
   if (!domain.ok()) return domain.status();
+  if (rescale)
+    for (double& x : domain->positions) x = std::ldexp(x, scale_exponent);
   rep.seconds_maps = SecondsSince(start);
   rep.base_vertices = uint32_t(domain->vertices.size());
   rep.base_triangles = uint32_t(domain->faces.size());

@@ -45,10 +45,12 @@ struct RemeshOptions {
   uint32_t base_vertices = 0;        // target base size; 0 = max(input vertices / 8, 128)
   // Simplification stops before the target where a collapse's quadric error
   // (the sum of squared distances to the planes of the input faces merged into
-  // the vertex) would exceed (this x the bounding-box diagonal)^2; 0: no bound.
-  // Measured: pcow (a coarse mesh) keeps 659 base vertices instead of 363, KG
-  // after resampling 0.118 % -> 0.023 %; horse and samba are unchanged.
-  double max_simplification_error = 0.0005;
+  // the vertex, each weighted by its area over the mean face area, so that it
+  // does not depend on the units) would exceed (this x the bounding-box
+  // diagonal)^2; 0: no bound. Measured (bench/RESULTS-remesh.md): pcow (a
+  // coarse mesh) keeps 654 base vertices instead of 363, KG after resampling
+  // 0.294 % -> 0.023 %; horse and samba are unchanged.
+  double max_simplification_error = 0.02;
   Tracking tracking = Tracking::kSurface;
   // MAPS runs on the motion-compensated average frame (the paper's choice), or on frame 0.
   bool maps_on_average_frame = true;
