@@ -37,8 +37,10 @@ for opt in 00 01 03 41; do { printf "\\x$opt"; cat "$seeds/attr.mwv"; } > "$seed
 "$mw" generate "$seeds/parts.glb" --frames 8 --major 12 --minor 6 --parts 3 > /dev/null  # PART (spec 4.8)
 "$mw" encode "$seeds/parts.glb" -o "$seeds/parts.mwv" --mode iv --rate 12 --gop 4 --vertex-base 24 > /dev/null
 for opt in 00 01 03 41; do { printf "\\x$opt"; cat "$seeds/parts.mwv"; } > "$seeds/parts-$opt.seed"; done
-# Isolated vertices (spec 3) and polygons (POLY, 4.9): conformance vectors of the torus.
-for v in mode4-isolated mode3-isolated mode4-polygons mode1-polygons; do
+# Isolated vertices (spec 3), polygons (POLY, 4.9), a lone triangle (an empty vertex order, 3), the
+# triangle order alone (4.1) and scaled normals (6): conformance vectors of the torus.
+for v in mode4-isolated mode3-isolated mode4-polygons mode1-polygons mode4-lone-triangle mode4-keep-order mode4-scale-up \
+    mode4-scale-down; do
   for opt in 00 01 03 41; do { printf "\\x$opt"; cat format-spec/conformance/valid/$v.mwv; } > "$seeds"/$v-$opt.seed; done
 done
 for f in "$seeds"/*.seed; do { printf '\x03\x10\x40\xff\x00\x07\x80\x20'; tail -c +2 "$f"; } > "${f%.seed}.stream"; done

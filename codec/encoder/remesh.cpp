@@ -68,11 +68,11 @@ Result<Remeshed> RemeshAnimation(const Animation& prepared, const RemeshOptions&
   maps_options.max_normal_flip_degrees = options.max_normal_flip_degrees;
   maps_options.min_aspect_ratio = options.min_aspect_ratio;
   // OpenMesh's face normals square binary32 cross products (the fourth power
-  // of the edges): past about 1e9 units they overflow, below 1e-9 they vanish,
-  // and the decimater then collapses nothing or anything (pcow at 1e12: no
-  // collapse at all). A diagonal outside [2^-20, 2^20] is scaled into [1, 2)
-  // first, by a power of two, and the base positions scaled back (exact);
-  // inside it nothing changes.
+  // of the edges): past about 1e9 units they overflow and below 1e-9 they
+  // vanish (pcow in mode iii at 4 bpvf: KG 2.03 % at 1e12 and 6.9 % at 1e-12
+  // times its size, against 0.467 %). A diagonal outside [2^-20, 2^20] is
+  // scaled into [1, 2) first, by a power of two, and the base positions scaled
+  // back (exact); inside it nothing changes.
   const int scale_exponent = d2 > 0 && std::isfinite(d2) ? std::ilogb(std::sqrt(d2)) : 0;
   const bool rescale = scale_exponent < -20 || scale_exponent > 20;
   std::vector<float> scaled;
