@@ -200,6 +200,15 @@ TEST_F(Cli, StreamsGoThroughPipes) {
                " decode - --original-connectivity --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(nlohmann::json::parse(r.out)["positions_fnv1a64"], nlohmann::json::parse(file_json)["positions_fnv1a64"]);
+  // concat -o - joins segments onto stdout: the bytes of one encode (--quality: the same slope in every GOP).
+  const std::string seg_a = dir_.path("a.mwv"), seg_b = dir_.path("b.mwv"), whole = dir_.path("whole.mwv");
+  const std::vector<std::string> encodes = {" --frames 0:4 -o " + seg_a, " --frames 4: -o " + seg_b, " -o " + whole};
+  for (const std::string& cmd : encodes)
+    ASSERT_EQ(Meshwave("encode " + in + cmd + " --mode iv --quality 80 --gop 4").exit_code, 0) << cmd;
+  r = Meshwave("concat " + seg_b + " " + seg_a + " -o - > " + piped);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("stdout: "), std::string::npos) << r.err;
+  EXPECT_EQ(test::ReadBytes(piped), test::ReadBytes(whole));
   r = Meshwave("info - --json < " + mwv);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(nlohmann::json::parse(r.out)["bytes"], test::ReadBytes(mwv).size());

@@ -70,6 +70,11 @@ struct ConcatArgs {
 };
 
 int RunConcat(const ConcatArgs& a) {
+  const bool to_stdout = a.output == "-";  // as encode -o -: the stream to stdout, the report to stderr
+  if (to_stdout) {
+    Status st = CheckBinaryStdout();
+    if (!st.ok()) return ReportError(st);
+  }
   std::vector<Segment> segs(a.parts.size());
   for (size_t i = 0; i < a.parts.size(); ++i) {
     segs[i].path = a.parts[i];
@@ -109,9 +114,15 @@ int RunConcat(const ConcatArgs& a) {
   for (const Segment& s : segs)
     for (const auto& g : s.gops) out.Bytes(s.bytes.data() + g.first, g.second);
   WriteChunk(kChunkEnd, {}, &out);
-  Status st = WriteFileAtomically(a.output, out.bytes());
-  if (!st.ok()) return ReportError(st);
-  std::printf("%s: %zu bytes, %zu GOPs from %zu segments\n", a.output.c_str(), out.size(), sizes.size(), segs.size());
+  if (to_stdout) {
+    if (std::fwrite(out.bytes().data(), 1, out.size(), stdout) != out.size() || std::fflush(stdout) != 0)
+      return ReportError(Status(StatusCode::kIoError, "-o -: cannot write the stream to stdout"));
+  } else {
+    Status st = WriteFileAtomically(a.output, out.bytes());
+    if (!st.ok()) return ReportError(st);
+  }
+  std::fprintf(to_stdout ? stderr : stdout, "%s: %zu bytes, %zu GOPs from %zu segments\n",
+               to_stdout ? "stdout" : a.output.c_str(), out.size(), sizes.size(), segs.size());
   return kExitOk;
 }
 
@@ -121,7 +132,7 @@ void RegisterConcat(CLI::App& app, int* exit_code) {
   auto* cmd = app.add_subcommand("concat", "Join the segments of a segment-parallel encode (encode --frames A:B) into one stream");
   auto a = std::make_shared<ConcatArgs>();
   cmd->add_option("parts", a->parts, "Segment files, in any order")->required();
-  cmd->add_option("-o,--output", a->output, "Output .mwv file")->required();
+  cmd->add_option("-o,--output", a->output, "Output .mwv file (-: stdout; the report goes to stderr)")->required();
   cmd->callback([a, exit_code]() { *exit_code = RunConcat(*a); });
 }
 
