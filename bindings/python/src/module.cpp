@@ -195,6 +195,14 @@ void ApplySetting(EncoderSettings* s, const std::string& k, py::handle v) {
                             "period)");
 }
 
+// Animation::polygon_corners as uint32 (faces,), None when every face is a triangle.
+py::object FacesArray(const std::vector<uint32_t>& corners) {
+  if (corners.empty()) return py::none();
+  py::array_t<uint32_t> counts(py::ssize_t(corners.size()));
+  std::copy(corners.begin(), corners.end(), counts.mutable_data());
+  return counts;
+}
+
 py::bytes Encode(py::object animation_or_positions, py::object triangles, py::object rate, py::object quality,
                  py::object max_error, const std::string& mode, py::object report, py::object size, py::kwargs settings) {
   PyAnimation owned;
@@ -377,6 +385,10 @@ class PyStreamDecoder {
     if (!s) return py::none();
     return AttributesDict(*s);
   }
+  py::object faces() const {
+    const Animation* s = decoder_.shape();
+    return s ? FacesArray(s->polygon_corners) : py::none();
+  }
 
  private:
   StreamDecoder decoder_;
@@ -404,13 +416,7 @@ PYBIND11_MODULE(_meshwave, m) {
       .def_property_readonly("triangles", [](const PyAnimation& p) { return TrianglesArray(p.a->triangles); },
                              "int32 array (triangles, 3)")
       .def_property_readonly(
-          "faces",
-          [](const PyAnimation& p) -> py::object {
-            if (p.a->polygon_corners.empty()) return py::none();
-            py::array_t<uint32_t> counts(py::ssize_t(p.a->polygon_corners.size()));
-            std::copy(p.a->polygon_corners.begin(), p.a->polygon_corners.end(), counts.mutable_data());
-            return counts;
-          },
+          "faces", [](const PyAnimation& p) { return FacesArray(p.a->polygon_corners); },
           "with polygons (an OBJ's, PLY's or OFF's faces of more than 3 corners): each face's corner count, face i "
           "being the next count - 2 rows of `triangles`, the fan of its corners from the first; None when every face "
           "is a triangle")
@@ -500,7 +506,9 @@ PYBIND11_MODULE(_meshwave, m) {
       .def_property_readonly("vertex_count", &PyStreamDecoder::vertex_count)
       .def_property_readonly("triangles", &PyStreamDecoder::triangles, "int32 (T, 3) once the header chunks are in, else None")
       .def_property_readonly("attributes", &PyStreamDecoder::attributes,
-                             "the input's static vertex attributes (name -> float32 (V, components)) after the first GOP, else None");
+                             "the input's static vertex attributes (name -> float32 (V, components)) after the first GOP, else None")
+      .def_property_readonly("faces", &PyStreamDecoder::faces,
+                             "with polygons, each face's corner count (as Animation.faces) after the first GOP, else None");
   m.def(
       "kg",
       [](const PyAnimation& ref, const PyAnimation& test) {

@@ -262,6 +262,11 @@ def test_polygons_come_back(tmp_path):
             f"v 0 0 {0.1 * f}\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nf 1 2 3 4\nf 2 5 3\n")
     anim = meshwave.read_animation(str(tmp_path))
     assert list(anim.faces) == [4, 3]
-    dec = meshwave.decode(meshwave.encode(anim, quality=80), original_connectivity=True)
+    mwv = meshwave.encode(anim, quality=80)
+    dec = meshwave.decode(mwv, original_connectivity=True)
     assert dec.faces is not None and sorted(int(c) for c in dec.faces) == [3, 4]
+    streamed = meshwave.StreamDecoder(original_connectivity=True)
+    assert streamed.faces is None  # nothing known before the first GOP
+    streamed.push(mwv)
+    assert list(streamed.faces) == list(dec.faces)
     assert meshwave.read_animation(data("horse-gallop.pc2")).faces is None
