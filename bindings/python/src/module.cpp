@@ -508,7 +508,8 @@ PYBIND11_MODULE(_meshwave, m) {
       .def_property_readonly("attributes", &PyStreamDecoder::attributes,
                              "the input's static vertex attributes (name -> float32 (V, components)) after the first GOP, else None")
       .def_property_readonly("faces", &PyStreamDecoder::faces,
-                             "with polygons, each face's corner count (as Animation.faces) after the first GOP, else None");
+                             "with polygons, each face's corner count (as Animation.faces) after the first GOP, "
+                             "else None");
   m.def(
       "kg",
       [](const PyAnimation& ref, const PyAnimation& test) {
