@@ -221,6 +221,18 @@ TEST_F(Cli, StreamsGoThroughPipes) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_FALSE(nlohmann::json::parse(r.out)["complete"].get<bool>());
   EXPECT_NE(r.err.find("ends after 1500 bytes, before its END_ chunk"), std::string::npos) << r.err;
+  // A stream is read up to its END_ and one byte more, and the bytes that are no stream not past their first
+  // chunk: endless input is refused at once (it used to be read until the memory ran out).
+  r = Meshwave("decode /dev/zero");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("bad magic"), std::string::npos) << r.err;
+  r = Meshwave("decode - --original-connectivity < /dev/zero");
+  EXPECT_EQ(r.exit_code, 1);
+  r = Meshwave("info - --json < /dev/zero");
+  EXPECT_EQ(r.exit_code, 1);
+  r = Meshwave("--version > /dev/null; cat " + mwv + " /dev/zero | " + cli + " decode - --original-connectivity");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("bytes after END_"), std::string::npos) << r.err;
   // Animations are files: "-" is refused before anything is read or written, as is encoding stdin.
   const std::vector<std::string> refused = {"decode " + mwv + " -o -", "convert " + in + " -", "generate -",
                                             "encode - -o " + piped};

@@ -182,16 +182,9 @@ int RunDecode(DecodeArgs& a) {
   if (!out_ok.ok()) return ReportError(out_ok);
   // "-": the stream from stdin, read whole (a player decodes as the bytes
   // come with the StreamDecoder or the C API).
-  std::vector<uint8_t> bytes;
-  if (a.input == "-") {
-    Result<std::vector<uint8_t>> piped = ReadStdin();
-    if (!piped.ok()) return ReportError(piped.status());
-    bytes = std::move(*piped);
-  } else {
-    std::ifstream in(a.input, std::ios::binary);
-    if (!in) return ReportError(Status(StatusCode::kIoError, a.input + ": cannot open"));
-    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
+  Result<std::vector<uint8_t>> read = ReadStream(a.input);
+  if (!read.ok()) return ReportError(read.status());
+  std::vector<uint8_t> bytes = std::move(*read);
   if (!a.frames.empty()) {
     uint32_t end = 0;
     Status st = ParseFrameRange(a.frames, &a.options.first_frame, &end);

@@ -78,9 +78,9 @@ int RunConcat(const ConcatArgs& a) {
   std::vector<Segment> segs(a.parts.size());
   for (size_t i = 0; i < a.parts.size(); ++i) {
     segs[i].path = a.parts[i];
-    std::ifstream in(a.parts[i], std::ios::binary);
-    if (!in) return ReportError(Status(StatusCode::kIoError, a.parts[i] + ": cannot open"));
-    segs[i].bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    Result<std::vector<uint8_t>> read = ReadStream(a.parts[i]);
+    if (!read.ok()) return ReportError(read.status());
+    segs[i].bytes = std::move(*read);
     Status st = ParseSegment(&segs[i]);
     if (!st.ok()) return ReportError(st);
   }

@@ -2,14 +2,20 @@
 #include "file_output.h"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
+
+#include "../common/format.h"
+#include "../encoder/memory_budget.h"
+#include "meshwave/decoder.h"
 
 namespace meshwave::cli {
 namespace {
@@ -33,21 +39,52 @@ Status CheckAnimationOutput(const std::string& path) {
                 "streams go to stdout (encode -o -)");
 }
 
-Result<std::vector<uint8_t>> ReadStdin() {
-  if (::isatty(STDIN_FILENO) == 1)
+Result<std::vector<uint8_t>> ReadStream(const std::string& path, uint64_t limit) {
+  if (limit == 0) limit = std::min<uint64_t>(DecodeLimits{}.max_memory_bytes, DefaultMemoryBudget());
+  const bool piped = path == "-";
+  if (piped && ::isatty(STDIN_FILENO) == 1)
     return Status(StatusCode::kInvalidArgument,
                   "-: stdin is a terminal; pipe or redirect a .mwv stream into it (< IN.mwv)");
+  const int fd = piped ? STDIN_FILENO : ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return Status(StatusCode::kIoError, path + ": cannot open (" + std::strerror(errno) + ")");
   std::vector<uint8_t> bytes;
+  struct stat st;
+  if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && uint64_t(st.st_size) <= limit) bytes.reserve(size_t(st.st_size));
   uint8_t buf[1 << 16];
+  Status failed = Status::Ok();
+  // The chunk framing as it arrives: the stream ends with END_, and one byte
+  // past it is enough for the decoder's error (bytes after END_ are refused).
+  size_t chunk_at = 12;
   for (;;) {
-    const ssize_t n = ::read(STDIN_FILENO, buf, sizeof(buf));
+    while (chunk_at + 8 <= bytes.size()) {
+      uint32_t type, length;
+      std::memcpy(&type, bytes.data() + chunk_at, 4);
+      std::memcpy(&length, bytes.data() + chunk_at + 4, 4);
+      if (type == kChunkEnd) break;
+      chunk_at += 12 + size_t(length);
+    }
+    if (chunk_at + 8 <= bytes.size() && bytes.size() > chunk_at + 12) break;  // END_ and a byte after it
+    const ssize_t n = ::read(fd, buf, sizeof(buf));
     if (n == 0) break;
     if (n < 0) {
       if (errno == EINTR) continue;
-      return Status(StatusCode::kIoError, std::string("-: cannot read stdin (") + std::strerror(errno) + ")");
+      failed = Status(StatusCode::kIoError, path + ": cannot read (" + std::strerror(errno) + ")");
+      break;
+    }
+    if (bytes.size() + size_t(n) > limit) {
+      failed = Status(StatusCode::kLimitExceeded,
+                      path + ": more than " + FormatBytes(limit) + ", the memory a decode may use here (the decoder's " +
+                          FormatBytes(DecodeLimits{}.max_memory_bytes) +
+                          " or three quarters of the machine's memory): is it a .mwv stream? A player decodes "
+                          "long streams as they arrive (StreamDecoder, the C API)");
+      break;
     }
     bytes.insert(bytes.end(), buf, buf + n);
+    // Not a stream (/dev/zero, a mesh file): what is read is enough for the decoder's error.
+    if (bytes.size() >= kMagic.size() && !std::equal(kMagic.begin(), kMagic.end(), bytes.begin())) break;
   }
+  if (!piped) ::close(fd);
+  if (!failed.ok()) return failed;
   return bytes;
 }
 

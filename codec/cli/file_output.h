@@ -38,8 +38,13 @@ Status WriteFileAtomically(const std::string& path, const std::vector<uint8_t>& 
 // info -): refused where an animation would be written, which is a file or a
 // directory (a directory named "-" is never what was meant).
 Status CheckAnimationOutput(const std::string& path);
-// The whole of stdin, refused from a terminal (a stream is binary).
-Result<std::vector<uint8_t>> ReadStdin();
+// A .mwv stream read whole, from a file or ("-") stdin, which is refused from
+// a terminal (a stream is binary). At most `limit` bytes (0: the decoder's
+// memory limit or three quarters of the machine's memory, the lower): a
+// longer input (a runaway pipe) is refused with what to do, before it fills
+// the memory. Bytes that do not start with the stream's signature are read no
+// further (/dev/zero): the decoder names them.
+Result<std::vector<uint8_t>> ReadStream(const std::string& path, uint64_t limit = 0);
 // Refused when stdout is a terminal.
 Status CheckBinaryStdout();
 

@@ -24,16 +24,9 @@ bool IsStreamFile(const std::string& path) {
 }
 
 int RunStreamInfo(const std::string& path, bool json) {
-  std::vector<uint8_t> bytes;
-  if (path == "-") {  // a stream from stdin
-    Result<std::vector<uint8_t>> piped = ReadStdin();
-    if (!piped.ok()) return ReportError(piped.status());
-    bytes = std::move(*piped);
-  } else {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return ReportError(Status(StatusCode::kIoError, path + ": cannot open"));
-    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
+  Result<std::vector<uint8_t>> read = ReadStream(path);  // "-": a stream from stdin
+  if (!read.ok()) return ReportError(read.status());
+  const std::vector<uint8_t> bytes = std::move(*read);
   auto named = [&](const Status& st) { return ReportError(Status(st.code(), path + ": " + st.message())); };
   std::vector<ChunkRef> chunks;
   bool ended = false;
