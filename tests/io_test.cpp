@@ -122,6 +122,58 @@ TEST(OffReader, ParsesAndRejectsImpossibleCounts) {
   EXPECT_NE(bad.status().message().find("b.off line 6"), std::string::npos) << bad.status().message();
 }
 
+// Geomview's variants, as MeshLab and others write them: COFF (colours, 0-255
+// or 0-1, as sRGB), NOFF (normals, skipped), STOFF (texture coordinates) and
+// their combinations; 4OFF and nOFF (other than 3 coordinates) are refused.
+TEST(OffReader, ReadsColoursNormalsAndTextureCoordinates) {
+  Result<io::MeshFile> c = io::ParseOff("COFF\n3 1 0\n0 0 0 255 0 0 255\n1 0 0 0 255 0 128\n0 1 0 0 0 255 0\n3 0 1 2\n",
+                                        "c.off", ReadLimits{});
+  ASSERT_TRUE(c.ok()) << c.status().ToString();
+  ASSERT_EQ(c->attributes.size(), 1u);
+  const VertexAttribute& color = c->attributes[0];
+  EXPECT_EQ(color.name, "COLOR_0");
+  ASSERT_EQ(color.components, 4u);
+  EXPECT_FLOAT_EQ(color.values[0], 1.f);                       // 255: full red
+  EXPECT_FLOAT_EQ(color.values[4 + 3], 128.f / 255.f);         // alpha stays linear
+  EXPECT_FLOAT_EQ(color.values[8 + 2], 1.f);
+  EXPECT_FLOAT_EQ(color.values[4 + 0], 0.f);
+  Result<io::MeshFile> all = io::ParseOff(
+      "STCNOFF\n3 1 0\n0 0 0 0 0 1 1 0 0 0.25 0.5\n1 0 0 0 0 1 0 1 0 1 0\n0 1 0 0 0 1 0 0 0.5 0 1\n3 0 1 2\n", "s.off",
+      ReadLimits{});
+  ASSERT_TRUE(all.ok()) << all.status().ToString();
+  ASSERT_EQ(all->attributes.size(), 2u);
+  EXPECT_EQ(all->attributes[0].components, 3u);  // r g b, floats
+  EXPECT_FLOAT_EQ(all->attributes[0].values[6 + 2], io::SrgbToLinear(0.5f));  // vertex 2, blue
+  EXPECT_EQ(all->attributes[1].name, "TEXCOORD_0");
+  EXPECT_EQ(all->attributes[1].values, (std::vector<float>{0.25f, 0.5f, 1.f, 1.f, 0.f, 0.f}));  // t turned to 1 - t
+  Result<io::MeshFile> n =
+      io::ParseOff("NOFF\n3 1 0\n0 0 0 0 0 1\n1 0 0 0 0 1\n0 1 0 0 0 1\n3 0 1 2\n", "n.off", ReadLimits{});
+  ASSERT_TRUE(n.ok()) << n.status().ToString();
+  EXPECT_TRUE(n->attributes.empty());
+  Result<io::MeshFile> short_color =
+      io::ParseOff("COFF\n3 1 0\n0 0 0 1 0\n1 0 0 0 1 0\n0 1 0 0 0 1\n3 0 1 2\n", "b.off", ReadLimits{});
+  ASSERT_FALSE(short_color.ok());
+  EXPECT_NE(short_color.status().message().find("b.off line 3: vertex 0 has 2 values after x y z; COFF wants r g b"),
+            std::string::npos)
+      << short_color.status().message();
+  Result<io::MeshFile> four = io::ParseOff("4OFF\n3 1 0\n0 0 0 1\n1 0 0 1\n0 1 0 1\n3 0 1 2\n", "f.off", ReadLimits{});
+  EXPECT_EQ(four.status().code(), StatusCode::kUnsupported);
+  // The writer writes them back: STCOFF, the same values once read again.
+  Animation a;
+  a.vertex_count = 3;
+  a.triangles = {{0, 1, 2}};
+  a.positions = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  a.attributes = all->attributes;
+  const test::TempDir dir;
+  ASSERT_TRUE(WriteAnimation(a, dir.path("w.off")).ok());
+  Result<Animation> back = ReadAnimation(dir.path("w.off"));
+  ASSERT_TRUE(back.ok()) << back.status().ToString();
+  ASSERT_EQ(back->attributes.size(), 2u);
+  for (size_t k = 0; k < 2; ++k)
+    for (size_t i = 0; i < a.attributes[k].values.size(); ++i)
+      EXPECT_NEAR(back->attributes[k].values[i], a.attributes[k].values[i], 1e-6) << k << " " << i;
+}
+
 TEST(PlyReader, ReadsAsciiWithExtraProperties) {
   const std::string ply =
       "ply\nformat ascii 1.0\ncomment x\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"

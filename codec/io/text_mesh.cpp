@@ -294,7 +294,24 @@ Result<MeshFile> ParseOff(std::string_view text, const std::string& name, const 
   };
   if (!tok.NextLine()) return Status(StatusCode::kParseError, name + ": empty file");
   t = next();
-  if (t != "OFF") return Status(StatusCode::kParseError, name + " line 1: expected 'OFF', found '" + std::string(t) + "'");
+  // Geomview's header [ST][C][N][4][n]OFF: per vertex, after x y z, a normal
+  // (N, skipped), a colour (C: r g b [a], integers 0-255 or floats 0-1, as
+  // sRGB, into COLOR_0) and texture coordinates (ST: s t, into TEXCOORD_0 with
+  // t turned to 1 - t, as OBJ's vt).
+  const std::string header(t);
+  std::string_view kind = t;
+  const bool has_st = kind.substr(0, 2) == "ST";
+  if (has_st) kind.remove_prefix(2);
+  const bool has_color = !kind.empty() && kind[0] == 'C';
+  if (has_color) kind.remove_prefix(1);
+  const bool has_normal = !kind.empty() && kind[0] == 'N';
+  if (has_normal) kind.remove_prefix(1);
+  if (kind == "4OFF" || kind == "nOFF" || kind == "4nOFF")
+    return Status(StatusCode::kUnsupported,
+                  name + " line 1: '" + std::string(t) + "' has other than 3 coordinates a vertex");
+  if (kind != "OFF")
+    return Status(StatusCode::kParseError,
+                  name + " line 1: expected 'OFF' (or COFF, NOFF, STOFF, ...), found '" + std::string(t) + "'");
   uint64_t nv = 0, nf = 0, ne = 0;
   if (!ParseInt(next(), &nv) || !ParseInt(next(), &nf) || !ParseInt(next(), &ne))
     return Status(StatusCode::kParseError, Where(name, tok.line()) + ": expected vertex, face and edge counts");
@@ -303,6 +320,9 @@ Result<MeshFile> ParseOff(std::string_view text, const std::string& name, const 
   if (nv * 6 > text.size()) return Status(StatusCode::kParseError, name + ": header claims " + std::to_string(nv) +
                                                                        " vertices, more than the file can hold");
   mesh.positions.resize(nv * 3);
+  std::vector<float> colors, st, rest;  // colours as read (color_components a vertex), texture coordinates
+  uint32_t color_components = 0;
+  bool color_bytes = false;  // some component above 1: the colours are 0-255
   for (uint64_t v = 0; v < nv; ++v) {
     for (int k = 0; k < 3; ++k) {
       t = next();
@@ -310,10 +330,44 @@ Result<MeshFile> ParseOff(std::string_view text, const std::string& name, const 
         return Status(StatusCode::kParseError, Where(name, tok.line()) + ": bad coordinate '" + std::string(t) +
                                                    "' of vertex " + std::to_string(v));
     }
-    // Optional colour or other values up to the end of the line are ignored.
-    while (!tok.Token().empty()) {
+    // The rest of the line: a plain OFF's extra values are ignored.
+    rest.clear();
+    for (std::string_view x = tok.Token(); !x.empty(); x = tok.Token()) {
+      float f = 0;
+      if ((has_color || has_st || has_normal) && !ParseFloat(x, &f))
+        return Status(StatusCode::kParseError,
+                      Where(name, tok.line()) + ": bad value '" + std::string(x) + "' of vertex " + std::to_string(v));
+      rest.push_back(f);
     }
+    if (!has_color && !has_st) continue;
+    const size_t fixed = (has_normal ? 3 : 0) + (has_st ? 2 : 0);
+    const size_t c = rest.size() >= fixed ? rest.size() - fixed : 0;
+    if (rest.size() < fixed || (has_color && c != 3 && c != 4) || (!has_color && c != 0) ||
+        (has_color && color_components && c != color_components)) {
+      std::string wants = has_normal ? "nx ny nz" : "";
+      if (has_color) wants += std::string(wants.empty() ? "" : ", ") + "r g b [a] (as many on every vertex)";
+      if (has_st) wants += std::string(wants.empty() ? "" : ", ") + "s t";
+      return Status(StatusCode::kParseError, Where(name, tok.line()) + ": vertex " + std::to_string(v) + " has " +
+                                                 std::to_string(rest.size()) + " values after x y z; " + header +
+                                                 " wants " + wants);
+    }
+    const size_t at = has_normal ? 3 : 0;
+    if (has_color) {
+      color_components = uint32_t(c);
+      for (size_t k = 0; k < c; ++k) colors.push_back(rest[at + k]), color_bytes = color_bytes || rest[at + k] > 1.f;
+    }
+    if (has_st) st.push_back(rest[at + c]), st.push_back(1.f - rest[at + c + 1]);
   }
+  if (has_color && nv > 0) {
+    VertexAttribute a{"COLOR_0", color_components, {}};
+    a.values.resize(colors.size());
+    for (size_t i = 0; i < colors.size(); ++i) {
+      const float x = color_bytes ? colors[i] / 255.f : colors[i];
+      a.values[i] = i % color_components == 3 ? std::clamp(x, 0.f, 1.f) : SrgbToLinear(x);  // alpha is linear
+    }
+    mesh.attributes.push_back(std::move(a));
+  }
+  if (has_st && nv > 0) mesh.attributes.push_back(VertexAttribute{"TEXCOORD_0", 2, std::move(st)});
   std::vector<uint32_t> corners;
   for (uint64_t f = 0; f < nf; ++f) {
     uint32_t count = 0;

@@ -217,7 +217,11 @@ std::string ObjText(const Animation& a, size_t frame, const std::vector<uint32_t
 
 std::string OffText(const Animation& a, size_t frame) {
   const FaceList faces = Faces(a);
-  std::string out = "OFF\n";
+  // With COLOR_0 and TEXCOORD_0, Geomview's COFF, STOFF or STCOFF: r g b [a]
+  // as sRGB floats (alpha linear), then s and 1 - v, what the reader undoes.
+  const VertexAttribute* color = Colors(a);
+  const std::vector<float>* uv = Texcoords(a);
+  std::string out = std::string(uv ? "ST" : "") + (color ? "C" : "") + "OFF\n";
   AppendUint(a.vertex_count, &out);
   out += ' ';
   AppendUint(faces.counts.size(), &out);
@@ -227,6 +231,17 @@ std::string OffText(const Animation& a, size_t frame) {
     for (int k = 0; k < 3; ++k) {
       if (k) out += ' ';
       io::AppendFloat(p[3 * v + k], &out);
+    }
+    for (uint32_t k = 0; color && k < color->components; ++k) {
+      const float x = color->values[size_t(v) * color->components + k];
+      out += ' ';
+      io::AppendFloat(k == 3 ? x : io::LinearToSrgb(x), &out);
+    }
+    if (uv) {
+      out += ' ';
+      io::AppendFloat((*uv)[2 * size_t(v)], &out);
+      out += ' ';
+      io::AppendFloat(1.f - (*uv)[2 * size_t(v) + 1], &out);
     }
     out += '\n';
   }
