@@ -29,9 +29,10 @@ struct EncodeArgs {
 // Options that only some modes read, and the modes (bit m for mode m): after
 // an encode, one given for none of the mode used gets a note.
 struct ModeOption {
-  const char* name;
+  const char* name;  // as CLI11 knows it
   unsigned modes;
   const char* what;
+  const char* shown = nullptr;  // in the note, when not the name
 };
 constexpr unsigned kRemeshed = (1u << 2) | (1u << 3);
 const ModeOption kModeOptions[] = {
@@ -46,7 +47,7 @@ const ModeOption kModeOptions[] = {
     {"--no-local-frames", 1u << 3, "mode iii (mode iv: --no-vertex-local-frames)"},
     {"--vertex-base", 1u << 4, "mode iv"},
     {"--vertex-blocks", 1u << 4, "mode iv"},
-    {"--vertex-local-frames", 1u << 4, "mode iv"},  // and its --no- form: one option
+    {"--vertex-local-frames", 1u << 4, "mode iv", "--[no-]vertex-local-frames"},  // one option, both forms
 };
 
 int RunEncode(EncodeArgs& a) {
@@ -122,8 +123,7 @@ int RunEncode(EncodeArgs& a) {
   j["input"] = a.input;
   j["output"] = a.output;
   j["mode"] = a.mode;
-  static const char* const kModeNames[] = {"?", "i", "ii", "iii", "iv"};
-  j["mode_used"] = kModeNames[rep.mode >= 1 && rep.mode <= 4 ? rep.mode : 0];
+  j["mode_used"] = ModeName(rep.mode);
   if (rep.kg_percent >= 0) j["kg_percent"] = rep.kg_percent;
   j["bytes"] = rep.bytes;
   j["bpvf"] = rep.bpvf;
@@ -157,9 +157,8 @@ int RunEncode(EncodeArgs& a) {
   for (const std::string& name : a.given)
     for (const ModeOption& m : kModeOptions)
       if (name == m.name && !(m.modes & (1u << rep.mode)))
-        std::fprintf(stderr, "meshwave: note: %s is for %s; mode %s did not use it\n",
-                     name == "--vertex-local-frames" ? "--[no-]vertex-local-frames" : m.name, m.what,
-                     j["mode_used"].get<std::string>().c_str());
+        std::fprintf(stderr, "meshwave: note: %s is for %s; mode %s did not use it\n", m.shown ? m.shown : m.name, m.what,
+                     ModeName(rep.mode));
   if (a.json) {
     std::fprintf(report, "%s\n", j.dump(2).c_str());
   } else {

@@ -36,7 +36,6 @@ int RunStreamInfo(const std::string& path, bool json) {
   st = Decoder().Inspect(bytes.data(), bytes.size(), &info);
   if (!st.ok()) return named(st);
 
-  static const char* const kModes[] = {"?", "i", "ii", "iii", "iv"};
   static const char* const kModeWhat[] = {"?", "temporal wavelet on the input mesh", "temporal wavelet on the remesh",
                                           "spatio-temporal wavelets on the remesh",
                                           "spatio-temporal wavelets on the input mesh (vertex hierarchy)"};
@@ -58,7 +57,7 @@ int RunStreamInfo(const std::string& path, bool json) {
   j["input"] = path;
   j["bytes"] = bytes.size();
   j["complete"] = ended;
-  j["mode"] = kModes[mode];
+  j["mode"] = ModeName(mode);
   j["frames"] = info.frames_in_stream;
   j["frame_rate"] = info.frame_rate;
   j["input_vertices"] = info.input_vertex_count;
@@ -75,7 +74,7 @@ int RunStreamInfo(const std::string& path, bool json) {
   std::printf("stream       %s, %zu bytes, %s\n", path.c_str(), bytes.size(),
               ended ? "complete (ends with END_)"
                     : (cut ? "a prefix (its last chunk is cut; decode reads what it holds)" : "a prefix (no END_ yet)"));
-  std::printf("mode         %s: %s\n", kModes[mode], kModeWhat[mode]);
+  std::printf("mode         %s: %s\n", ModeName(mode), kModeWhat[mode]);
   std::printf("frames       %u at %.6g fps, %.6g s\n", info.frames_in_stream, info.frame_rate,
               info.frames_in_stream > 1 && info.frame_rate > 0 ? double(info.frames_in_stream - 1) / info.frame_rate : 0.0);
   const uint32_t finest = info.level_vertices.empty() ? 0 : info.level_vertices.back();

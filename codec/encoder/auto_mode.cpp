@@ -129,12 +129,10 @@ Result<std::vector<std::vector<uint8_t>>> Encoder::EncodeAuto(FrameSource& input
     }
     if (reports) {
       // A mode that could not encode the input is no silent part of the choice.
-      static const char* const kNames[] = {"?", "i", "ii", "iii", "iv"};
       for (size_t m = 0; m < c.size(); ++m)
         if (!c[m].streams.ok())
-          r.warnings.push_back("--mode auto: mode " + std::string(kNames[int(modes[m]) <= 4 ? int(modes[m]) : 0]) +
-                               " could not encode it (" + c[m].streams.status().message() + "); kept mode " +
-                               kNames[int(modes[pick]) <= 4 ? int(modes[pick]) : 0]);
+          r.warnings.push_back("--mode auto: mode " + std::string(ModeName(modes[m])) + " could not encode it (" +
+                               c[m].streams.status().message() + "); kept mode " + ModeName(modes[pick]));
       r.kg_percent = whole ? best_kg : -1;  // measured on the trial frames only otherwise
       r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       reports->push_back(r);

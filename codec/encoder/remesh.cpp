@@ -59,8 +59,7 @@ Result<Remeshed> RemeshAnimation(const Animation& prepared, const RemeshOptions&
       const float* c = average.data() + size_t(t[2]) * 3;
       const double u[3] = {double(b[0]) - a[0], double(b[1]) - a[1], double(b[2]) - a[2]};
       const double v[3] = {double(c[0]) - a[0], double(c[1]) - a[1], double(c[2]) - a[2]};
-      area += 0.5 * std::sqrt(std::pow(u[1] * v[2] - u[2] * v[1], 2) + std::pow(u[2] * v[0] - u[0] * v[2], 2) +
-                              std::pow(u[0] * v[1] - u[1] * v[0], 2));
+      area += 0.5 * std::hypot(u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]);
     }
     const double mean_area = area / double(prepared.triangles.size());
     maps_options.max_quadric_error = options.max_simplification_error * options.max_simplification_error * d2 * mean_area;

@@ -220,8 +220,7 @@ Result<std::vector<uint8_t>> FitMaxError(const EncoderSettings& s, FrameSource& 
   if (*e0 > s.max_error)
     return Status(StatusCode::kInvalidArgument,
                   "encode: --max-error " + std::to_string(s.max_error) + " is below what mode " +
-                      std::string(s.mode == EncodeMode::kTemporal ? "i" : s.mode == EncodeMode::kVertexHierarchy ? "iv"
-                                  : s.mode == EncodeMode::kRemeshedTemporal ? "ii" : "iii") +
+                      ModeName(s.mode) +
                       " reaches (" + std::to_string(*e0) + " % with every plane kept)" +
                       (s.mode == EncodeMode::kTemporal || s.mode == EncodeMode::kVertexHierarchy
                            ? "; raise --precision"

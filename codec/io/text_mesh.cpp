@@ -330,16 +330,20 @@ Result<MeshFile> ParseOff(std::string_view text, const std::string& name, const 
         return Status(StatusCode::kParseError, Where(name, tok.line()) + ": bad coordinate '" + std::string(t) +
                                                    "' of vertex " + std::to_string(v));
     }
-    // The rest of the line: a plain OFF's extra values are ignored.
+    // The rest of the line: ignored in a plain OFF or NOFF (a colour there too, say).
+    if (!has_color && !has_st) {
+      while (!tok.Token().empty()) {
+      }
+      continue;
+    }
     rest.clear();
     for (std::string_view x = tok.Token(); !x.empty(); x = tok.Token()) {
       float f = 0;
-      if ((has_color || has_st || has_normal) && !ParseFloat(x, &f))
+      if (!ParseFloat(x, &f))
         return Status(StatusCode::kParseError,
                       Where(name, tok.line()) + ": bad value '" + std::string(x) + "' of vertex " + std::to_string(v));
       rest.push_back(f);
     }
-    if (!has_color && !has_st) continue;
     const size_t fixed = (has_normal ? 3 : 0) + (has_st ? 2 : 0);
     const size_t c = rest.size() >= fixed ? rest.size() - fixed : 0;
     if (rest.size() < fixed || (has_color && c != 3 && c != 4) || (!has_color && c != 0) ||
